@@ -1,0 +1,2 @@
+add_executable(controller_example controller_example.cpp)
+target_link_libraries(controller_example PRIVATE rpr::rpr rpr_project_flags)

@@ -1,0 +1,40 @@
+/// \file energy.hpp
+/// \brief Kinetic and potential energy (rotors included in the kinetic energy).
+#pragma once
+
+#include "rpr/gravity.hpp"
+
+namespace rpr {
+
+/// \brief Kinetic energy of the links, the payload and the rotors.
+///
+/// \f[ T = \tfrac12 \dot q^T \left(M(q) + \mathrm{diag}(I_{\rho j} n_j^2)\right) \dot q \f]
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+template <typename Scalar, int N>
+Scalar kinetic_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+  return Scalar(0.5) * qd.dot(mass_matrix(model, q) * qd);
+}
+
+/// \brief Potential energy of the links and the payload in the gravity field, zero at the base origin.
+///
+/// \f[ V = -\sum_b m_b\, g_0 \cdot r_{c,b}(q) \f]
+/// \param model the manipulator.
+/// \param q joint positions.
+template <typename Scalar, int N> Scalar potential_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  const JointTrig<Scalar> t(q);
+  const Vector3<Scalar> g = detail::base_to_column(t.s1, t.c1, model.gravity());
+  return -g.dot(detail::first_moment(model, q(1), t.s3, t.c3));
+}
+
+/// \brief Total mechanical energy T + V.
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+template <typename Scalar, int N>
+Scalar total_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+  return kinetic_energy(model, q, qd) + potential_energy(model, q);
+}
+
+}  // namespace rpr

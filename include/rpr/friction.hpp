@@ -1,0 +1,46 @@
+/// \file friction.hpp
+/// \brief Motor-side viscous and Coulomb friction seen at the joints.
+#pragma once
+
+#include <cmath>
+
+#include "rpr/model.hpp"
+
+namespace rpr {
+
+/// \brief How the sign of the velocity enters Coulomb friction.
+enum class FrictionSign {
+  exact,   ///< sgn(v) with sgn(0) = 0: inverse dynamics, drive sizing
+  smooth,  ///< v / sqrt(v^2 + v_eps^2), v_eps = Model::friction_regularisation(): simulation (smooth right-hand side)
+};
+
+/// \brief The sign function used by Coulomb friction.
+/// \param v joint velocity.
+/// \param mode exact or smooth.
+/// \param v_eps regularisation velocity of the smooth sign.
+template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mode, const Scalar& v_eps) {
+  if (mode == FrictionSign::smooth) {
+    using std::sqrt;
+    return v / sqrt(v * v + v_eps * v_eps);
+  }
+  const double x = value_of(v);
+  return Scalar(x > 0 ? 1 : (x < 0 ? -1 : 0));
+}
+
+/// \brief Friction generalized forces at the joints.
+///
+/// \f[ F_j(\dot q) = n_j^2 b_j \dot q_j + |n_j|\, \tau_{c,j}\, \mathrm{sgn}(\dot q_j) \f]
+/// \param model the manipulator.
+/// \param qd joint velocities.
+/// \param mode the sign function (exact by default).
+template <typename Scalar, int N>
+Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& qd,
+                                FrictionSign mode = FrictionSign::exact) {
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  Vector3<Scalar> F;
+  for (int j = 0; j < 3; ++j)
+    F(j) = k.viscous(j) * qd(j) + k.coulomb(j) * friction_sign(qd(j), mode, model.friction_regularisation());
+  return F;
+}
+
+}  // namespace rpr

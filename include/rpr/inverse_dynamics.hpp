@@ -1,0 +1,53 @@
+/// \file inverse_dynamics.hpp
+/// \brief Inverse dynamics: the joint-side generalized forces, and the motor torques, that produce a motion.
+#pragma once
+
+#include "rpr/coriolis.hpp"
+#include "rpr/friction.hpp"
+#include "rpr/gravity.hpp"
+
+namespace rpr {
+
+/// \brief Joint-side generalized forces for a given motion (torques for joints 1 and 3 [N m], force for joint 2 [N]).
+///
+/// \f[ \tau = \left(M(q) + \mathrm{diag}(I_{\rho j} n_j^2)\right)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q) \f]
+/// (the paper's Lagrange equations, corrected: docs/errata.md). One evaluation: a sin/cos pair per revolute joint and
+/// a few dozen flops; no allocation.
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+/// \param qdd joint accelerations.
+/// \param mode the friction sign (exact by default, sgn 0 = 0).
+template <typename Scalar, int N>
+Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
+                                 const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact) {
+  const JointTrig<Scalar> t(q);
+  const Matrix3<Scalar> M = detail::mass_matrix(model, q(1), t.s3, t.c3);
+  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
+  return M * qdd + detail::coriolis_vector<Scalar, N>(d, qd) + detail::gravity_torque(model, q(1), t) +
+         friction_torque(model, qd, mode);
+}
+
+/// \brief Motor torques from joint-side generalized forces.
+///
+/// \f[ M_{jD} = \tau_j / n_j \f]
+/// \param model the manipulator.
+/// \param tau joint-side generalized forces.
+template <typename Scalar, int N>
+Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& tau) {
+  const auto& d = model.parameters().drives;
+  return {tau(0) / d[0].gear_ratio, tau(1) / d[1].gear_ratio, tau(2) / d[2].gear_ratio};
+}
+
+/// \brief Joint-side generalized forces from motor torques.
+///
+/// \f[ \tau_j = n_j M_{jD} \f]
+/// \param model the manipulator.
+/// \param motor motor torques M_D [N m].
+template <typename Scalar, int N>
+Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& motor) {
+  const auto& d = model.parameters().drives;
+  return {motor(0) * d[0].gear_ratio, motor(1) * d[1].gear_ratio, motor(2) * d[2].gear_ratio};
+}
+
+}  // namespace rpr

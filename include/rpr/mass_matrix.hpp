@@ -1,0 +1,116 @@
+/// \file mass_matrix.hpp
+/// \brief The joint-space mass matrix M(q), rotor inertia included, and its partial derivatives.
+#pragma once
+
+#include <cmath>
+
+#include "rpr/model.hpp"
+
+namespace rpr {
+
+/// \brief sin and cos of the joint angles, computed once per call and shared by the terms of one evaluation.
+template <typename Scalar> struct JointTrig {
+  Scalar s1, c1;  ///< sin q1, cos q1
+  Scalar s3, c3;  ///< sin q3, cos q3
+
+  explicit JointTrig(const Vector3<Scalar>& q) {
+    using std::cos;
+    using std::sin;
+    s1 = sin(q(0));
+    c1 = cos(q(0));
+    s3 = sin(q(2));
+    c3 = cos(q(2));
+  }
+};
+
+/// \brief dM/dq2 and dM/dq3 (M does not depend on q1). dM/dq2 is zero but in scheme 3.
+template <typename Scalar> struct MassMatrixPartials {
+  Matrix3<Scalar> dq2{Matrix3<Scalar>::Zero()};
+  Matrix3<Scalar> dq3{Matrix3<Scalar>::Zero()};
+};
+
+namespace detail {
+
+template <typename Scalar, int N>
+Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s, const Scalar& c) {
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  const Scalar c2 = c * c - s * s;     // cos 2q3
+  const Scalar s2 = Scalar(2) * s * c;  // sin 2q3
+  Matrix3<Scalar> M;
+  Scalar m11 = k.m11_0;
+  if constexpr (N != 3) m11 += k.m11_c * c + k.m11_s * s;
+  if constexpr (N != 2) m11 += k.m11_c2 * c2 + k.m11_s2 * s2;
+  if constexpr (N == 3) m11 += q2 * (k.m11_q + k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s);
+  M(0, 0) = m11;
+  M(0, 1) = M(1, 0) = (N == 3) ? k.m12 : Scalar(0);
+  M(0, 2) = M(2, 0) = (N == 2 ? k.m13_0 : Scalar(0)) + k.m13_c * c + k.m13_s * s;
+  M(1, 1) = k.m22;
+  M(1, 2) = M(2, 1) = (N == 2) ? Scalar(0) : Scalar(k.m23_c * c + k.m23_s * s);
+  M(2, 2) = k.m33;
+  return M;
+}
+
+template <typename Scalar, int N>
+MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s,
+                                                const Scalar& c) {
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  MassMatrixPartials<Scalar> d;
+  // d/dq3 of c, s, cos 2q3, sin 2q3 are -s, c, -2 sin 2q3, 2 cos 2q3.
+  Scalar d11 = Scalar(0);
+  if constexpr (N != 3) d11 += k.m11_s * c - k.m11_c * s;
+  if constexpr (N != 2) d11 += Scalar(2) * (k.m11_s2 * (c * c - s * s) - k.m11_c2 * Scalar(2) * s * c);
+  if constexpr (N == 3) {
+    d11 += q2 * (k.m11_qs * c - k.m11_qc * s);
+    d.dq2(0, 0) = k.m11_q + Scalar(2) * k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s;
+  }
+  d.dq3(0, 0) = d11;
+  d.dq3(0, 2) = d.dq3(2, 0) = k.m13_s * c - k.m13_c * s;
+  if constexpr (N != 2) d.dq3(1, 2) = d.dq3(2, 1) = k.m23_s * c - k.m23_c * s;
+  return d;
+}
+
+}  // namespace detail
+
+/// \brief Joint-space mass matrix, the Hessian of the kinetic energy in qd, with the reflected rotor inertias.
+///
+/// \f[ M(q) = \sum_i \left( m_i J_{v,i}^T J_{v,i} + J_{\omega,i}^T I_i J_{\omega,i} \right)
+///            + \mathrm{diag}(I_{\rho j} n_j^2) \f]
+/// evaluated in the folded form of FoldedCoefficients (docs/model.md, eq. (M)); the paper's
+/// I_rho n^2 + a_1, a_2, a_3 and a_4/2 are its entries.
+/// \param model the manipulator.
+/// \param q joint positions (q1 [rad], q2 [m], q3 [rad]).
+/// \return the symmetric positive-definite 3x3 matrix M(q).
+template <typename Scalar, int N>
+Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  using std::cos;
+  using std::sin;
+  return detail::mass_matrix(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+}
+
+/// \brief Partial derivatives of M(q) with respect to q2 and q3.
+///
+/// \f[ \frac{\partial M}{\partial q_2},\; \frac{\partial M}{\partial q_3} \quad
+///     \left(\frac{\partial M}{\partial q_1} = 0\right) \f]
+/// \param model the manipulator.
+/// \param q joint positions.
+template <typename Scalar, int N>
+MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  using std::cos;
+  using std::sin;
+  return detail::mass_matrix_partials(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+}
+
+/// \brief Time derivative of the mass matrix along a motion.
+///
+/// \f[ \dot M = \frac{\partial M}{\partial q_2} \dot q_2 + \frac{\partial M}{\partial q_3} \dot q_3 \f]
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+template <typename Scalar, int N>
+Matrix3<Scalar> mass_matrix_time_derivative(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                            const Vector3<Scalar>& qd) {
+  const MassMatrixPartials<Scalar> d = mass_matrix_partials(model, q);
+  return d.dq2 * qd(1) + d.dq3 * qd(2);
+}
+
+}  // namespace rpr
