@@ -40,6 +40,11 @@ if(RPR_SANITIZE)
   target_compile_options(rpr_project_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
                                                      -fno-omit-frame-pointer)
   target_link_options(rpr_project_flags INTERFACE -fsanitize=address,undefined)
+  # GCC 12's -Wmaybe-uninitialized gives false positives inside libstdc++'s <regex> (used by Catch2) once the
+  # sanitizers' instrumentation is in; the warning stays on in the normal build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(rpr_project_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # ---- install and package config ----------------------------------------------------------------------------------

@@ -37,7 +37,7 @@ rpr::Vector3d vee(const rpr::Matrix3d& W) { return {W(2, 1), W(0, 2), W(1, 0)}; 
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("link frames are MODEL.md's A_01, A_02, A_03", "[kinematics]", RPR_ALL_CASES) {
+TEMPLATE_TEST_CASE("link frames are MODEL.md's A_01 A_02 A_03", "[kinematics]", RPR_ALL_CASES) {
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(5 + N);
