@@ -40,6 +40,11 @@ if(RPR_SANITIZE)
   target_compile_options(rpr_project_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
                                                      -fno-omit-frame-pointer)
   target_link_options(rpr_project_flags INTERFACE -fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Under -fsanitize=address GCC's -Wmaybe-uninitialized reports false positives in libstdc++ (GCC 12: <regex>, used
+    # by Catch2's main), which -Werror turns into errors.
+    target_compile_options(rpr_project_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # ---- install and package config ----------------------------------------------------------------------------------
