@@ -30,6 +30,27 @@ target_include_directories(rpr INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rpr INTERFACE Eigen3::Eigen)
 
+# ---- the simulation layer on SUNDIALS CVODE (optional: skipped without SUNDIALS 6) --------------------------------
+find_package(SUNDIALS CONFIG QUIET)
+if(SUNDIALS_FOUND AND SUNDIALS_VERSION VERSION_GREATER_EQUAL 6 AND SUNDIALS_VERSION VERSION_LESS 7)
+  message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found: building rpr::simulation, its tests and example")
+  add_library(rpr_simulation INTERFACE)
+  add_library(rpr::simulation ALIAS rpr_simulation)
+  set_target_properties(rpr_simulation PROPERTIES EXPORT_NAME simulation)
+  target_link_libraries(rpr_simulation INTERFACE rpr SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
+                                                 SUNDIALS::sunlinsoldense)
+  set(RPR_HAVE_SIMULATION ON)
+else()
+  if(SUNDIALS_FOUND)
+    message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found, but rpr::simulation needs SUNDIALS 6.x: it is skipped, "
+                   "with its tests and example")
+  else()
+    message(STATUS "rpr: SUNDIALS not found (find_package(SUNDIALS CONFIG)): rpr::simulation, its tests and example "
+                   "are skipped")
+  endif()
+  set(RPR_HAVE_SIMULATION OFF)
+endif()
+
 # Flags for rpr's own executables (tests, tool, examples, benchmarks); users' flags are their own.
 add_library(rpr_project_flags INTERFACE)
 target_compile_options(rpr_project_flags INTERFACE -Wall -Wextra -Wpedantic)
@@ -53,6 +74,11 @@ install(DIRECTORY include/rpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATC
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rpr)
 set(RPR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rpr)
 install(EXPORT rprTargets NAMESPACE rpr:: DESTINATION ${RPR_CMAKE_DIR})
+if(RPR_HAVE_SIMULATION)
+  # A separate export set: rprConfig.cmake includes it only when SUNDIALS can be found (component "simulation").
+  install(TARGETS rpr_simulation EXPORT rprSimulationTargets)
+  install(EXPORT rprSimulationTargets NAMESPACE rpr:: DESTINATION ${RPR_CMAKE_DIR})
+endif()
 configure_package_config_file(cmake/rprConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/rprConfig.cmake
                               INSTALL_DESTINATION ${RPR_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rprConfigVersion.cmake
