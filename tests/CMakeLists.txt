@@ -10,9 +10,9 @@ target_link_libraries(rpr_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch
 target_compile_definitions(rpr_tests PRIVATE RPR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(rpr_tests)
 
-# The simulation layer, only with SUNDIALS.
+# The simulation layer: its own executable (it counts operator new), only with SUNDIALS.
 if(TARGET rpr::simulation)
-  add_executable(rpr_simulation_tests test_main.cpp test_simulation.cpp)
+  add_executable(rpr_simulation_tests test_main.cpp test_simulation.cpp allocation_counter.cpp)
   target_link_libraries(rpr_simulation_tests PRIVATE rpr::simulation rpr_project_flags Catch2::Catch2)
   catch_discover_tests(rpr_simulation_tests)
 else()

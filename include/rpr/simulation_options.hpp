@@ -1,0 +1,146 @@
+/// \file simulation_options.hpp
+/// \brief What a forward-dynamics simulation is asked to do: the integrator, its tolerances and steps, the friction
+/// model, and the joint end stops (docs/simulation.md).
+///
+/// Plain data and its validation; nothing here needs SUNDIALS.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <string>
+
+#include "rpr/errors.hpp"
+#include "rpr/friction.hpp"
+#include "rpr/validation.hpp"
+
+namespace rpr {
+
+/// \brief The time integrator of a Simulator.
+enum class Integrator {
+  cvode_bdf,            ///< CVODE, variable-order BDF (orders 1-5), Newton iteration with a dense linear solver
+  cvode_adams,          ///< CVODE, variable-order Adams-Moulton (orders 1-12), fixed-point (functional) iteration
+  rk4,                  ///< classic fourth-order Runge-Kutta, fixed step SimulationOptions::fixed_step
+  semi_implicit_euler,  ///< semi-implicit (symplectic) Euler, first order, fixed step SimulationOptions::fixed_step
+};
+
+/// \brief What a joint does when it reaches one of its limits (its end stop).
+enum class LimitAction {
+  stop,    ///< the run ends at the hit, which is reported (joint, side, time, state)
+  bounce,  ///< an impact with restitution coefficient SimulationOptions::restitution, then the run goes on
+};
+
+/// \brief The range of one joint: q_j in [lower, upper] ([rad] for joints 1 and 3, [m] for joint 2).
+/// An infinite bound is no stop.
+struct JointLimit {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = +std::numeric_limits<double>::infinity();
+};
+
+/// \brief Everything a Simulator can be told; the defaults are a good start (docs/simulation.md, "Options").
+struct SimulationOptions {
+  Integrator integrator = Integrator::cvode_bdf;
+  /// Relative tolerance of the CVODE local error test (> 0).
+  double rtol = 1e-8;
+  /// Absolute tolerances of the CVODE local error test, per component of x = (q1, q2, q3, qd1, qd2, qd3) (each > 0).
+  Eigen::Matrix<double, 6, 1> atol = Eigen::Matrix<double, 6, 1>::Constant(1e-10);
+  /// Most internal steps in one run, all integrators (> 0); more end the run with a SimulationError
+  /// ("CV_TOO_MUCH_WORK" for CVODE).
+  long max_steps = 1000000;
+  /// First CVODE step [s] (>= 0); 0: CVODE estimates it.
+  double initial_step = 0;
+  /// Largest CVODE step [s] (>= 0); 0: no limit.
+  double max_step = 0;
+  /// Step of the fixed-step integrators rk4 and semi_implicit_euler [s] (> 0). The last step before a sample time
+  /// or an end-stop event is shortened to land on it exactly.
+  double fixed_step = 1e-4;
+  /// Use the analytic Jacobian of the right-hand side where it is available, CVODE's difference quotients otherwise.
+  /// Simulator::analytic_jacobian_available() tells which one a build uses (docs/simulation.md, "Jacobian").
+  bool analytic_jacobian = true;
+  /// The sign function of Coulomb friction; smooth (v / sqrt(v^2 + v_eps^2), v_eps = the model's
+  /// friction_regularisation()) keeps the right-hand side differentiable.
+  FrictionSign friction = FrictionSign::smooth;
+  /// The range of each joint; limits[0] is joint 1.
+  std::array<JointLimit, 3> limits{};
+  /// What a joint does at a finite limit.
+  LimitAction on_limit = LimitAction::stop;
+  /// Coefficient of restitution e of an end-stop impact under LimitAction::bounce, in [0, 1]:
+  /// the joint's velocity leaves the stop at -e times its velocity of approach.
+  double restitution = 0.0;
+
+  // ---- additions to the interface ----------------------------------------------------------------------
+
+  /// LimitAction::bounce: a joint that leaves an impact slower than this (always when restitution = 0) comes to rest
+  /// against its stop and stays there while the stop pushes (docs/simulation.md, "End stops") [rad/s or m/s] (>= 0).
+  double rest_velocity = 1e-4;
+  /// Fixed-step integrators: an end-stop event is located by bisection of the step to within this time [s] (> 0).
+  /// (CVODE locates it by its own root finder, to about 100 units in the last place of t.)
+  double event_time_tolerance = 1e-10;
+};
+
+namespace detail {
+
+inline std::string integrator_name(Integrator i) {
+  switch (i) {
+    case Integrator::cvode_bdf: return "cvode_bdf";
+    case Integrator::cvode_adams: return "cvode_adams";
+    case Integrator::rk4: return "rk4";
+    case Integrator::semi_implicit_euler: return "semi_implicit_euler";
+  }
+  return "unknown";
+}
+
+inline bool is_cvode(Integrator i) { return i == Integrator::cvode_bdf || i == Integrator::cvode_adams; }
+
+}  // namespace detail
+
+/// \brief Throws ParameterError naming the first invalid option, e.g. "rtol: must be > 0 (got 0)".
+///
+/// Rules: rtol, atol[i], fixed_step, event_time_tolerance finite and > 0; max_steps > 0; initial_step, max_step,
+/// rest_velocity finite and >= 0, initial_step <= max_step when both are set; restitution in [0, 1]; each limit
+/// lower < upper, not NaN (infinite bounds are no stop); the enumerations hold one of their values.
+/// \param o the options.
+inline void validate(const SimulationOptions& o) {
+  using detail::format_number;
+  switch (o.integrator) {
+    case Integrator::cvode_bdf:
+    case Integrator::cvode_adams:
+    case Integrator::rk4:
+    case Integrator::semi_implicit_euler: break;
+    default: throw ParameterError("integrator", "is not one of the Integrator values");
+  }
+  detail::require_positive(o.rtol, "rtol");
+  for (int i = 0; i < 6; ++i) detail::require_positive(o.atol(i), "atol[" + std::to_string(i) + "]");
+  if (!(o.max_steps > 0)) throw ParameterError("max_steps", "must be > 0 (got " + std::to_string(o.max_steps) + ")");
+  detail::require_non_negative(o.initial_step, "initial_step");
+  detail::require_non_negative(o.max_step, "max_step");
+  if (o.max_step > 0 && o.initial_step > o.max_step)
+    throw ParameterError("initial_step", "must be <= max_step (got " + format_number(o.initial_step) + " > " +
+                                             format_number(o.max_step) + ")");
+  detail::require_positive(o.fixed_step, "fixed_step");
+  switch (o.friction) {
+    case FrictionSign::exact:
+    case FrictionSign::smooth: break;
+    default: throw ParameterError("friction", "is not one of the FrictionSign values");
+  }
+  for (int j = 0; j < 3; ++j) {
+    const JointLimit& l = o.limits[j];
+    const std::string f = "limits[" + std::to_string(j) + "]";
+    if (std::isnan(l.lower) || std::isnan(l.upper)) throw ParameterError(f, "a bound is NaN");
+    if (!(l.lower < l.upper))
+      throw ParameterError(f, "lower must be < upper (got " + format_number(l.lower) + ", " +
+                                  format_number(l.upper) + ")");
+  }
+  switch (o.on_limit) {
+    case LimitAction::stop:
+    case LimitAction::bounce: break;
+    default: throw ParameterError("on_limit", "is not one of the LimitAction values");
+  }
+  detail::require_finite(o.restitution, "restitution");
+  if (!(o.restitution >= 0 && o.restitution <= 1))
+    throw ParameterError("restitution", "must be in [0, 1] (got " + format_number(o.restitution) + ")");
+  detail::require_non_negative(o.rest_velocity, "rest_velocity");
+  detail::require_positive(o.event_time_tolerance, "event_time_tolerance");
+}
+
+}  // namespace rpr
