@@ -1,2 +1,8 @@
 add_executable(controller_example controller_example.cpp)
 target_link_libraries(controller_example PRIVATE rpr::rpr rpr_project_flags)
+if(TARGET rpr::simulation)
+  add_executable(computed_torque_simulation computed_torque_simulation.cpp)
+  target_link_libraries(computed_torque_simulation PRIVATE rpr::simulation rpr_project_flags)
+else()
+  message(STATUS "rpr: no SUNDIALS: examples/computed_torque_simulation is skipped")
+endif()

@@ -1,6 +1,11 @@
-// Built against an installed rpr by .ci/run: computes one inverse-dynamics call and checks its round trip.
+// Built against an installed rpr by .ci/run: computes one inverse-dynamics call and checks its round trip; with
+// rpr::simulation installed, also simulates a short free fall of scheme 2's slide.
 #include <rpr/rpr.hpp>
+#ifdef RPR_CONSUMER_SIMULATION
+#include <rpr/simulation.hpp>
+#endif
 
+#include <cmath>
 #include <cstdio>
 
 int main() {
@@ -11,5 +16,14 @@ int main() {
   const double err = (back - qdd).norm();
   std::printf("rpr %s: tau = (%.6g, %.6g, %.6g), round-trip error %.3g\n", RPR_VERSION_STRING, tau(0), tau(1), tau(2),
               err);
-  return err < 1e-9 ? 0 : 1;
+  if (!(err < 1e-9)) return 1;
+#ifdef RPR_CONSUMER_SIMULATION
+  rpr::SimulationOptions options;
+  options.limits[1].lower = 0.0;
+  rpr::Simulator<rpr::Model2d> sim(model, options);
+  const rpr::SimulationResult r = sim.run(0.0, 5.0, q, qd, 0.1, rpr::zero_torque());
+  std::printf("rpr::simulation: the slide reached its stop at t = %.6f s after %ld steps\n", r.t, r.stats.steps);
+  if (!r.stopped_at_limit || !(r.t > 0 && r.t < 5)) return 1;
+#endif
+  return 0;
 }
