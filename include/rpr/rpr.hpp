@@ -19,4 +19,5 @@
 #include "rpr/friction.hpp"
 #include "rpr/inverse_dynamics.hpp"
 #include "rpr/forward_dynamics.hpp"
+#include "rpr/derivatives.hpp"
 #include "rpr/energy.hpp"

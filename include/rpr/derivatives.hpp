@@ -1,0 +1,266 @@
+/// \file derivatives.hpp
+/// \brief Analytic first derivatives of inverse and forward dynamics, in closed form per scheme
+/// (docs/derivatives_and_ik.md).
+///
+/// What they are built from:
+///  - M depends on q2 and q3 only, so besides mass_matrix_partials (dM/dq2, dM/dq3) only the three second partials
+///    d2M/dq2^2, d2M/dq2dq3, d2M/dq3^2 are needed (mass_matrix_second_partials; all but d2M/dq3^2 vanish outside
+///    scheme 3);
+///  - the Coriolis vector c = C(q, qd) qd is a quadratic form in qd with Christoffel symbols symmetric in the two
+///    velocity indices, hence dc/dqd = 2 C(q, qd);
+///  - G = dV/dq with V = -g_C(q1) . S(q2, q3), so dG/dq is the (symmetric) Hessian of V (gravity_torque_jacobian).
+/// Everything is a few dozen flops on fixed-size Eigen types: no allocation, no autodiff inside, and every function
+/// is a template on the scalar (double, float, Eigen::AutoDiffScalar).
+#pragma once
+
+#include <cmath>
+
+#include "rpr/forward_dynamics.hpp"
+
+namespace rpr {
+
+/// \brief First derivatives of a dynamics map out = f(q, qd, third).
+///
+/// For inverse dynamics (third = qdd, out = tau) \c d_dthird is the mass matrix M (rotors included); for forward
+/// dynamics (third = tau, out = qdd) it is M^-1.
+template <typename Scalar> struct DynamicsDerivatives {
+  Matrix3<Scalar> d_dq{Matrix3<Scalar>::Zero()};      ///< d out / d q
+  Matrix3<Scalar> d_dqd{Matrix3<Scalar>::Zero()};     ///< d out / d qd
+  Matrix3<Scalar> d_dthird{Matrix3<Scalar>::Zero()};  ///< inverse dynamics: d tau/d qdd = M; forward: M^-1
+};
+
+/// \brief Second partial derivatives of M(q). M does not depend on q1, so these three are all there are.
+/// Outside scheme 3 only \c dq3dq3 is non-zero.
+template <typename Scalar> struct MassMatrixSecondPartials {
+  Matrix3<Scalar> dq2dq2{Matrix3<Scalar>::Zero()};  ///< d^2 M / d q2^2
+  Matrix3<Scalar> dq2dq3{Matrix3<Scalar>::Zero()};  ///< d^2 M / d q2 d q3
+  Matrix3<Scalar> dq3dq3{Matrix3<Scalar>::Zero()};  ///< d^2 M / d q3^2
+};
+
+namespace detail {
+
+template <typename Scalar, int N>
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Scalar& q2,
+                                                             const Scalar& s, const Scalar& c) {
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  MassMatrixSecondPartials<Scalar> d;
+  // d^2/dq3^2 of c, s, cos 2q3, sin 2q3 are -c, -s, -4 cos 2q3, -4 sin 2q3.
+  Scalar d11 = Scalar(0);
+  if constexpr (N != 3) d11 -= k.m11_c * c + k.m11_s * s;
+  if constexpr (N != 2) d11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
+  if constexpr (N == 3) {
+    d11 -= q2 * (k.m11_qc * c + k.m11_qs * s);
+    d.dq2dq2(0, 0) = Scalar(2) * k.m11_qq;
+    d.dq2dq3(0, 0) = k.m11_qs * c - k.m11_qc * s;
+  }
+  d.dq3dq3(0, 0) = d11;
+  d.dq3dq3(0, 2) = d.dq3dq3(2, 0) = -(k.m13_c * c + k.m13_s * s);
+  if constexpr (N != 2) d.dq3dq3(1, 2) = d.dq3dq3(2, 1) = -(k.m23_c * c + k.m23_s * s);
+  return d;
+}
+
+/// dG/dq = d^2 V / dq^2 with V = -g_C(q1) . S(q2, q3); g_C' = (g_y, -g_x, 0), g_C'' = (-g_x, -g_y, 0),
+/// dS/dq2 = m_slide d2, dS/dq3 = u x h(q3), d^2 S/dq3^2 = u x (u x h(q3)).
+template <typename Scalar, int N>
+Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Scalar& q2, const JointTrig<Scalar>& t) {
+  using ModelT = Model<Scalar, N>;
+  constexpr int U = ModelT::joint3_axis;
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  const Vector3<Scalar> g = base_to_column(t.s1, t.c1, model.gravity());
+  const Vector3<Scalar> g1(g.y(), -g.x(), Scalar(0));  // d g_C / d q1
+  const Vector3<Scalar> h = rotate_about<U>(t.s3, t.c3, k.h0);
+  const Vector3<Scalar> uh = axis_cross<U>(h);
+  Vector3<Scalar> S = k.first_moment0 + h;
+  S(ModelT::slide_axis) += q2 * k.slide_mass;
+  Matrix3<Scalar> H;
+  H(0, 0) = g.x() * S.x() + g.y() * S.y();
+  H(0, 1) = H(1, 0) = -k.slide_mass * g1(ModelT::slide_axis);  // zero for a vertical slide (schemes 1, 2)
+  H(0, 2) = H(2, 0) = -g1.dot(uh);
+  H(1, 1) = H(1, 2) = H(2, 1) = Scalar(0);
+  H(2, 2) = -g.dot(axis_cross<U>(uh));
+  return H;
+}
+
+/// d sgn(v)/dv of the friction sign: 0 for the exact sign (also at v = 0, where it is not differentiable),
+/// v_eps^2 / (v^2 + v_eps^2)^(3/2) for the smooth one.
+template <typename Scalar> Scalar friction_sign_derivative(const Scalar& v, FrictionSign mode, const Scalar& v_eps) {
+  if (mode == FrictionSign::smooth) {
+    using std::sqrt;
+    const Scalar e2 = v_eps * v_eps;
+    const Scalar w = v * v + e2;
+    return e2 / (w * sqrt(w));
+  }
+  return Scalar(0);
+}
+
+/// M^-1 for the mass matrix of scheme \p N, by cofactors with its zero pattern (as solve_mass_matrix).
+template <int N, typename Scalar> Matrix3<Scalar> inverse_mass_matrix(const Matrix3<Scalar>& M) {
+  const Scalar a = M(0, 0), c = M(0, 2), d = M(1, 1), f = M(2, 2);
+  Matrix3<Scalar> inv;
+  if constexpr (N == 2) {
+    const Scalar inv_det = Scalar(1) / (a * f - c * c);
+    inv << f * inv_det, Scalar(0), -c * inv_det,  //
+        Scalar(0), Scalar(1) / d, Scalar(0),       //
+        -c * inv_det, Scalar(0), a * inv_det;
+  } else {
+    const Scalar bb = (N == 3) ? M(0, 1) : Scalar(0), e = M(1, 2);
+    const Scalar A00 = d * f - e * e, A01 = c * e - bb * f, A02 = bb * e - c * d;
+    const Scalar A11 = a * f - c * c, A12 = bb * c - a * e, A22 = a * d - bb * bb;
+    const Scalar inv_det = Scalar(1) / (a * A00 + bb * A01 + c * A02);
+    inv << A00 * inv_det, A01 * inv_det, A02 * inv_det,  //
+        A01 * inv_det, A11 * inv_det, A12 * inv_det,      //
+        A02 * inv_det, A12 * inv_det, A22 * inv_det;
+  }
+  return inv;
+}
+
+/// The partial derivatives of tau = M qdd + c(q, qd) + G(q) + F(qd) in q and qd, from precomputed pieces.
+template <typename Scalar, int N>
+void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
+                                  const Vector3<Scalar>& qdd, FrictionSign mode, const JointTrig<Scalar>& t,
+                                  const MassMatrixPartials<Scalar>& d, Matrix3<Scalar>& d_dq, Matrix3<Scalar>& d_dqd) {
+  const MassMatrixSecondPartials<Scalar> dd = mass_matrix_second_partials(model, q(1), t.s3, t.c3);
+  // dc/dq_r = sum_p qd_p D_pr qd - e_p qd^T D_pr qd / 2, D_pr = d^2 M / dq_p dq_r, p, r in {2, 3}.
+  const Vector3<Scalar> w33 = dd.dq3dq3 * qd;
+  Vector3<Scalar> dc_dq3 = qd(2) * w33;
+  dc_dq3(2) -= Scalar(0.5) * qd.dot(w33);
+  d_dq = gravity_torque_jacobian(model, q(1), t);
+  if constexpr (N == 3) {  // M depends on q2 in scheme 3 only
+    const Vector3<Scalar> w22 = dd.dq2dq2 * qd, w23 = dd.dq2dq3 * qd;
+    Vector3<Scalar> dc_dq2 = qd(1) * w22 + qd(2) * w23;
+    dc_dq2(1) -= Scalar(0.5) * qd.dot(w22);
+    dc_dq2(2) -= Scalar(0.5) * qd.dot(w23);
+    dc_dq3 += qd(1) * w23;
+    dc_dq3(1) -= Scalar(0.5) * qd.dot(w23);
+    d_dq.col(1) += d.dq2 * qdd + dc_dq2;
+  }
+  d_dq.col(2) += d.dq3 * qdd + dc_dq3;
+  // dc/dqd = 2 C = sum_p qd_p D_p + (D_p qd) e_p^T - e_p (D_p qd)^T.
+  const Vector3<Scalar> v3 = d.dq3 * qd;
+  d_dqd = qd(2) * d.dq3;
+  d_dqd.col(2) += v3;
+  d_dqd.row(2) -= v3.transpose();
+  if constexpr (N == 3) {
+    const Vector3<Scalar> v2 = d.dq2 * qd;
+    d_dqd += qd(1) * d.dq2;
+    d_dqd.col(1) += v2;
+    d_dqd.row(1) -= v2.transpose();
+  }
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  for (int j = 0; j < 3; ++j)
+    d_dqd(j, j) += k.viscous(j) + k.coulomb(j) * friction_sign_derivative(qd(j), mode, model.friction_regularisation());
+}
+
+}  // namespace detail
+
+/// \brief Second partial derivatives of the mass matrix (rotor inertia is constant and drops out).
+///
+/// \f[ \frac{\partial^2 M}{\partial q_2^2},\; \frac{\partial^2 M}{\partial q_2\,\partial q_3},\;
+///     \frac{\partial^2 M}{\partial q_3^2}\qquad
+///     \left(\frac{\partial^2 M}{\partial q_1\,\partial q_i} = 0\right) \f]
+/// e.g. \f$ \partial^2 M_{11}/\partial q_3^2 = -k_c c - k_s s - 4(k_{c2} C_2 + k_{s2} S_2)
+/// - q_2(k_{qc} c + k_{qs} s)\f$ in the notation of FoldedCoefficients.
+/// \param model the manipulator.
+/// \param q joint positions.
+template <typename Scalar, int N>
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  using std::cos;
+  using std::sin;
+  return detail::mass_matrix_second_partials(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+}
+
+/// \brief Jacobian of the gravity vector, the Hessian of the potential energy (symmetric).
+///
+/// \f[ \frac{\partial G}{\partial q} = \frac{\partial^2 V}{\partial q^2},\qquad
+///     V = -g_C(q_1)\cdot S(q_2, q_3),\quad S = S_0 + q_2 m_{slide} d_2 + \mathrm{Rot}_u(q_3) h_0 \f]
+/// with \f$g_C = R_z(q_1)^T g_0\f$: \f$\partial^2 V/\partial q_1^2 = g_{C,x} S_x + g_{C,y} S_y\f$,
+/// \f$\partial^2 V/\partial q_1 \partial q_2 = -m_{slide}\, g_C'\cdot d_2\f$,
+/// \f$\partial^2 V/\partial q_1 \partial q_3 = -g_C'\cdot(u\times h)\f$,
+/// \f$\partial^2 V/\partial q_3^2 = -g_C\cdot(u\times(u\times h))\f$, \f$g_C' = (g_{C,y}, -g_{C,x}, 0)\f$; the q2 row
+/// is zero but for its q1 entry.
+/// \param model the manipulator.
+/// \param q joint positions.
+template <typename Scalar, int N>
+Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  return detail::gravity_torque_jacobian(model, q(1), JointTrig<Scalar>(q));
+}
+
+/// \brief The inverse of the mass matrix (rotors included), in closed form using its zero pattern.
+///
+/// \f[ M(q)^{-1} = \frac{\mathrm{adj}\, M(q)}{\det M(q)} \f]
+/// (scheme 2: q2 decouples and the (q1, q3) block is a 2x2 inverse; scheme 1: M12 = 0; scheme 3: full).
+/// \param model the manipulator.
+/// \param q joint positions.
+template <typename Scalar, int N>
+Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  return detail::inverse_mass_matrix<N>(mass_matrix(model, q));
+}
+
+/// \brief Partial derivatives of inverse dynamics in q, qd and qdd, in closed form.
+///
+/// With \f$\tau = M(q)\ddot q + c(q,\dot q) + G(q) + F(\dot q)\f$, \f$c = C(q,\dot q)\dot q\f$:
+/// \f[ \frac{\partial\tau}{\partial q} = \frac{\partial M}{\partial q}\ddot q + \frac{\partial c}{\partial q}
+///     + \frac{\partial G}{\partial q},\qquad
+///     \frac{\partial c}{\partial q_r} = \sum_{p=2,3} \dot q_p\, \frac{\partial^2 M}{\partial q_p \partial q_r}\dot q
+///     - \tfrac12\, e_p\, \dot q^T \frac{\partial^2 M}{\partial q_p \partial q_r} \dot q \f]
+/// (the q1 column is \f$\partial G/\partial q_1\f$ alone: M does not depend on q1),
+/// \f[ \frac{\partial\tau}{\partial\dot q} = 2\,C(q,\dot q) + \frac{\partial F}{\partial\dot q},\qquad
+///     \frac{\partial F_j}{\partial\dot q_j} = n_j^2 b_j + |n_j|\,\tau_{c,j}\,\mathrm{sgn}'(\dot q_j),\qquad
+///     \frac{\partial\tau}{\partial\ddot q} = M(q) \f]
+/// where \f$\mathrm{sgn}' = 0\f$ for the exact sign (taken as 0 at \f$\dot q_j = 0\f$ too, where sgn jumps) and
+/// \f$\mathrm{sgn}'(v) = v_\varepsilon^2/(v^2 + v_\varepsilon^2)^{3/2}\f$ for the smooth sign.
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+/// \param qdd joint accelerations.
+/// \param mode the friction sign (exact by default).
+/// \return d_dq = d tau/d q, d_dqd = d tau/d qd, d_dthird = d tau/d qdd = M.
+template <typename Scalar, int N>
+DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
+                                                         FrictionSign mode = FrictionSign::exact) {
+  const JointTrig<Scalar> t(q);
+  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
+  DynamicsDerivatives<Scalar> out;
+  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, d, out.d_dq, out.d_dqd);
+  out.d_dthird = detail::mass_matrix(model, q(1), t.s3, t.c3);
+  return out;
+}
+
+/// \brief Partial derivatives of forward dynamics in q, qd and tau, in closed form.
+///
+/// Differentiating \f$M(q)\ddot q + h(q,\dot q) = \tau\f$, \f$h = c + G + F\f$, at the forward-dynamics solution
+/// \f$\ddot q = M^{-1}(\tau - h)\f$:
+/// \f[ \frac{\partial\ddot q}{\partial q} = -M^{-1}\left(\frac{\partial M}{\partial q}\ddot q
+///     + \frac{\partial h}{\partial q}\right) = -M^{-1}\frac{\partial\tau_{ID}}{\partial q}\Big|_{\ddot q},\qquad
+///     \frac{\partial\ddot q}{\partial\dot q} = -M^{-1}\frac{\partial\tau_{ID}}{\partial\dot q},\qquad
+///     \frac{\partial\ddot q}{\partial\tau} = M^{-1} \f]
+/// with \f$\partial\tau_{ID}\f$ the inverse-dynamics derivatives of inverse_dynamics_derivatives and \f$M^{-1}\f$ the
+/// closed-form symmetric inverse of inverse_mass_matrix. For an integrator: use FrictionSign::smooth, whose right-hand
+/// side is differentiable.
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+/// \param tau joint-side generalized forces.
+/// \param mode the friction sign (exact by default).
+/// \return d_dq = d qdd/d q, d_dqd = d qdd/d qd, d_dthird = d qdd/d tau = M^-1.
+template <typename Scalar, int N>
+DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
+                                                         FrictionSign mode = FrictionSign::exact) {
+  const JointTrig<Scalar> t(q);
+  const Matrix3<Scalar> M = detail::mass_matrix(model, q(1), t.s3, t.c3);
+  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
+  const Vector3<Scalar> rhs = tau - detail::coriolis_vector<Scalar, N>(d, qd) - detail::gravity_torque(model, q(1), t) -
+                              friction_torque(model, qd, mode);
+  DynamicsDerivatives<Scalar> out;
+  out.d_dthird = detail::inverse_mass_matrix<N>(M);
+  const Vector3<Scalar> qdd = out.d_dthird * rhs;
+  Matrix3<Scalar> A_q, A_qd;
+  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, d, A_q, A_qd);
+  out.d_dq = -(out.d_dthird * A_q);
+  out.d_dqd = -(out.d_dthird * A_qd);
+  return out;
+}
+
+}  // namespace rpr

@@ -1,0 +1,240 @@
+// Analytic derivatives of the dynamics against the autodiff instantiation of inverse_dynamics / forward_dynamics,
+// and once against central finite differences.
+#include <catch2/catch.hpp>
+
+#include "test_support.hpp"
+
+using namespace rpr_test;
+
+namespace {
+
+constexpr int kSamples = 25;
+
+using ADVector = Eigen::Matrix<AD, 3, 1>;
+
+/// An autodiff copy of \p x whose component i carries derivative slot offset + i.
+ADVector seeded(const rpr::Vector3d& x, int offset) {
+  ADVector out;
+  for (int i = 0; i < 3; ++i) {
+    out(i) = AD(x(i));
+    if (offset >= 0) out(i).derivatives()(offset + i) = 1.0;
+  }
+  return out;
+}
+
+/// Column j of the result: the derivative of \p y in slot offset + j.
+rpr::Matrix3d jacobian(const ADVector& y, int offset) {
+  rpr::Matrix3d J;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) J(i, j) = y(i).derivatives()(offset + j);
+  return J;
+}
+
+/// The reference derivatives by autodiff: slots 0-2 carry q, 3-5 qd; a second pass seeds the third argument.
+template <int N, typename F> rpr::DynamicsDerivatives<double> autodiff_derivatives(F f, const State& x,
+                                                                                   const rpr::Vector3d& third) {
+  const ADVector y = f(seeded(x.q, 0), seeded(x.qd, 3), seeded(third, -1));
+  const ADVector y3 = f(seeded(x.q, -1), seeded(x.qd, -1), seeded(third, 0));
+  rpr::DynamicsDerivatives<double> out;
+  out.d_dq = jacobian(y, 0);
+  out.d_dqd = jacobian(y, 3);
+  out.d_dthird = jacobian(y3, 0);
+  return out;
+}
+
+/// Tolerance of the comparison with autodiff in double: 1e-10 relative for double and for the value part of an autodiff
+/// scalar (observed: ~1e-14), tolerance<float>() for float (observed: ~2e-6).
+template <typename S> double derivative_tolerance() { return rpr::epsilon_of<S>() > 1e-10 ? tolerance<S>() : 1e-10; }
+
+template <typename S> void check_derivatives(const rpr::DynamicsDerivatives<S>& got,
+                                             const rpr::DynamicsDerivatives<double>& ref) {
+  const double tol = derivative_tolerance<S>();
+  INFO("d_dq\n" << to_double(got.d_dq) << "\nref\n" << ref.d_dq);
+  CHECK(rel_error(to_double(got.d_dq), ref.d_dq) < tol);
+  INFO("d_dqd\n" << to_double(got.d_dqd) << "\nref\n" << ref.d_dqd);
+  CHECK(rel_error(to_double(got.d_dqd), ref.d_dqd) < tol);
+  INFO("d_dthird\n" << to_double(got.d_dthird) << "\nref\n" << ref.d_dthird);
+  CHECK(rel_error(to_double(got.d_dthird), ref.d_dthird) < tol);
+}
+
+/// Velocities that are sometimes tiny, so that the smooth friction sign is in its steep part.
+State state_for(std::mt19937& rng, int k) {
+  State x = random_state(rng);
+  if (k % 3 == 1) x.qd(k % 2) = 2e-4 * (k % 4 == 1 ? 1 : -1);
+  if (k % 5 == 2) x.qd(2) = -5e-4;
+  return x;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("mass matrix second partials and gravity Jacobian agree with autodiff", "[derivatives]",
+                   RPR_ALL_CASES) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(211 + N);
+  for (int k = 0; k < kSamples; ++k) {
+    const rpr::Parametersd p = random_parameters(rng);
+    const typename TestType::ModelT model(p.cast<S>());
+    const rpr::Model<AD, N> admodel(p.cast<AD>());
+    const State x = random_state(rng);
+    const ADVector qa = seeded(x.q, 0);
+    const rpr::MassMatrixPartials<AD> dM = rpr::mass_matrix_partials(admodel, qa);
+    const rpr::MassMatrixSecondPartials<S> d2 = rpr::mass_matrix_second_partials(model, cast<S>(x.q));
+    rpr::Matrix3d ref22, ref23, ref32, ref33;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        ref22(r, c) = dM.dq2(r, c).derivatives()(1);
+        ref23(r, c) = dM.dq2(r, c).derivatives()(2);
+        ref32(r, c) = dM.dq3(r, c).derivatives()(1);
+        ref33(r, c) = dM.dq3(r, c).derivatives()(2);
+        CHECK(dM.dq2(r, c).derivatives()(0) == 0.0);  // nothing depends on q1
+        CHECK(dM.dq3(r, c).derivatives()(0) == 0.0);
+      }
+    const double tol = derivative_tolerance<S>();
+    CHECK(rel_error(to_double(d2.dq2dq2), ref22) < tol);
+    CHECK(rel_error(to_double(d2.dq2dq3), ref23) < tol);
+    CHECK(rel_error(to_double(d2.dq2dq3), ref32) < tol);
+    CHECK(rel_error(to_double(d2.dq3dq3), ref33) < tol);
+    if (N != 3) CHECK(to_double(d2.dq2dq2).isZero(0.0));
+
+    const ADVector Ga = rpr::gravity_torque(admodel, qa);
+    const rpr::Matrix3d dG = to_double(rpr::gravity_torque_jacobian(model, cast<S>(x.q)));
+    CHECK(rel_error(dG, jacobian(Ga, 0)) < tol);
+    CHECK((dG - dG.transpose()).cwiseAbs().maxCoeff() == 0.0);  // a Hessian
+
+    const rpr::Matrix3d Minv = to_double(rpr::inverse_mass_matrix(model, cast<S>(x.q)));
+    const rpr::Matrix3d M = to_double(rpr::mass_matrix(model, cast<S>(x.q)));
+    CHECK(rel_error((M * Minv).eval(), rpr::Matrix3d::Identity().eval()) < tol);
+  }
+}
+
+TEMPLATE_TEST_CASE("inverse dynamics derivatives agree with autodiff", "[derivatives][autodiff]", RPR_ALL_CASES) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(223 + N);
+  for (int k = 0; k < kSamples; ++k) {
+    const rpr::Parametersd p = random_parameters(rng);
+    typename TestType::ModelT model(p.cast<S>());
+    rpr::Model<AD, N> admodel(p.cast<AD>());
+    if (k % 2 == 1) {  // a wide smooth sign, so that its slope matters at ordinary velocities
+      model.set_friction_regularisation(S(0.5));
+      admodel.set_friction_regularisation(AD(0.5));
+    }
+    const State x = state_for(rng, k);
+    for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
+      INFO("scheme " << N << " sample " << k << " smooth " << (mode == rpr::FrictionSign::smooth));
+      const auto ref = autodiff_derivatives<N>(
+          [&](const ADVector& q, const ADVector& qd, const ADVector& qdd) {
+            return ADVector(rpr::inverse_dynamics(admodel, q, qd, qdd, mode));
+          },
+          x, x.qdd);
+      check_derivatives(rpr::inverse_dynamics_derivatives(model, cast<S>(x.q), cast<S>(x.qd), cast<S>(x.qdd), mode),
+                        ref);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("forward dynamics derivatives agree with autodiff", "[derivatives][autodiff]", RPR_ALL_CASES) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(227 + N);
+  for (int k = 0; k < kSamples; ++k) {
+    const rpr::Parametersd p = random_parameters(rng);
+    typename TestType::ModelT model(p.cast<S>());
+    rpr::Model<AD, N> admodel(p.cast<AD>());
+    if (k % 2 == 1) {
+      model.set_friction_regularisation(S(0.5));
+      admodel.set_friction_regularisation(AD(0.5));
+    }
+    const State x = state_for(rng, k);
+    for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
+      INFO("scheme " << N << " sample " << k << " smooth " << (mode == rpr::FrictionSign::smooth));
+      // A torque that produces an ordinary acceleration, so that no term dwarfs the others.
+      rpr::Model<double, N> dm(p);
+      if (k % 2 == 1) dm.set_friction_regularisation(0.5);
+      const rpr::Vector3d tau = rpr::inverse_dynamics(dm, x.q, x.qd, x.qdd, mode);
+      const auto ref = autodiff_derivatives<N>(
+          [&](const ADVector& q, const ADVector& qd, const ADVector& t) {
+            return ADVector(rpr::forward_dynamics(admodel, q, qd, t, mode));
+          },
+          x, tau);
+      check_derivatives(rpr::forward_dynamics_derivatives(model, cast<S>(x.q), cast<S>(x.qd), cast<S>(tau), mode),
+                        ref);
+    }
+  }
+}
+
+TEMPLATE_TEST_CASE("forward derivatives are minus M^-1 times the inverse derivatives at the forward solution",
+                   "[derivatives]", RPR_DOUBLE_CASES) {
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(229 + N);
+  for (int k = 0; k < kSamples; ++k) {
+    const rpr::Model<double, N> model(random_parameters(rng));
+    const State x = random_state(rng);
+    const rpr::Vector3d tau = rpr::inverse_dynamics(model, x.q, x.qd, x.qdd, rpr::FrictionSign::smooth);
+    const auto fd = rpr::forward_dynamics_derivatives(model, x.q, x.qd, tau, rpr::FrictionSign::smooth);
+    const auto id = rpr::inverse_dynamics_derivatives(model, x.q, x.qd, x.qdd, rpr::FrictionSign::smooth);
+    CHECK(rel_error((fd.d_dthird * id.d_dthird).eval(), rpr::Matrix3d::Identity().eval()) < 1e-10);
+    CHECK(rel_error((id.d_dthird * fd.d_dq).eval(), (-id.d_dq).eval()) < 1e-10 * std::max(1.0, id.d_dq.norm()));
+    CHECK(rel_error((id.d_dthird * fd.d_dqd).eval(), (-id.d_dqd).eval()) < 1e-10 * std::max(1.0, id.d_dqd.norm()));
+    // d tau / d qd = 2 C + dF/dqd.
+    const rpr::Matrix3d twoC = 2.0 * rpr::coriolis_matrix(model, x.q, x.qd);
+    const rpr::Matrix3d friction_part = id.d_dqd - twoC;
+    const rpr::Matrix3d off_diagonal = friction_part - rpr::Matrix3d(friction_part.diagonal().asDiagonal());
+    CHECK(off_diagonal.cwiseAbs().maxCoeff() < 1e-12 * std::max(1.0, twoC.norm()));
+  }
+}
+
+TEMPLATE_TEST_CASE("dynamics derivatives agree with central finite differences", "[derivatives][finite-difference]",
+                   RPR_DOUBLE_CASES) {
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(233 + N);
+  rpr::Model<double, N> model(random_parameters(rng));
+  model.set_friction_regularisation(0.3);
+  const State x = random_state(rng);
+  const rpr::FrictionSign mode = rpr::FrictionSign::smooth;
+  const rpr::Vector3d tau = rpr::inverse_dynamics(model, x.q, x.qd, x.qdd, mode);
+  const auto id = rpr::inverse_dynamics_derivatives(model, x.q, x.qd, x.qdd, mode);
+  const auto fd = rpr::forward_dynamics_derivatives(model, x.q, x.qd, tau, mode);
+  rpr::DynamicsDerivatives<double> id_fd, fd_fd;
+  const double h = 1e-6;
+  for (int j = 0; j < 3; ++j) {
+    const rpr::Vector3d e = h * rpr::Vector3d::Unit(j);
+    id_fd.d_dq.col(j) = (rpr::inverse_dynamics(model, rpr::Vector3d(x.q + e), x.qd, x.qdd, mode) -
+                         rpr::inverse_dynamics(model, rpr::Vector3d(x.q - e), x.qd, x.qdd, mode)) / (2 * h);
+    id_fd.d_dqd.col(j) = (rpr::inverse_dynamics(model, x.q, rpr::Vector3d(x.qd + e), x.qdd, mode) -
+                          rpr::inverse_dynamics(model, x.q, rpr::Vector3d(x.qd - e), x.qdd, mode)) / (2 * h);
+    id_fd.d_dthird.col(j) = (rpr::inverse_dynamics(model, x.q, x.qd, rpr::Vector3d(x.qdd + e), mode) -
+                             rpr::inverse_dynamics(model, x.q, x.qd, rpr::Vector3d(x.qdd - e), mode)) / (2 * h);
+    fd_fd.d_dq.col(j) = (rpr::forward_dynamics(model, rpr::Vector3d(x.q + e), x.qd, tau, mode) -
+                         rpr::forward_dynamics(model, rpr::Vector3d(x.q - e), x.qd, tau, mode)) / (2 * h);
+    fd_fd.d_dqd.col(j) = (rpr::forward_dynamics(model, x.q, rpr::Vector3d(x.qd + e), tau, mode) -
+                          rpr::forward_dynamics(model, x.q, rpr::Vector3d(x.qd - e), tau, mode)) / (2 * h);
+    fd_fd.d_dthird.col(j) = (rpr::forward_dynamics(model, x.q, x.qd, rpr::Vector3d(tau + e), mode) -
+                             rpr::forward_dynamics(model, x.q, x.qd, rpr::Vector3d(tau - e), mode)) / (2 * h);
+  }
+  // Central differences: truncation O(h^2), rounding O(eps |f| / h); relative 1e-6 covers both.
+  CHECK(rel_error(id.d_dq, id_fd.d_dq) < 1e-6 * std::max(1.0, tau.norm()));
+  CHECK(rel_error(id.d_dqd, id_fd.d_dqd) < 1e-6 * std::max(1.0, tau.norm()));
+  CHECK(rel_error(id.d_dthird, id_fd.d_dthird) < 1e-6 * std::max(1.0, tau.norm()));
+  CHECK(rel_error(fd.d_dq, fd_fd.d_dq) < 1e-6 * std::max(1.0, tau.norm()));
+  CHECK(rel_error(fd.d_dqd, fd_fd.d_dqd) < 1e-6 * std::max(1.0, tau.norm()));
+  CHECK(rel_error(fd.d_dthird, fd_fd.d_dthird) < 1e-6);
+}
+
+TEMPLATE_TEST_CASE("exact friction sign: the derivative of sgn is zero, also at rest", "[derivatives][friction]",
+                   RPR_DOUBLE_CASES) {
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(239 + N);
+  const rpr::Model<double, N> model(random_parameters(rng));
+  const State x = random_state(rng);
+  const rpr::Vector3d rest = rpr::Vector3d::Zero();
+  const auto exact = rpr::inverse_dynamics_derivatives(model, x.q, rest, x.qdd);
+  const auto smooth = rpr::inverse_dynamics_derivatives(model, x.q, rest, x.qdd, rpr::FrictionSign::smooth);
+  const auto& k = model.coefficients();
+  const double eps = model.friction_regularisation();
+  for (int j = 0; j < 3; ++j) {
+    CHECK(exact.d_dqd(j, j) == Approx(k.viscous(j)));  // 2C vanishes at rest
+    CHECK(smooth.d_dqd(j, j) == Approx(k.viscous(j) + k.coulomb(j) / eps));
+  }
+}
