@@ -13,6 +13,7 @@
 #include "rpr/dispatch.hpp"
 #include "rpr/kinematics.hpp"
 #include "rpr/jacobian.hpp"
+#include "rpr/inverse_kinematics.hpp"
 #include "rpr/mass_matrix.hpp"
 #include "rpr/coriolis.hpp"
 #include "rpr/gravity.hpp"
