@@ -5,6 +5,8 @@ include(Catch)
 add_executable(rpr_tests
   test_main.cpp
   test_dynamics.cpp
+  test_derivatives.cpp
+  test_inverse_kinematics.cpp
   test_kinematics.cpp
   test_paper_case.cpp
   test_pinocchio.cpp
