@@ -20,3 +20,4 @@
 #include "rpr/inverse_dynamics.hpp"
 #include "rpr/forward_dynamics.hpp"
 #include "rpr/energy.hpp"
+#include "rpr/regressor.hpp"
