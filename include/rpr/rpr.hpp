@@ -22,3 +22,4 @@
 #include "rpr/forward_dynamics.hpp"
 #include "rpr/derivatives.hpp"
 #include "rpr/energy.hpp"
+#include "rpr/regressor.hpp"
