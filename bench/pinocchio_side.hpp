@@ -1,0 +1,43 @@
+// The Pinocchio half of rpr_bench (built with -DRPR_BENCH_PINOCCHIO=ON), behind a small interface so that only
+// bench/pinocchio_bench.cpp includes Pinocchio: that file takes minutes to compile, and does not depend on rpr's
+// algorithms (only on rpr/parameters.hpp), so changing include/rpr does not recompile it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+#include <rpr/parameters.hpp>
+
+#include "bench_states.hpp"
+
+namespace rpr_bench {
+
+/// A Pinocchio model of one scheme (bench/pinocchio_models.hpp), built from the same rpr::Parameters as the rpr
+/// model, with the benchmark states. Opaque outside bench/pinocchio_bench.cpp.
+struct PinocchioCase;
+
+/// Pinocchio's answer for one state, with MODEL.md's friction F(qd) (not part of a Pinocchio model) added exactly as
+/// in the timed loops: tau = rnea(q, qd, qdd) + F(qd), qdd = aba(q, qd, tau - F(qd)), M = crba(q) made symmetric.
+struct PinocchioResult {
+  rpr::Vector3d tau, qdd;
+  rpr::Matrix3d M;
+};
+
+/// Builds the Pinocchio model of scheme \p scheme: bodies = links 1-3 and the payload (fixed in frame 3),
+/// armature_j = I_rho_j n_j^2, gravity g0; the friction coefficients are kept for F(qd).
+std::shared_ptr<PinocchioCase> make_pinocchio_case(int scheme, const rpr::Parametersd& parameters,
+                                                   const std::vector<State>& states);
+
+/// Pinocchio's results on every state of the case (the start-up cross-check).
+std::vector<PinocchioResult> pinocchio_evaluate(const PinocchioCase& c);
+
+/// Registers "pinocchio/<algorithm>/scheme<N>", algorithm "rnea", "aba" or "crba". Returns the registered benchmark.
+benchmark::internal::Benchmark* register_pinocchio_benchmark(const std::shared_ptr<PinocchioCase>& c,
+                                                             const std::string& algorithm);
+
+/// PINOCCHIO_VERSION of the headers compiled in.
+std::string pinocchio_version();
+
+}  // namespace rpr_bench
