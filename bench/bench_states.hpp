@@ -19,8 +19,14 @@ struct State {
   rpr::Vector3d q, qd, qdd, tau;
 };
 
-/// Size of the random-state tables: a power of two, small enough (128 KiB) to stay in the L2 cache.
-inline constexpr std::size_t kStates = 1024;
+/// Size of the random-state tables: a power of two, small enough (96 KiB) to stay in the L2 cache. On a table this
+/// short the branch predictor of a recent x86 core learns data-dependent branches (those of glibc's sincos, say)
+/// along the repeated sequence; compile with -DRPR_BENCH_STATES=65536 to see branchy code on unpredictable inputs.
+#ifndef RPR_BENCH_STATES
+#define RPR_BENCH_STATES 1024
+#endif
+inline constexpr std::size_t kStates = RPR_BENCH_STATES;
+static_assert((kStates & (kStates - 1)) == 0 && kStates >= 2, "RPR_BENCH_STATES must be a power of two");
 
 /// Samples of the drive-sizing trajectory.
 inline constexpr std::size_t kTrajectorySamples = 100000;
