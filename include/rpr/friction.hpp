@@ -23,8 +23,10 @@ template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mo
     using std::sqrt;
     return v / sqrt(v * v + v_eps * v_eps);
   }
+  // (x > 0) - (x < 0) rather than nested ?: so that compilers emit no branch: a branch on the sign of a velocity is
+  // mispredicted about half the time on states whose velocities change sign at random.
   const double x = value_of(v);
-  return Scalar(x > 0 ? 1 : (x < 0 ? -1 : 0));
+  return Scalar((x > 0) - (x < 0));
 }
 
 /// \brief Friction generalized forces at the joints.
