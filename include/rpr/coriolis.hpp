@@ -22,6 +22,23 @@ Vector3<Scalar> coriolis_vector(const MassMatrixPartials<Scalar>& d, const Vecto
   return out;
 }
 
+/// C qd from the non-zero entries of the partials of M. Worked out, the sum above is (indices from 1)
+/// \f$ (C\dot q)_1 = (d_{11}\dot q_1 + d_{13}\dot q_3)\dot q_3 + e_{11}\dot q_1\dot q_2 \f$,
+/// \f$ (C\dot q)_2 = d_{23}\dot q_3^2 - \tfrac12 e_{11}\dot q_1^2 \f$,
+/// \f$ (C\dot q)_3 = -\tfrac12 d_{11}\dot q_1^2 \f$ with d = dM/dq3, e = dM/dq2 (MassMatrixEntries): the d13 and d23
+/// terms of the third row cancel exactly and are not computed.
+template <int N, typename Scalar>
+Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& qd) {
+  const Scalar half(0.5);
+  Vector3<Scalar> out((e.d11 * qd(0) + e.d13 * qd(2)) * qd(2), Scalar(0), -half * e.d11 * qd(0) * qd(0));
+  if constexpr (N != 2) out(1) = e.d23 * qd(2) * qd(2);
+  if constexpr (N == 3) {
+    out(0) += e.e11 * qd(0) * qd(1);
+    out(1) -= half * e.e11 * qd(0) * qd(0);
+  }
+  return out;
+}
+
 }  // namespace detail
 
 /// \brief Coriolis matrix in Christoffel form, so that \f$\dot M - 2C\f$ is skew-symmetric.
@@ -30,22 +47,26 @@ Vector3<Scalar> coriolis_vector(const MassMatrixPartials<Scalar>& d, const Vecto
 ///     \Gamma_{kij} = \tfrac12\left(\frac{\partial M_{kj}}{\partial q_i} + \frac{\partial M_{ki}}{\partial q_j}
 ///                    - \frac{\partial M_{ij}}{\partial q_k}\right) \f]
 /// which, as only q2 and q3 enter M, is
-/// \f$ C = \tfrac12 \sum_{p=2,3} \left(\dot q_p D_p + (D_p\dot q) e_p^T - e_p (D_p \dot q)^T\right) \f$.
+/// \f$ C = \tfrac12 \sum_{p=2,3} \left(\dot q_p D_p + (D_p\dot q) e_p^T - e_p (D_p \dot q)^T\right) \f$,
+/// evaluated on the non-zero entries of the partials D_p.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
 template <typename Scalar, int N>
 Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
-  const MassMatrixPartials<Scalar> d = mass_matrix_partials(model, q);
-  const Vector3<Scalar> v3 = d.dq3 * qd;
-  Matrix3<Scalar> C = qd(2) * d.dq3;
-  C.col(2) += v3;
-  C.row(2) -= v3.transpose();
-  if constexpr (N == 3) {
-    const Vector3<Scalar> v2 = d.dq2 * qd;
-    C += qd(1) * d.dq2;
-    C.col(1) += v2;
-    C.row(1) -= v2.transpose();
+  using std::cos;
+  using std::sin;
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  // p = 3: D3 qd = (v0, v1, v2); the (3,3) entry qd3 * 0 + v2 - v2 and the (3,2) entry qd3 d23 - d23 qd3 vanish.
+  const Scalar v0 = e.d11 * qd(0) + e.d13 * qd(2), v1 = e.d23 * qd(2);
+  Matrix3<Scalar> C;
+  C << qd(2) * e.d11, Scalar(0), qd(2) * e.d13 + v0,  //
+      Scalar(0), Scalar(0), qd(2) * e.d23 + v1,       //
+      qd(2) * e.d13 - v0, Scalar(0), Scalar(0);
+  if constexpr (N == 3) {  // p = 2: D2 qd = (e11 qd1, 0, 0)
+    C(0, 0) += qd(1) * e.e11;
+    C(0, 1) += e.e11 * qd(0);
+    C(1, 0) -= e.e11 * qd(0);
   }
   return Scalar(0.5) * C;
 }
@@ -58,7 +79,9 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Sca
 /// \param qd joint velocities.
 template <typename Scalar, int N>
 Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
-  return detail::coriolis_vector<Scalar, N>(mass_matrix_partials(model, q), qd);
+  using std::cos;
+  using std::sin;
+  return detail::coriolis_vector<N>(detail::mass_matrix_entries(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2)))), qd);
 }
 
 }  // namespace rpr

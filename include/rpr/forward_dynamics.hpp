@@ -46,11 +46,10 @@ template <typename Scalar, int N>
 Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
                                  const Vector3<Scalar>& tau, FrictionSign mode = FrictionSign::exact) {
   const JointTrig<Scalar> t(q);
-  const Matrix3<Scalar> M = detail::mass_matrix(model, q(1), t.s3, t.c3);
-  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
-  const Vector3<Scalar> rhs = tau - detail::coriolis_vector<Scalar, N>(d, qd) - detail::gravity_torque(model, q(1), t) -
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
+  const Vector3<Scalar> rhs = tau - detail::coriolis_vector<N>(e, qd) - detail::gravity_torque(model, q(1), t) -
                               friction_torque(model, qd, mode);
-  return solve_mass_matrix<N>(M, rhs);
+  return solve_mass_matrix<N>(detail::to_matrix(e), rhs);
 }
 
 }  // namespace rpr

@@ -22,10 +22,9 @@ template <typename Scalar, int N>
 Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
                                  const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact) {
   const JointTrig<Scalar> t(q);
-  const Matrix3<Scalar> M = detail::mass_matrix(model, q(1), t.s3, t.c3);
-  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
-  return M * qdd + detail::coriolis_vector<Scalar, N>(d, qd) + detail::gravity_torque(model, q(1), t) +
-         friction_torque(model, qd, mode);
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
+  return detail::mass_matrix_times<N>(e, qdd) + detail::coriolis_vector<N>(e, qd) +
+         detail::gravity_torque(model, q(1), t) + friction_torque(model, qd, mode);
 }
 
 /// \brief Motor torques from joint-side generalized forces.

@@ -31,41 +31,82 @@ template <typename Scalar> struct MassMatrixPartials {
 
 namespace detail {
 
+/// \brief The entries of M(q) and of its partials that are not zero by structure, for one q2 and sin, cos of q3.
+///
+/// The per-call algorithms work on these scalars rather than on 3x3 matrices, most of whose entries are zero:
+/// M12 = 0 but in scheme 3 and M23 = 0 in scheme 2; dM/dq3 has only the entries (1,1), (1,3), (2,3) and their mirrors
+/// (dM23/dq3 = 0 in scheme 2); dM/dq2 only (1,1), and only in scheme 3. Indices here count from 1 as in docs/model.md.
+template <typename Scalar> struct MassMatrixEntries {
+  Scalar m11, m12, m13, m22, m23, m33;  ///< M with the rotor inertias (symmetric)
+  Scalar d11, d13, d23;                 ///< dM/dq3: entries (1,1), (1,3) = (3,1), (2,3) = (3,2)
+  Scalar e11;                           ///< dM/dq2: entry (1,1)
+};
+
+/// The entries of M and its partials (docs/model.md, eq. (M)); what a caller does not use is optimised away.
 template <typename Scalar, int N>
-Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s, const Scalar& c) {
+MassMatrixEntries<Scalar> mass_matrix_entries(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s,
+                                              const Scalar& c) {
   const FoldedCoefficients<Scalar>& k = model.coefficients();
   const Scalar c2 = c * c - s * s;     // cos 2q3
   const Scalar s2 = Scalar(2) * s * c;  // sin 2q3
+  MassMatrixEntries<Scalar> e;
+  e.m11 = k.m11_0;
+  if constexpr (N != 3) e.m11 += k.m11_c * c + k.m11_s * s;
+  if constexpr (N != 2) e.m11 += k.m11_c2 * c2 + k.m11_s2 * s2;
+  if constexpr (N == 3) e.m11 += q2 * (k.m11_q + k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s);
+  e.m12 = (N == 3) ? k.m12 : Scalar(0);
+  e.m13 = (N == 2 ? k.m13_0 : Scalar(0)) + k.m13_c * c + k.m13_s * s;
+  e.m22 = k.m22;
+  e.m23 = (N == 2) ? Scalar(0) : Scalar(k.m23_c * c + k.m23_s * s);
+  e.m33 = k.m33;
+  // d/dq3 of c, s, cos 2q3, sin 2q3 are -s, c, -2 sin 2q3, 2 cos 2q3.
+  e.d11 = Scalar(0);
+  if constexpr (N != 3) e.d11 += k.m11_s * c - k.m11_c * s;
+  if constexpr (N != 2) e.d11 += Scalar(2) * (k.m11_s2 * c2 - k.m11_c2 * s2);
+  if constexpr (N == 3) e.d11 += q2 * (k.m11_qs * c - k.m11_qc * s);
+  e.d13 = k.m13_s * c - k.m13_c * s;
+  e.d23 = (N == 2) ? Scalar(0) : Scalar(k.m23_s * c - k.m23_c * s);
+  e.e11 = (N == 3) ? Scalar(k.m11_q + Scalar(2) * k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s) : Scalar(0);
+  return e;
+}
+
+/// M qdd from the entries, skipping the entries that are zero in scheme \p N.
+template <int N, typename Scalar>
+Vector3<Scalar> mass_matrix_times(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& x) {
+  Vector3<Scalar> out(e.m11 * x(0) + e.m13 * x(2), e.m22 * x(1), e.m13 * x(0) + e.m33 * x(2));
+  if constexpr (N == 3) {
+    out(0) += e.m12 * x(1);
+    out(1) += e.m12 * x(0);
+  }
+  if constexpr (N != 2) {
+    out(1) += e.m23 * x(2);
+    out(2) += e.m23 * x(1);
+  }
+  return out;
+}
+
+template <typename Scalar> Matrix3<Scalar> to_matrix(const MassMatrixEntries<Scalar>& e) {
   Matrix3<Scalar> M;
-  Scalar m11 = k.m11_0;
-  if constexpr (N != 3) m11 += k.m11_c * c + k.m11_s * s;
-  if constexpr (N != 2) m11 += k.m11_c2 * c2 + k.m11_s2 * s2;
-  if constexpr (N == 3) m11 += q2 * (k.m11_q + k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s);
-  M(0, 0) = m11;
-  M(0, 1) = M(1, 0) = (N == 3) ? k.m12 : Scalar(0);
-  M(0, 2) = M(2, 0) = (N == 2 ? k.m13_0 : Scalar(0)) + k.m13_c * c + k.m13_s * s;
-  M(1, 1) = k.m22;
-  M(1, 2) = M(2, 1) = (N == 2) ? Scalar(0) : Scalar(k.m23_c * c + k.m23_s * s);
-  M(2, 2) = k.m33;
+  M << e.m11, e.m12, e.m13,  //
+      e.m12, e.m22, e.m23,   //
+      e.m13, e.m23, e.m33;
   return M;
+}
+
+template <typename Scalar, int N>
+Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s, const Scalar& c) {
+  return to_matrix(mass_matrix_entries(model, q2, s, c));
 }
 
 template <typename Scalar, int N>
 MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s,
                                                 const Scalar& c) {
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  const MassMatrixEntries<Scalar> e = mass_matrix_entries(model, q2, s, c);
   MassMatrixPartials<Scalar> d;
-  // d/dq3 of c, s, cos 2q3, sin 2q3 are -s, c, -2 sin 2q3, 2 cos 2q3.
-  Scalar d11 = Scalar(0);
-  if constexpr (N != 3) d11 += k.m11_s * c - k.m11_c * s;
-  if constexpr (N != 2) d11 += Scalar(2) * (k.m11_s2 * (c * c - s * s) - k.m11_c2 * Scalar(2) * s * c);
-  if constexpr (N == 3) {
-    d11 += q2 * (k.m11_qs * c - k.m11_qc * s);
-    d.dq2(0, 0) = k.m11_q + Scalar(2) * k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s;
-  }
-  d.dq3(0, 0) = d11;
-  d.dq3(0, 2) = d.dq3(2, 0) = k.m13_s * c - k.m13_c * s;
-  if constexpr (N != 2) d.dq3(1, 2) = d.dq3(2, 1) = k.m23_s * c - k.m23_c * s;
+  d.dq3(0, 0) = e.d11;
+  d.dq3(0, 2) = d.dq3(2, 0) = e.d13;
+  if constexpr (N != 2) d.dq3(1, 2) = d.dq3(2, 1) = e.d23;
+  if constexpr (N == 3) d.dq2(0, 0) = e.e11;
   return d;
 }
 
