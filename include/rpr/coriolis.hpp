@@ -28,7 +28,7 @@ Vector3<Scalar> coriolis_vector(const MassMatrixPartials<Scalar>& d, const Vecto
 /// \f$ (C\dot q)_3 = -\tfrac12 d_{11}\dot q_1^2 \f$ with d = dM/dq3, e = dM/dq2 (MassMatrixEntries): the d13 and d23
 /// terms of the third row cancel exactly and are not computed.
 template <int N, typename Scalar>
-Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& qd) {
+EIGEN_ALWAYS_INLINE Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& qd) {
   const Scalar half(0.5);
   Vector3<Scalar> out((e.d11 * qd(0) + e.d13 * qd(2)) * qd(2), Scalar(0), -half * e.d11 * qd(0) * qd(0));
   if constexpr (N != 2) out(1) = e.d23 * qd(2) * qd(2);
@@ -56,7 +56,8 @@ template <typename Scalar, int N>
 Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
   using std::cos;
   using std::sin;
-  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  const detail::MassMatrixEntries<Scalar> e =
+      detail::mass_matrix_entries(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
   // p = 3: D3 qd = (v0, v1, v2); the (3,3) entry qd3 * 0 + v2 - v2 and the (3,2) entry qd3 d23 - d23 qd3 vanish.
   const Scalar v0 = e.d11 * qd(0) + e.d13 * qd(2), v1 = e.d23 * qd(2);
   Matrix3<Scalar> C;

@@ -17,7 +17,8 @@ Vector3<Scalar> first_moment(const Model<Scalar, N>& model, const Scalar& q2, co
 }
 
 template <typename Scalar, int N>
-Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Scalar& q2, const JointTrig<Scalar>& t) {
+EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Scalar& q2,
+                                                   const JointTrig<Scalar>& t) {
   using ModelT = Model<Scalar, N>;
   const FoldedCoefficients<Scalar>& k = model.coefficients();
   const Vector3<Scalar> g = base_to_column(t.s1, t.c1, model.gravity());  // g in the column frame

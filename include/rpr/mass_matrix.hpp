@@ -43,9 +43,12 @@ template <typename Scalar> struct MassMatrixEntries {
 };
 
 /// The entries of M and its partials (docs/model.md, eq. (M)); what a caller does not use is optimised away.
+/// EIGEN_ALWAYS_INLINE here and on the other small internals of every evaluation (mass_matrix_times, to_matrix,
+/// coriolis_vector, gravity_torque): GCC 12 at -O3 otherwise calls some of them out of line and passes their results
+/// through memory.
 template <typename Scalar, int N>
-MassMatrixEntries<Scalar> mass_matrix_entries(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s,
-                                              const Scalar& c) {
+EIGEN_ALWAYS_INLINE MassMatrixEntries<Scalar> mass_matrix_entries(const Model<Scalar, N>& model, const Scalar& q2,
+                                                                  const Scalar& s, const Scalar& c) {
   const FoldedCoefficients<Scalar>& k = model.coefficients();
   const Scalar c2 = c * c - s * s;     // cos 2q3
   const Scalar s2 = Scalar(2) * s * c;  // sin 2q3
@@ -72,7 +75,7 @@ MassMatrixEntries<Scalar> mass_matrix_entries(const Model<Scalar, N>& model, con
 
 /// M qdd from the entries, skipping the entries that are zero in scheme \p N.
 template <int N, typename Scalar>
-Vector3<Scalar> mass_matrix_times(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& x) {
+EIGEN_ALWAYS_INLINE Vector3<Scalar> mass_matrix_times(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& x) {
   Vector3<Scalar> out(e.m11 * x(0) + e.m13 * x(2), e.m22 * x(1), e.m13 * x(0) + e.m33 * x(2));
   if constexpr (N == 3) {
     out(0) += e.m12 * x(1);
@@ -85,7 +88,7 @@ Vector3<Scalar> mass_matrix_times(const MassMatrixEntries<Scalar>& e, const Vect
   return out;
 }
 
-template <typename Scalar> Matrix3<Scalar> to_matrix(const MassMatrixEntries<Scalar>& e) {
+template <typename Scalar> EIGEN_ALWAYS_INLINE Matrix3<Scalar> to_matrix(const MassMatrixEntries<Scalar>& e) {
   Matrix3<Scalar> M;
   M << e.m11, e.m12, e.m13,  //
       e.m12, e.m22, e.m23,   //
