@@ -538,11 +538,7 @@ TEMPLATE_TEST_CASE("the analytic state Jacobian, control by difference quotients
     INFO("scheme " << N << "\nJ\n" << J << "\nfinite differences\n" << Jfd);
     CHECK((J - Jfd).cwiseAbs().maxCoeff() < 1e-5 * std::max(1.0, Jfd.cwiseAbs().maxCoeff()));
   }
-#if defined(RPR_SIMULATION_ANALYTIC_JACOBIAN)
   CHECK(Sim<N>::analytic_jacobian_available());
-#else
-  CHECK_FALSE(Sim<N>::analytic_jacobian_available());  // until rpr/derivatives.hpp is merged and switched on
-#endif
 }
 
 // ---- bad input ---------------------------------------------------------------------------------------------------

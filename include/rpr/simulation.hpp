@@ -9,9 +9,9 @@
 /// Link the CMake target rpr::simulation (rpr::rpr plus SUNDIALS' cvode, nvecserial, sunmatrixdense,
 /// sunlinsoldense).
 ///
-/// Jacobian: the analytic Jacobian needs rpr/derivatives.hpp (forward_dynamics_derivatives). It is compiled in when
-/// RPR_SIMULATION_ANALYTIC_JACOBIAN is defined; otherwise, and while a joint rests against a stop, CVODE's dense
-/// difference quotients are used (Simulator::analytic_jacobian_available()).
+/// Jacobian (BDF): analytic from rpr/derivatives.hpp (forward_dynamics_derivatives) plus difference quotients of the
+/// motor-torque function for the control's dependence on the state; while a joint rests against a stop, or with
+/// SimulationOptions::analytic_jacobian = false, CVODE's dense difference quotients.
 #pragma once
 
 #include <algorithm>
@@ -36,12 +36,7 @@
 #include "rpr/sundials_handles.hpp"
 #include "rpr/validation.hpp"
 
-#if defined(RPR_SIMULATION_ANALYTIC_JACOBIAN)
 #include "rpr/derivatives.hpp"
-#define RPR_SIMULATION_HAS_ANALYTIC_JACOBIAN 1
-#else
-#define RPR_SIMULATION_HAS_ANALYTIC_JACOBIAN 0
-#endif
 
 namespace rpr {
 namespace detail {
@@ -77,7 +72,7 @@ class OutputTimes {
 ///     \frac{\partial \tau}{\partial \dot q} \f]
 /// \param qdd_q \f$\partial\ddot q/\partial q\f$ at fixed tau (forward_dynamics_derivatives' d_dq).
 /// \param qdd_qd \f$\partial\ddot q/\partial\dot q\f$ at fixed tau (d_dqd).
-/// \param qdd_tau \f$\partial\ddot q/\partial\tau = M^{-1}\f$ (d_dtau).
+/// \param qdd_tau \f$\partial\ddot q/\partial\tau = M^{-1}\f$ (DynamicsDerivatives::d_dthird).
 /// \param tau_q \f$\partial\tau/\partial q\f$ of the control (zero for an open-loop torque).
 /// \param tau_qd \f$\partial\tau/\partial\dot q\f$ of the control.
 inline Eigen::Matrix<double, 6, 6> state_jacobian(const Matrix3d& qdd_q, const Matrix3d& qdd_qd,
@@ -271,9 +266,9 @@ template <class ModelT> class Simulator {
   /// \param model the new model.
   void set_model(const ModelT& model) { impl().model = model; }
 
-  /// \brief Whether this build has the analytic Jacobian (RPR_SIMULATION_ANALYTIC_JACOBIAN with rpr/derivatives.hpp);
-  /// if not, CVODE's difference quotients are used whatever SimulationOptions::analytic_jacobian says. (Addition.)
-  static constexpr bool analytic_jacobian_available() { return RPR_SIMULATION_HAS_ANALYTIC_JACOBIAN != 0; }
+  /// \brief Whether the analytic Jacobian is available (always, since rpr/derivatives.hpp exists; kept so that code
+  /// written against the first version still compiles). (Addition.)
+  static constexpr bool analytic_jacobian_available() { return true; }
 
  private:
   using Cause = SimulationError::Cause;
@@ -395,7 +390,7 @@ template <class ModelT> class Simulator {
     }
 
     bool use_analytic_jacobian() const {
-      return RPR_SIMULATION_HAS_ANALYTIC_JACOBIAN != 0 && opt.analytic_jacobian && !detail::any_held(held);
+      return opt.analytic_jacobian && !detail::any_held(held);
     }
 
     // ---- the model's right-hand side and end-stop functions (noexcept: called from C) -----------------------------
@@ -494,7 +489,6 @@ template <class ModelT> class Simulator {
       }
     }
 
-#if RPR_SIMULATION_HAS_ANALYTIC_JACOBIAN
     /// The analytic Jacobian: forward_dynamics_derivatives for the model, difference quotients for the control.
     int analytic_jacobian(double t, const double* x, double* J) noexcept {
       const Vector3d q(x[0], x[1], x[2]), qd(x[3], x[4], x[5]);
@@ -508,7 +502,7 @@ template <class ModelT> class Simulator {
           return joint_torques(model, (*motor)(tt, qq, vv));
         };
         detail::control_difference_quotients(tau_of, t, q, qd, tau, tau_q, tau_qd);
-        const Eigen::Matrix<double, 6, 6> Jx = detail::state_jacobian(d.d_dq, d.d_dqd, d.d_dtau, tau_q, tau_qd);
+        const Eigen::Matrix<double, 6, 6> Jx = detail::state_jacobian(d.d_dq, d.d_dqd, d.d_dthird, tau_q, tau_qd);
         if (!Jx.allFinite()) return 1;
         Eigen::Map<Eigen::Matrix<double, 6, 6>> out(J);  // SUNDenseMatrix: column-major, leading dimension 6
         out = Jx;
@@ -523,7 +517,6 @@ template <class ModelT> class Simulator {
                                  N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
       return static_cast<Impl*>(user)->analytic_jacobian(t, N_VGetArrayPointer(yv), SUNDenseMatrix_Data(Jm));
     }
-#endif
 
     // ---- the run --------------------------------------------------------------------------------------------------
     struct MotorScope {
@@ -586,11 +579,9 @@ template <class ModelT> class Simulator {
       std::copy(x.data(), x.data() + 6, N_VGetArrayPointer(y.get()));
       sundials::check(CVodeReInit(m, t, y.get()), "CVodeReInit");
       sundials::check(CVodeSetStopTime(m, t_stop), "CVodeSetStopTime");
-#if RPR_SIMULATION_HAS_ANALYTIC_JACOBIAN
       if (lmm == CV_BDF)
         sundials::check(CVodeSetJacFn(m, use_analytic_jacobian() ? &Impl::jacobian_callback : nullptr),
                         "CVodeSetJacFn");
-#endif
       segment_live = false;
     }
 
