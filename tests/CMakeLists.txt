@@ -8,6 +8,7 @@ add_executable(rpr_tests
   test_kinematics.cpp
   test_paper_case.cpp
   test_pinocchio.cpp
+  test_trig.cpp
   test_validation.cpp)
 target_link_libraries(rpr_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(rpr_tests PRIVATE RPR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

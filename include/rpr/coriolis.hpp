@@ -54,10 +54,9 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scal
 /// \param qd joint velocities.
 template <typename Scalar, int N>
 Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
-  using std::cos;
-  using std::sin;
-  const detail::MassMatrixEntries<Scalar> e =
-      detail::mass_matrix_entries(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  Scalar s, c;
+  detail::sin_cos(q(2), s, c);
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), s, c);
   // p = 3: D3 qd = (v0, v1, v2); the (3,3) entry qd3 * 0 + v2 - v2 and the (3,2) entry qd3 d23 - d23 qd3 vanish.
   const Scalar v0 = e.d11 * qd(0) + e.d13 * qd(2), v1 = e.d23 * qd(2);
   Matrix3<Scalar> C;
@@ -80,9 +79,9 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Sca
 /// \param qd joint velocities.
 template <typename Scalar, int N>
 Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
-  using std::cos;
-  using std::sin;
-  return detail::coriolis_vector<N>(detail::mass_matrix_entries(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2)))), qd);
+  Scalar s, c;
+  detail::sin_cos(q(2), s, c);
+  return detail::coriolis_vector<N>(detail::mass_matrix_entries(model, q(1), s, c), qd);
 }
 
 }  // namespace rpr

@@ -117,7 +117,12 @@ LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vect
                                        const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd) {
   using T = SchemeTraits<N>;
   constexpr int U = T::joint3_axis;
-  const JointTrig<Scalar> t(q);
+  // std::sin and std::cos, one angle at a time, rather than the two-lane path of JointTrig(q): with that, GCC 12's
+  // SLP vectoriser made this function slower (90 -> 110 ns per call measured, where the other callers got faster).
+  Scalar s1, c1, s3, c3;
+  detail::sin_cos(q(0), s1, c1);
+  detail::sin_cos(q(2), s3, c3);
+  const JointTrig<Scalar> t(s1, c1, s3, c3);
   const auto& links = model.parameters().links;
   const Vector3<Scalar> d2 = detail::unit<Scalar, T::slide_axis>();
   const Vector3<Scalar> u = detail::unit<Scalar, U>();

@@ -5,22 +5,21 @@
 #include <cmath>
 
 #include "rpr/model.hpp"
+#include "rpr/trig.hpp"
 
 namespace rpr {
 
-/// \brief sin and cos of the joint angles, computed once per call and shared by the terms of one evaluation.
+/// \brief sin and cos of the joint angles, computed once per call and shared by the terms of one evaluation
+/// (detail::sin_cos2: both angles at once through a fast path for double, std::sin and std::cos otherwise;
+/// rpr/trig.hpp).
 template <typename Scalar> struct JointTrig {
   Scalar s1, c1;  ///< sin q1, cos q1
   Scalar s3, c3;  ///< sin q3, cos q3
 
-  explicit JointTrig(const Vector3<Scalar>& q) {
-    using std::cos;
-    using std::sin;
-    s1 = sin(q(0));
-    c1 = cos(q(0));
-    s3 = sin(q(2));
-    c3 = cos(q(2));
-  }
+  EIGEN_ALWAYS_INLINE explicit JointTrig(const Vector3<Scalar>& q) { detail::sin_cos2(q(0), q(2), s1, c1, s3, c3); }
+  /// From sines and cosines the caller computed.
+  JointTrig(const Scalar& sin_q1, const Scalar& cos_q1, const Scalar& sin_q3, const Scalar& cos_q3)
+      : s1(sin_q1), c1(cos_q1), s3(sin_q3), c3(cos_q3) {}
 };
 
 /// \brief dM/dq2 and dM/dq3 (M does not depend on q1). dM/dq2 is zero but in scheme 3.
@@ -126,9 +125,9 @@ MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, c
 /// \return the symmetric positive-definite 3x3 matrix M(q).
 template <typename Scalar, int N>
 Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  using std::cos;
-  using std::sin;
-  return detail::mass_matrix(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  Scalar s, c;
+  detail::sin_cos(q(2), s, c);
+  return detail::mass_matrix(model, q(1), s, c);
 }
 
 /// \brief Partial derivatives of M(q) with respect to q2 and q3.
@@ -139,9 +138,9 @@ Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>
 /// \param q joint positions.
 template <typename Scalar, int N>
 MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  using std::cos;
-  using std::sin;
-  return detail::mass_matrix_partials(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  Scalar s, c;
+  detail::sin_cos(q(2), s, c);
+  return detail::mass_matrix_partials(model, q(1), s, c);
 }
 
 /// \brief Time derivative of the mass matrix along a motion.

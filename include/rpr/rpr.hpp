@@ -9,6 +9,7 @@
 #include "rpr/validation.hpp"
 #include "rpr/presets.hpp"
 #include "rpr/scheme.hpp"
+#include "rpr/trig.hpp"
 #include "rpr/model.hpp"
 #include "rpr/dispatch.hpp"
 #include "rpr/kinematics.hpp"
