@@ -18,6 +18,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # rpr/batch.hpp may split a batch over std::threads
 
 # ---- the header-only library -------------------------------------------------------------------------------------
 configure_file(include/rpr/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/version.hpp @ONLY)
@@ -28,7 +29,7 @@ target_include_directories(rpr INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rpr INTERFACE Eigen3::Eigen)
+target_link_libraries(rpr INTERFACE Eigen3::Eigen Threads::Threads)
 
 # Flags for rpr's own executables (tests, tool, examples, benchmarks); users' flags are their own.
 add_library(rpr_project_flags INTERFACE)

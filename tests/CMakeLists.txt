@@ -7,6 +7,7 @@ add_executable(rpr_tests
   test_dynamics.cpp
   test_kinematics.cpp
   test_paper_case.cpp
+  test_batch.cpp
   test_pinocchio.cpp
   test_regressor.cpp
   test_validation.cpp)

@@ -21,3 +21,5 @@
 #include "rpr/forward_dynamics.hpp"
 #include "rpr/energy.hpp"
 #include "rpr/regressor.hpp"
+#include "rpr/simd.hpp"
+#include "rpr/batch.hpp"
