@@ -1,4 +1,4 @@
 add_executable(controller_example controller_example.cpp)
 target_link_libraries(controller_example PRIVATE rpr::rpr rpr_project_flags)
 add_executable(identify_parameters identify_parameters.cpp)
-target_link_libraries(identify_parameters PRIVATE rpr::rpr rpr_project_flags)
+target_link_libraries(identify_parameters PRIVATE rpr::rpr rpr_project_flags rpr_native_flags)

@@ -186,7 +186,8 @@ template <typename S> void add_first_moment(Vector3<S>& col, const Vector3<S>& g
 
 /// Gravity forces of a unit component e_a of h, the first moment of link 3 about the pivot: S += Rot_u(q3) e_a and
 /// G3 = -g . (u x Rot_u(q3) e_a).
-template <int U, typename S> void add_link3_moment(Vector3<S>& col, const Vector3<S>& g, const S& s3, const S& c3, int a) {
+template <int U, typename S>
+void add_link3_moment(Vector3<S>& col, const Vector3<S>& g, const S& s3, const S& c3, int a) {
   Vector3<S> e = Vector3<S>::Zero();
   e(a) = S(1);
   const Vector3<S> h = rotate_about<U>(s3, c3, e);

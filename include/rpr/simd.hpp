@@ -4,8 +4,9 @@
 ///
 /// The packet width is whatever the compiler is allowed: 2 doubles with SSE2 (the x86-64 baseline, no flags needed),
 /// 4 with -mavx / -mavx2, 8 with -mavx512f, 2 with NEON on AArch64, 1 if Eigen's vectorisation is disabled; a Lanes
-/// holds kPackets of them (2 for 2-double packets, else 1), kWidth doubles in all. The code is correct for any of them. It relies on IEEE double arithmetic with round-to-nearest: do not compile it with
-/// -ffast-math (or -fassociative-math), which would remove the rounding steps of the range reduction.
+/// holds kPackets of them (2 for 2-double packets, else 1), kWidth doubles in all. The code is correct for any of
+/// them. It relies on IEEE double arithmetic with round-to-nearest: do not compile it with -ffast-math (or
+/// -fassociative-math), which would remove the rounding steps of the range reduction.
 #pragma once
 
 #include <Eigen/Core>
@@ -81,7 +82,9 @@ RPR_SIMD_BINARY(bit_and_not, Eigen::internal::pandnot(x, y))
 RPR_SIMD_BINARY(bit_xor, Eigen::internal::pxor(x, y))
 RPR_SIMD_BINARY(bit_or, Eigen::internal::por(x, y))
 #undef RPR_SIMD_BINARY
-inline Lanes operator-(const Lanes& a) { return Lanes::map(a, [](const Packet& x) { return Eigen::internal::pnegate(x); }); }
+inline Lanes operator-(const Lanes& a) {
+  return Lanes::map(a, [](const Packet& x) { return Eigen::internal::pnegate(x); });
+}
 inline Lanes& operator+=(Lanes& a, const Lanes& b) { return a = a + b; }
 inline Lanes& operator-=(Lanes& a, const Lanes& b) { return a = a - b; }
 inline Lanes& operator*=(Lanes& a, const Lanes& b) { return a = a * b; }
