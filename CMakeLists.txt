@@ -15,11 +15,13 @@ option(RPR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in rpr's own ta
 option(RPR_SANITIZE "Build rpr's own targets with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RPR_BUILD_BENCH "Build the benchmark executable rpr_bench if Google Benchmark is found" ON)
 option(RPR_BENCH_PINOCCHIO "Also benchmark Pinocchio in rpr_bench (needs Pinocchio's CMake package; slow to compile)" OFF)
+option(RPR_NATIVE "Build rpr's benchmarks and examples with -march=native (the library itself never requires it)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # rpr/batch.hpp may split a batch over std::threads
 
 # ---- the header-only library -------------------------------------------------------------------------------------
 configure_file(include/rpr/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/version.hpp @ONLY)
@@ -30,7 +32,7 @@ target_include_directories(rpr INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(rpr INTERFACE Eigen3::Eigen)
+target_link_libraries(rpr INTERFACE Eigen3::Eigen Threads::Threads)
 
 # ---- the simulation layer on SUNDIALS CVODE (optional: skipped without SUNDIALS 6) --------------------------------
 find_package(SUNDIALS CONFIG QUIET)
@@ -70,6 +72,12 @@ if(RPR_SANITIZE)
   endif()
 endif()
 
+# -march=native for the benchmark and example programs only (RPR_NATIVE); the tests keep the default flags.
+add_library(rpr_native_flags INTERFACE)
+if(RPR_NATIVE)
+  target_compile_options(rpr_native_flags INTERFACE -march=native)
+endif()
+
 # ---- install and package config ----------------------------------------------------------------------------------
 install(TARGETS rpr EXPORT rprTargets)
 install(DIRECTORY include/rpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
@@ -105,5 +113,8 @@ if(RPR_BUILD_BENCH)
     if(RPR_BENCH_PINOCCHIO)
       message(WARNING "rpr: RPR_BENCH_PINOCCHIO=ON has no effect without Google Benchmark")
     endif()
+  endif()
+  if(benchmark_FOUND)
+    add_subdirectory(bench_batch)
   endif()
 endif()

@@ -1,7 +1,7 @@
 add_executable(controller_example controller_example.cpp)
 target_link_libraries(controller_example PRIVATE rpr::rpr rpr_project_flags)
 add_executable(identify_parameters identify_parameters.cpp)
-target_link_libraries(identify_parameters PRIVATE rpr::rpr rpr_project_flags)
+target_link_libraries(identify_parameters PRIVATE rpr::rpr rpr_project_flags rpr_native_flags)
 if(TARGET rpr::simulation)
   add_executable(computed_torque_simulation computed_torque_simulation.cpp)
   target_link_libraries(computed_torque_simulation PRIVATE rpr::simulation rpr_project_flags)

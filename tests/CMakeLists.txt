@@ -9,6 +9,7 @@ add_executable(rpr_tests
   test_inverse_kinematics.cpp
   test_kinematics.cpp
   test_paper_case.cpp
+  test_batch.cpp
   test_pinocchio.cpp
   test_regressor.cpp
   test_trig.cpp

@@ -24,3 +24,5 @@
 #include "rpr/derivatives.hpp"
 #include "rpr/energy.hpp"
 #include "rpr/regressor.hpp"
+#include "rpr/simd.hpp"
+#include "rpr/batch.hpp"
