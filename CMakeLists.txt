@@ -11,6 +11,7 @@ endif()
 
 option(RPR_BUILD_TESTS "Build the Catch2 tests" ON)
 option(RPR_BUILD_EXAMPLES "Build the examples" ON)
+option(RPR_BUILD_TOOL "Build the rpr command-line tool (needs nlohmann_json and CLI11; simulate needs SUNDIALS)" ON)
 option(RPR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in rpr's own targets" OFF)
 option(RPR_SANITIZE "Build rpr's own targets with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
@@ -56,6 +57,10 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rprConfig.cmake ${CMAKE_CURRENT_BINARY
         DESTINATION ${RPR_CMAKE_DIR})
 
 # ---- rpr's own programs -------------------------------------------------------------------------------------------
+# The command-line tool: executable target rpr_tool (the library target is called rpr), installed as bin/rpr.
+if(RPR_BUILD_TOOL)
+  add_subdirectory(src)
+endif()
 if(RPR_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

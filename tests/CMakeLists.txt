@@ -9,3 +9,7 @@ add_executable(rpr_tests
 target_link_libraries(rpr_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(rpr_tests PRIVATE RPR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(rpr_tests)
+
+if(TARGET rpr_tool)
+  add_subdirectory(tool)
+endif()

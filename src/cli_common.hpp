@@ -1,0 +1,93 @@
+/// \file cli_common.hpp
+/// \brief What the subcommands of the rpr tool share: the model choice (--model FILE or --scheme N), lists of three
+/// numbers on the command line, and the registry of subcommands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "csv.hpp"
+#include "errors.hpp"
+#include "model_json.hpp"
+
+namespace rpr_tool {
+
+/// \brief --model FILE or --scheme N (a built-in default model, rpr::example_parameters(N)).
+struct ModelChoice {
+  std::string file;
+  int scheme = 0;
+  CLI::Option* file_option = nullptr;
+  CLI::Option* scheme_option = nullptr;
+
+  /// Adds both options to \p cmd (mutually exclusive).
+  void add_to(CLI::App& cmd) {
+    file_option = cmd.add_option("--model", file, "Model file (JSON, docs/tool.md \"Model file\")");
+    scheme_option = cmd.add_option("--scheme", scheme,
+                                   "Use the built-in default model of scheme 1, 2 or 3 instead of a model file")
+                        ->check(CLI::Range(1, 3));
+    file_option->excludes(scheme_option);
+  }
+  bool given() const { return file_option->count() > 0 || scheme_option->count() > 0; }
+
+  /// The model: read and checked from the file, or the built-in one. Throws UsageError if neither option was given.
+  ModelDescription load() const {
+    if (file_option->count() > 0) return read_model_file(file);
+    if (scheme_option->count() > 0) return builtin_model(scheme);
+    throw UsageError("--model FILE or --scheme N is required");
+  }
+};
+
+/// \brief Parses "a,b,c" (three finite numbers) given to option \p name; throws UsageError otherwise.
+inline rpr::Vector3d parse_triplet(const std::string& text, const std::string& name) {
+  rpr::Vector3d v;
+  std::size_t start = 0;
+  int count = 0;
+  std::string problem;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string field =
+        csv_detail::trim(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    double x = 0;
+    const std::string reason = parse_number(field, x);
+    if (!reason.empty() && problem.empty()) problem = "value " + std::to_string(count + 1) + ": " + reason;
+    if (count < 3) v(count) = x;
+    ++count;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (count != 3)
+    throw UsageError(name + ": expected 3 comma-separated numbers, e.g. 0,0.5,0 (got " + std::to_string(count) +
+                     " in '" + text + "')");
+  if (!problem.empty()) throw UsageError(name + ": " + problem);
+  return v;
+}
+
+/// \brief Like parse_triplet() and each value must be > 0.
+inline rpr::Vector3d parse_positive_triplet(const std::string& text, const std::string& name) {
+  const rpr::Vector3d v = parse_triplet(text, name);
+  for (int j = 0; j < 3; ++j)
+    if (!(v(j) > 0)) throw UsageError(name + ": value " + std::to_string(j + 1) + " must be > 0 (got " + format_g(v(j)) + ")");
+  return v;
+}
+
+/// \brief A checked positive number option.
+inline void require_positive_option(double x, const std::string& name) {
+  if (!(x > 0) || !std::isfinite(x)) throw UsageError(name + ": must be a number > 0 (got " + format_g(x) + ")");
+}
+
+/// What a subcommand does once the command line is parsed (returns the exit code).
+using Action = std::function<int()>;
+
+// The subcommands (one source file each). Each adds itself to \p app and sets \p action when it is chosen.
+void add_loads_command(CLI::App& app, Action& action);
+void add_trajectory_command(CLI::App& app, Action& action);
+void add_check_command(CLI::App& app, Action& action);
+#ifdef RPR_TOOL_HAS_SIMULATE
+void add_simulate_command(CLI::App& app, Action& action);
+#endif
+
+}  // namespace rpr_tool

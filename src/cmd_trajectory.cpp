@@ -1,0 +1,98 @@
+// rpr trajectory: a smooth point-to-point motion in joint space, between joint targets or gripper positions
+// (closed-form inverse kinematics), written as a full trajectory CSV (docs/tool.md, "rpr trajectory").
+#include <cstdio>
+#include <memory>
+
+#include "cli_common.hpp"
+#include "ik.hpp"
+#include "profiles.hpp"
+#include "trajectory.hpp"
+
+namespace rpr_tool {
+
+namespace {
+
+struct TrajectoryOptions {
+  ModelChoice model;
+  std::string from, to, from_xyz, to_xyz, vmax, amax, profile = "quintic", out;
+  double duration = 0, dt = 0.01;
+  CLI::Option* duration_option = nullptr;
+};
+
+std::string triple(const rpr::Vector3d& v) {
+  return "(" + format_g(v(0)) + ", " + format_g(v(1)) + ", " + format_g(v(2)) + ")";
+}
+
+int run(const TrajectoryOptions& o) {
+  ProfileSpec spec;
+  spec.kind = o.profile == "trapezoidal" ? ProfileKind::trapezoidal : ProfileKind::quintic;
+  if (o.duration_option->count() > 0) {
+    require_positive_option(o.duration, "--duration");
+    spec.duration = o.duration;
+  }
+  require_positive_option(o.dt, "--dt");
+  if (!o.vmax.empty()) spec.vmax = parse_positive_triplet(o.vmax, "--vmax");
+  if (!o.amax.empty()) spec.amax = parse_positive_triplet(o.amax, "--amax");
+  if (o.from.empty() == o.from_xyz.empty()) throw UsageError("give one of --from (joints) or --from-xyz (gripper)");
+  if (o.to.empty() == o.to_xyz.empty()) throw UsageError("give one of --to (joints) or --to-xyz (gripper)");
+  const bool cartesian = !o.from_xyz.empty() || !o.to_xyz.empty();
+  if (cartesian && !o.model.given())
+    throw UsageError("--from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N");
+  rpr::Vector3d from = rpr::Vector3d::Zero(), to = rpr::Vector3d::Zero();
+  const rpr::Vector3d from_target = o.from_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.from_xyz, "--from-xyz");
+  const rpr::Vector3d to_target = o.to_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.to_xyz, "--to-xyz");
+  if (!o.from.empty()) from = parse_triplet(o.from, "--from");
+  if (!o.to.empty()) to = parse_triplet(o.to, "--to");
+  ModelDescription m;
+  if (o.model.given()) m = o.model.load();
+  if (!o.from_xyz.empty())
+    from = solve_gripper_ik(m.scheme, m.parameters.lengths, from_target, rpr::Vector3d::Zero(), "--from-xyz");
+  if (!o.to_xyz.empty()) to = solve_gripper_ik(m.scheme, m.parameters.lengths, to_target, from, "--to-xyz");
+
+  const PointToPoint motion = plan_point_to_point(from, to, spec);
+  if (motion.T / o.dt > 1e7)
+    throw UsageError("--dt: " + format_g(o.dt) + " s gives more than 10^7 samples over " + format_g(motion.T) + " s");
+  const Trajectory traj = sample_point_to_point(from, motion, o.dt);
+  AtomicOutput out(o.out);
+  write_trajectory_csv(out.file(), traj);
+  out.commit();
+
+  std::printf("rpr trajectory: %s from q = %s to q = %s in %s s, %zu samples -> %s\n", o.profile.c_str(),
+              triple(from).c_str(), triple(to).c_str(), format_g(motion.T).c_str(), traj.size(), o.out.c_str());
+  if (o.model.given())
+    rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
+      std::printf("gripper from %s to %s [m]\n", triple(rpr::gripper_position(model, from)).c_str(),
+                  triple(rpr::gripper_position(model, to)).c_str());
+      return 0;
+    });
+  return 0;
+}
+
+}  // namespace
+
+void add_trajectory_command(CLI::App& app, Action& action) {
+  auto opt = std::make_shared<TrajectoryOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "trajectory",
+      "A rest-to-rest point-to-point motion (quintic, or trapezoidal velocity profile; all joints start and arrive "
+      "together) between joint positions or gripper positions, written as a trajectory CSV with velocities and "
+      "accelerations");
+  opt->model.add_to(*cmd);
+  cmd->add_option("--from", opt->from, "Start joint positions q1,q2,q3 [rad, m, rad]");
+  cmd->add_option("--to", opt->to, "Target joint positions q1,q2,q3 [rad, m, rad]");
+  cmd->add_option("--from-xyz", opt->from_xyz,
+                  "Start gripper position x,y,z [m] (inverse kinematics: the solution nearest q = 0)");
+  cmd->add_option("--to-xyz", opt->to_xyz,
+                  "Target gripper position x,y,z [m] (inverse kinematics: the solution nearest the start)");
+  cmd->add_option("--profile", opt->profile, "quintic (default) or trapezoidal")
+      ->check(CLI::IsMember({"quintic", "trapezoidal"}));
+  opt->duration_option = cmd->add_option("--duration", opt->duration,
+                                         "Duration [s]; without it, the shortest that respects --vmax/--amax");
+  cmd->add_option("--vmax", opt->vmax, "Speed limits per joint a,b,c [rad/s, m/s, rad/s]");
+  cmd->add_option("--amax", opt->amax, "Acceleration limits per joint a,b,c [rad/s^2, m/s^2, rad/s^2]");
+  cmd->add_option("--dt", opt->dt, "Sample interval [s] (default 0.01); the last sample is at the end time");
+  cmd->add_option("--out", opt->out, "Output trajectory CSV")->required();
+  cmd->callback([&action, opt]() { action = [opt]() { return run(*opt); }; });
+}
+
+}  // namespace rpr_tool

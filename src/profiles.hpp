@@ -1,0 +1,170 @@
+/// \file profiles.hpp
+/// \brief Point-to-point joint motions: the quintic (rest to rest, zero velocity and acceleration at both ends) and the
+/// trapezoidal velocity profile, all joints starting and arriving together.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "csv.hpp"
+#include "errors.hpp"
+#include "trajectory.hpp"
+
+namespace rpr_tool {
+
+enum class ProfileKind { quintic, trapezoidal };
+
+/// \brief What shapes the motion: a duration, per-joint limits, or both (docs/tool.md, "rpr trajectory").
+struct ProfileSpec {
+  ProfileKind kind = ProfileKind::quintic;
+  std::optional<double> duration;      ///< [s]
+  std::optional<rpr::Vector3d> vmax;   ///< per joint, > 0 [rad/s, m/s, rad/s]
+  std::optional<rpr::Vector3d> amax;   ///< per joint, > 0 [rad/s^2, m/s^2, rad/s^2]
+};
+
+/// \brief One joint's rest-to-rest motion over [0, T] by distance \p delta (signed).
+struct JointProfile {
+  ProfileKind kind = ProfileKind::quintic;
+  double delta = 0, T = 1;
+  double ta = 0, v = 0, a = 0;  ///< trapezoidal: blend time, cruise speed, acceleration (for |delta|)
+
+  /// Displacement from the start, velocity and acceleration at time t (clamped to [0, T]).
+  Point operator()(double t) const {
+    if (delta == 0) return {};
+    t = std::min(std::max(t, 0.0), T);
+    if (kind == ProfileKind::quintic) {
+      const double s = t / T;
+      return {delta * s * s * s * (10 - 15 * s + 6 * s * s), delta * 30 * s * s * (1 - s) * (1 - s) / T,
+              delta * 60 * s * (1 - s) * (1 - 2 * s) / (T * T)};
+    }
+    const double sign = delta > 0 ? 1 : -1;
+    Point p;
+    if (t < ta) {
+      p = {0.5 * a * t * t, a * t, a};
+    } else if (t <= T - ta) {
+      p = {0.5 * a * ta * ta + v * (t - ta), v, 0};
+    } else {
+      const double r = T - t;
+      p = {std::abs(delta) - 0.5 * a * r * r, a * r, -a};
+    }
+    if (t == T) p.y = std::abs(delta);
+    return {sign * p.y, sign * p.yd, sign * p.ydd};
+  }
+};
+
+namespace profile_detail {
+
+inline const char* unit(int j, bool speed, bool accel) {
+  if (j == 1) return accel ? "m/s^2" : (speed ? "m/s" : "m");
+  return accel ? "rad/s^2" : (speed ? "rad/s" : "rad");
+}
+
+inline std::string joint_move(int j, double distance) {
+  return "joint " + std::to_string(j + 1) + " (" + format_g(distance) + " " + unit(j, false, false) + ")";
+}
+
+/// The shortest duration of joint j's motion within the limits.
+inline double min_duration(ProfileKind kind, double D, const std::optional<double>& V, const std::optional<double>& A) {
+  if (D == 0) return 0;
+  if (kind == ProfileKind::quintic) {
+    double T = 0;
+    if (V) T = std::max(T, 15.0 * D / (8.0 * *V));              // peak speed 15 D / (8 T)
+    if (A) T = std::max(T, std::sqrt(10.0 * D / (std::sqrt(3.0) * *A)));  // peak acceleration 10 D / (sqrt(3) T^2)
+    return T;
+  }
+  if (V && A) return D >= *V * *V / *A ? D / *V + *V / *A : 2 * std::sqrt(D / *A);
+  if (A) return 2 * std::sqrt(D / *A);  // triangle
+  if (V) return 1.5 * D / *V;           // blends of T/3: cruise 1.5 D / T
+  return 0;
+}
+
+}  // namespace profile_detail
+
+/// \brief A planned point-to-point motion: its duration and each joint's profile.
+struct PointToPoint {
+  double T = 0;
+  std::array<JointProfile, 3> joints{};
+};
+
+/// \brief The joint motions from \p from to \p to: the duration given, or else the shortest that respects the limits
+/// (the slowest joint sets it, the others are slowed to arrive with it). Throws InputError if the duration is too
+/// short for a limit (naming the joint and the shortest duration) or if nothing moves and no duration is given,
+/// UsageError if the options fix no duration.
+inline PointToPoint plan_point_to_point(const rpr::Vector3d& from, const rpr::Vector3d& to,
+                                                       const ProfileSpec& spec) {
+  using namespace profile_detail;
+  auto limit = [](const std::optional<rpr::Vector3d>& v, int j) {
+    return v ? std::optional<double>((*v)(j)) : std::nullopt;
+  };
+  if (!spec.duration) {
+    if (spec.kind == ProfileKind::quintic && !spec.vmax && !spec.amax)
+      throw UsageError("--duration or --vmax/--amax: one of them must fix the duration of a quintic");
+    if (spec.kind == ProfileKind::trapezoidal && (!spec.vmax || !spec.amax))
+      throw UsageError("--duration, or both --vmax and --amax, must be given for a trapezoidal profile");
+  }
+  double T = 0;
+  if (spec.duration) {
+    T = *spec.duration;
+    for (int j = 0; j < 3; ++j) {
+      const double D = std::abs(to(j) - from(j));
+      const double Tmin = min_duration(spec.kind, D, limit(spec.vmax, j), limit(spec.amax, j));
+      if (T < Tmin * (1 - 1e-12))
+        throw InputError("--duration " + format_g(T) + " s is too short for " + joint_move(j, to(j) - from(j)) +
+                         " within --vmax/--amax: it needs at least " + format_up(Tmin) + " s");
+    }
+  } else {
+    for (int j = 0; j < 3; ++j)
+      T = std::max(T, min_duration(spec.kind, std::abs(to(j) - from(j)), limit(spec.vmax, j), limit(spec.amax, j)));
+    if (T == 0) throw InputError("the start and the target are the same: give --duration for a motion at rest");
+  }
+  PointToPoint out;
+  out.T = T;
+  for (int j = 0; j < 3; ++j) {
+    JointProfile& p = out.joints[static_cast<std::size_t>(j)];
+    p.kind = spec.kind;
+    p.delta = to(j) - from(j);
+    p.T = T;
+    const double D = std::abs(p.delta);
+    if (spec.kind != ProfileKind::trapezoidal || D == 0) continue;
+    if (spec.amax) {
+      // Accelerate at amax for ta, cruise at v: D = v (T - v / a); the smaller root.
+      const double a = (*spec.amax)(j);
+      const double disc = std::max(0.0, a * a * T * T - 4 * a * D);
+      p.a = a;
+      p.v = (a * T - std::sqrt(disc)) / 2;
+      p.ta = p.v / a;
+    } else {
+      p.ta = T / 3;
+      p.v = 1.5 * D / T;
+      p.a = p.v / p.ta;
+    }
+  }
+  return out;
+}
+
+/// \brief Samples the motion at t = 0, dt, 2 dt, ... and at its end T (the last step may be shorter; a step
+/// shorter than 1e-9 dt is merged into the one before).
+inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointToPoint& motion, double dt) {
+  Trajectory traj;
+  const double T = motion.T;
+  const long steps = std::max(1L, static_cast<long>(std::ceil(T / dt - 1e-9)));
+  for (long k = 0; k <= steps; ++k) {
+    const double t = k == steps ? T : static_cast<double>(k) * dt;
+    rpr::Vector3d q, qd, qdd;
+    for (int j = 0; j < 3; ++j) {
+      const Point p = motion.joints[static_cast<std::size_t>(j)](t);
+      q(j) = from(j) + p.y;
+      qd(j) = p.yd;
+      qdd(j) = p.ydd;
+    }
+    traj.t.push_back(t);
+    traj.q.push_back(q);
+    traj.qd.push_back(qd);
+    traj.qdd.push_back(qdd);
+  }
+  return traj;
+}
+
+}  // namespace rpr_tool
