@@ -36,6 +36,18 @@ int main(int argc, char** argv) {
   rpr_tool::add_check_command(app, action);
 
   std::string command = "rpr";
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == argv[1];
+    }
+    if (!known) {
+      report("rpr: unknown command '" + std::string(argv[1]) + "' (the commands are: " + names + ") (see rpr --help)");
+      return rpr_tool::kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
     for (const CLI::App* sub : app.get_subcommands()) command += " " + sub->get_name();

@@ -14,3 +14,17 @@ target_compile_definitions(rpr_tool_tests PRIVATE
   RPR_TOOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data/tool"
   RPR_TOOL_TEST_WORK_DIR="${RPR_TOOL_TEST_WORK_DIR}")
 catch_discover_tests(rpr_tool_tests TEST_PREFIX "tool: ")
+
+# End-to-end: runs the built rpr program (its path compiled in) in scratch directories under work/.
+add_executable(rpr_tool_cli_tests ../test_main.cpp test_cli.cpp)
+target_include_directories(rpr_tool_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(rpr_tool_cli_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(rpr_tool_cli_tests PRIVATE
+  RPR_TOOL_EXE="$<TARGET_FILE:rpr_tool>"
+  RPR_TOOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data/tool"
+  RPR_TOOL_TEST_WORK_DIR="${RPR_TOOL_TEST_WORK_DIR}")
+if(RPR_TOOL_HAS_SIMULATE)
+  target_compile_definitions(rpr_tool_cli_tests PRIVATE RPR_TOOL_HAS_SIMULATE)
+endif()
+add_dependencies(rpr_tool_cli_tests rpr_tool)
+catch_discover_tests(rpr_tool_cli_tests TEST_PREFIX "tool: ")

@@ -1,0 +1,310 @@
+// End-to-end tests of the rpr program: each command on good input, and each kind of bad input (exit code, one line
+// on stderr naming the file and the field or line, no output file left behind).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <functional>
+
+#include "csv.hpp"
+#include "loads.hpp"
+#include "model_json.hpp"
+#include "tool_test_support.hpp"
+#include "trajectory.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using rpr_tool_test::run_rpr;
+using rpr_tool_test::RunResult;
+using rpr_tool_test::write_file;
+
+#ifdef RPR_TOOL_HAS_SIMULATE
+#define RPR_COMMANDS "loads, trajectory, simulate, check"
+#else
+#define RPR_COMMANDS "loads, trajectory, check"
+#endif
+
+namespace {
+
+/// Runs \p args in \p dir and checks: exit code \p code, exactly one line on stderr equal to \p line (or starting with
+/// it if \p prefix), and the directory's files unchanged (no output, no temporary left).
+void expect_failure(const fs::path& dir, const std::string& args, int code, const std::string& line,
+                    bool prefix = false) {
+  auto before = rpr_tool_test::list_dir(dir);
+  const RunResult r = run_rpr(dir, args);
+  INFO("rpr " << args << "\nstderr: " << r.err);
+  CHECK(r.exit_code == code);
+  const auto lines = r.err_lines();
+  REQUIRE(lines.size() == 1);
+  if (prefix)
+    CHECK(lines[0].rfind(line, 0) == 0);
+  else
+    CHECK(lines[0] == line);
+  auto after = rpr_tool_test::list_dir(dir);
+  std::sort(before.begin(), before.end());
+  std::sort(after.begin(), after.end());
+  CHECK(after == before);
+}
+
+void expect_success(const fs::path& dir, const std::string& args, RunResult* result = nullptr) {
+  const RunResult r = run_rpr(dir, args);
+  INFO("rpr " << args << "\nstderr: " << r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.empty());
+  if (result) *result = r;
+}
+
+json builtin_json(int scheme) { return json::parse(rpr_tool::model_to_json(rpr_tool::builtin_model(scheme)).dump()); }
+
+std::string csv_line(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ",") + rpr_tool::format_g(x);
+  return s + "\n";
+}
+
+}  // namespace
+
+TEST_CASE("cli: --help of every command exits 0", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_help");
+  for (const char* cmd : {"", "loads ", "trajectory ", "check ", "simulate "}) {
+#ifndef RPR_TOOL_HAS_SIMULATE
+    if (std::string(cmd) == "simulate ") continue;
+#endif
+    RunResult r;
+    expect_success(dir, std::string(cmd) + "--help", &r);
+    CHECK(r.out.find("Usage: rpr") != std::string::npos);
+  }
+  RunResult r;
+  expect_success(dir, "--version", &r);
+  CHECK(r.out.rfind("rpr ", 0) == 0);
+}
+
+TEST_CASE("cli: check prints the model with its defaults and derived figures", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_check");
+  RunResult r;
+  expect_success(dir, "check --model '" + rpr_tool_test::data_file("model_minimal.json").string() + "'", &r);
+  const json doc = json::parse(r.out);
+  const json& m = doc["model"];
+  CHECK(m["scheme"] == 2);
+  CHECK(m["gravity"] == json::array({0.0, 0.0, -9.81}));
+  CHECK(m["payload"] == json::parse(R"({"mass": 0.0, "com": [0.0, 0.0, 0.0], "inertia": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]})"));
+  for (int j = 0; j < 3; ++j)
+    CHECK(m["drives"][j] == json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0})"));
+  CHECK(m["friction_regularisation"] == 0.001);
+  const json& d = doc["derived"];
+  CHECK(d["total_mass"].get<double>() == Approx(19.0));
+  CHECK(d["gripper_at_zero"] == json::array({0.0, 0.7, 0.0}));  // l2 + l3 along +y, at q2 = 0
+  CHECK(d["reach"]["radius"] == json::array({0.10000000000000003, 0.7}));
+  CHECK(d["mass_matrix_at_zero"].size() == 3);
+
+  // --out writes the filled-in model, which reads back to the same model.
+  expect_success(dir, "check --scheme 3 --out full.json", &r);
+  RunResult again;
+  expect_success(dir, "check --model full.json", &again);
+  CHECK(again.out == r.out);
+  CHECK(json::parse(rpr_tool_test::read_file(dir / "full.json")) == json::parse(r.out)["model"]);
+}
+
+TEST_CASE("cli: the main job - trajectory then loads", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_main_job");
+  RunResult r;
+  expect_success(dir, "trajectory --from 0,0.3,0 --to 1.5,0.6,0.8 --duration 1.5 --dt 0.01 --out traj.csv", &r);
+  CHECK(r.out.find("151 samples") != std::string::npos);
+  expect_success(dir, "loads --scheme 1 --trajectory traj.csv --out loads.csv", &r);
+  CHECK(rpr_tool_test::read_file(dir / "loads.csv")
+            .rfind("t,tau1,tau2,tau3,motor1,motor2,motor3,speed1,speed2,speed3,power1,power2,power3\n", 0) == 0);
+  for (const char* row : {"\n1 ", "\n2 ", "\n3 ", "peak |M_D|", "RMS M_D", "peak |n qd|", "peak |P|"})
+    CHECK(r.out.find(row) != std::string::npos);
+
+  // The CSV is the library's inverse dynamics, to the last bit.
+  const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
+  const rpr_tool::CsvTable loads = rpr_tool::read_csv((dir / "loads.csv").string());
+  REQUIRE(loads.rows.size() == traj.size());
+  const rpr_tool::ModelDescription m = rpr_tool::builtin_model(1);
+  const rpr_tool::LoadsTable expected = rpr_tool::compute_loads(m, traj);
+  for (std::size_t k = 0; k < traj.size(); ++k) {
+    CHECK(loads.rows[k][0] == traj.t[k]);
+    for (int j = 0; j < 3; ++j) {
+      CHECK(loads.rows[k][1 + static_cast<std::size_t>(j)] == expected.tau[k](j));
+      CHECK(loads.rows[k][4 + static_cast<std::size_t>(j)] == expected.motor[k](j));
+      CHECK(loads.rows[k][7 + static_cast<std::size_t>(j)] == expected.speed[k](j));
+      CHECK(loads.rows[k][10 + static_cast<std::size_t>(j)] == expected.power[k](j));
+    }
+  }
+  // Without --out: the summary only.
+  expect_success(dir, "loads --scheme 1 --trajectory traj.csv", &r);
+  CHECK(r.out.find("peak |M_D|") != std::string::npos);
+}
+
+TEST_CASE("cli: loads of a positions-only cubic motion equal those of the exact motion", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_positions_only");
+  const double a[3] = {0.1, 0.3, -0.2}, b[3] = {0.5, -0.1, 0.2}, c[3] = {-0.3, 0.2, 0.9}, d[3] = {0.8, -0.05, -0.4};
+  std::string pos = "t,q1,q2,q3\n", full = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n";
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 0.02 * k;
+    std::vector<double> q{t}, qd, qdd;
+    for (int j = 0; j < 3; ++j) {
+      q.push_back(a[j] + t * (b[j] + t * (c[j] + t * d[j])));
+      qd.push_back(b[j] + t * (2 * c[j] + 3 * d[j] * t));
+      qdd.push_back(2 * c[j] + 6 * d[j] * t);
+    }
+    pos += csv_line(q);
+    q.insert(q.end(), qd.begin(), qd.end());
+    q.insert(q.end(), qdd.begin(), qdd.end());
+    full += csv_line(q);
+  }
+  write_file(dir / "pos.csv", pos);
+  write_file(dir / "full.csv", full);
+  const std::string model = "--model '" + rpr_tool_test::data_file("arm_scheme3.json").string() + "'";
+  RunResult r;
+  expect_success(dir, "loads " + model + " --trajectory pos.csv --out a.csv", &r);
+  CHECK(r.out.find("derived by a not-a-knot cubic spline") != std::string::npos);
+  expect_success(dir, "loads " + model + " --trajectory full.csv --out b.csv");
+  const rpr_tool::CsvTable A = rpr_tool::read_csv((dir / "a.csv").string());
+  const rpr_tool::CsvTable B = rpr_tool::read_csv((dir / "b.csv").string());
+  REQUIRE(A.rows.size() == B.rows.size());
+  for (std::size_t k = 0; k < A.rows.size(); ++k)
+    for (std::size_t i = 0; i < A.header.size(); ++i) {
+      INFO("row " << k << " column " << A.header[i]);
+      CHECK(A.rows[k][i] == Approx(B.rows[k][i]).margin(1e-7 * (1 + std::abs(B.rows[k][i]))));
+    }
+}
+
+TEST_CASE("cli: trajectory to gripper positions by inverse kinematics", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_xyz");
+  for (int scheme = 1; scheme <= 3; ++scheme) {
+    const rpr::Vector3d from = scheme == 3 ? rpr::Vector3d(0.2, 0.6, 0.9) : rpr::Vector3d(0.3, 0.5, 0.2);
+    const rpr::Vector3d to = scheme == 3 ? rpr::Vector3d(-0.5, 0.4, 1.0) : rpr::Vector3d(-0.4, 0.6, 0.6);
+    auto arg = [](const rpr::Vector3d& v) {
+      return rpr_tool::format_g(v(0)) + "," + rpr_tool::format_g(v(1)) + "," + rpr_tool::format_g(v(2));
+    };
+    RunResult r;
+    expect_success(dir,
+                   "trajectory --scheme " + std::to_string(scheme) + " --from-xyz " + arg(from) + " --to-xyz " +
+                       arg(to) + " --profile trapezoidal --duration 2 --out xyz.csv",
+                   &r);
+    CHECK(r.out.find("gripper from") != std::string::npos);
+    const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "xyz.csv").string());
+    rpr::with_model(scheme, rpr_tool::builtin_model(scheme).parameters, [&](const auto& model) {
+      CHECK((rpr::gripper_position(model, traj.q.front()) - from).norm() < 1e-12);
+      CHECK((rpr::gripper_position(model, traj.q.back()) - to).norm() < 1e-12);
+      return 0;
+    });
+    CHECK(traj.t.back() == 2.0);
+  }
+  // A joint start and a gripper target.
+  expect_success(dir, "trajectory --scheme 2 --from 0,0,0 --to-xyz 0.2,0.5,0.3 --duration 1 --out mixed.csv");
+}
+
+TEST_CASE("cli: a bad model file - exit 1 - one line naming file and field - no output", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_bad_model");
+  write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
+  struct Case {
+    std::string text;
+    std::string message;  // after "model.json: "
+  };
+  auto with = [](const std::function<void(json&)>& f) {
+    json j = builtin_json(1);
+    f(j);
+    return j.dump(2);
+  };
+  const std::vector<Case> cases = {
+      {"{\"scheme\": 1,\n \"lengths\": [1, 1, 1]\n", "invalid JSON: parse error at line 3, column 1: syntax error "
+                                                    "while parsing object - unexpected end of input; expected '}'"},
+      {"", "invalid JSON: parse error at line 1, column 1: syntax error while parsing value - unexpected end of input; "
+           "expected '[', '{', or a literal"},
+      {with([](json& j) { j["payload"]["mas"] = 1; }), "payload.mas: unknown key (payload has mass, com, inertia)"},
+      {with([](json& j) { j["links"][1]["mass"] = "heavy"; }),
+       "links[1].mass: must be a number (got a string (\"heavy\"))"},
+      {with([](json& j) { j["links"][2]["com"] = {0, 0}; }),
+       "links[2].com: must be an array of 3 numbers (got an array of 2 elements)"},
+      {with([](json& j) { j["links"][1]["mass"] = -1; }), "links[1].mass: must be > 0 (got -1)"},
+      {with([](json& j) { j["links"][0]["inertia"] = {1, 1, 3, 0, 0, 0}; }),
+       "links[0].inertia: principal moments violate the triangle inequality (1 + 1 < 3)"},
+      {with([](json& j) { j["drives"][1]["gear_ratio"] = 0; }), "drives[1].gear_ratio: must be non-zero"},
+      {"{\"scheme\": 1, \"scheme\": 2}", "scheme: duplicate key"},
+  };
+  for (const Case& c : cases) {
+    write_file(dir / "model.json", c.text);
+    expect_failure(dir, "loads --model model.json --trajectory traj.csv --out loads.csv", 1,
+                   "model.json: " + c.message);
+    expect_failure(dir, "check --model model.json --out checked.json", 1, "model.json: " + c.message);
+  }
+  expect_failure(dir, "check --model missing.json", 1, "missing.json: cannot open: No such file or directory");
+}
+
+TEST_CASE("cli: a bad trajectory CSV - exit 1 - one line naming file and line - no output", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_bad_csv");
+  const std::string head = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n";
+  std::string good;
+  for (int k = 0; k < 20; ++k) good += csv_line({0.01 * k, 0.1 * k, 0.3, 0, 0, 0, 0, 0, 0, 0});
+  struct Case {
+    std::string text, message;
+  };
+  const std::vector<Case> cases = {
+      {"t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,dqq3\n" + good,
+       "traj.csv:1: header: unknown column 'dqq3' (expected t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3 or t,q1,q2,q3)"},
+      {"t,q1,q3\n0,0,0\n1,1,1\n", "traj.csv:1: header: missing column q2"},
+      {head + good + "0.2,0,0,0,0,0,0,0,abc,0\n", "traj.csv:22: column ddq2: not a number ('abc')"},
+      {head + good + "0.2,0,0,0,0,0,0,0,1e400,0\n", "traj.csv:22: column ddq2: not a finite number ('1e400')"},
+      {head + good + "0.2,0,0,0,0,0,nan,0,0,0\n", "traj.csv:22: column dq3: not a finite number ('nan')"},
+      {head + good + "0.2,0,0,0,0,0,0,0,0\n", "traj.csv:22: expected 10 fields, got 9"},
+      {head + good + "0.19,0,0,0,0,0,0,0,0,0\n", "traj.csv:22: column t: not increasing (0.19 after 0.19)"},
+      {head + good + "0.1,0,0,0,0,0,0,0,0,0\n", "traj.csv:22: column t: not increasing (0.1 after 0.19)"},
+      {"", "traj.csv: empty file (expected a header line of column names)"},
+      {head, "traj.csv: no data rows after the header"},
+  };
+  for (const Case& c : cases) {
+    write_file(dir / "traj.csv", c.text);
+    expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out loads.csv", 1, c.message);
+  }
+  expect_failure(dir, "loads --scheme 1 --trajectory nothere.csv --out loads.csv", 1,
+                 "nothere.csv: cannot open: No such file or directory");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out no/such/dir/loads.csv", 1,
+                 "traj.csv: no data rows after the header");
+  write_file(dir / "traj.csv", head + good);
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out no/such/dir/loads.csv", 1,
+                 "no/such/dir/loads.csv: cannot create the output file: No such file or directory");
+}
+
+TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_usage");
+  write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "rpr: A subcommand is required (see rpr --help)"},
+      {"frobnicate", "rpr: unknown command 'frobnicate' (the commands are: " RPR_COMMANDS ") (see rpr --help)"},
+      {"loads --scheme 1", "rpr loads: --trajectory is required (see rpr loads --help)"},
+      {"loads --trajectory traj.csv --out loads.csv", "rpr loads: --model FILE or --scheme N is required (see rpr loads --help)"},
+      {"loads --scheme 4 --trajectory traj.csv", "rpr loads: --scheme: Value 4 not in range 1 to 3 (see rpr loads --help)"},
+      {"loads --scheme x --trajectory traj.csv", "rpr loads: --scheme: Value x not in range 1 to 3 (see rpr loads --help)"},
+      {"loads --model m.json --scheme 1 --trajectory traj.csv", "rpr loads: --model excludes --scheme (see rpr loads --help)"},
+      {"loads --scheme 1 --trajectory traj.csv --bogus",
+       "rpr loads: The following argument was not expected: --bogus (see rpr loads --help)"},
+      {"trajectory --from 0,0 --to 1,1,1 --duration 1 --out t.csv",
+       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory --help)"},
+      {"trajectory --from 0,a,0 --to 1,1,1 --duration 1 --out t.csv",
+       "rpr trajectory: --from: value 2: not a number ('a') (see rpr trajectory --help)"},
+      {"trajectory --from 0,0,0 --to 1,1,1 --duration -1 --out t.csv",
+       "rpr trajectory: --duration: must be a number > 0 (got -1) (see rpr trajectory --help)"},
+      {"trajectory --from 0,0,0 --to 1,1,1 --out t.csv",
+       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr trajectory --help)"},
+      {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --profile cubic --out t.csv",
+       "rpr trajectory: --profile: cubic not in {quintic,trapezoidal} (see rpr trajectory --help)"},
+      {"trajectory --from 0,0,0 --to-xyz 1,1,1 --duration 1 --out t.csv",
+       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr trajectory --help)"},
+      {"trajectory --to 1,1,1 --duration 1 --out t.csv",
+       "rpr trajectory: give one of --from (joints) or --from-xyz (gripper) (see rpr trajectory --help)"},
+      {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --vmax 1,0,1 --out t.csv",
+       "rpr trajectory: --vmax: value 2 must be > 0 (got 0) (see rpr trajectory --help)"},
+      {"check", "rpr check: --model FILE or --scheme N is required (see rpr check --help)"},
+  };
+  for (const auto& c : cases) expect_failure(dir, c.first, 2, c.second);
+}
+
+TEST_CASE("cli: impossible requests - exit 1 - no output", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_impossible");
+  expect_failure(dir, "trajectory --scheme 3 --from 0,0.5,0 --to-xyz 0,0.5,3 --duration 1 --out t.csv", 1,
+                 "--to-xyz: (0, 0.5, 3) is out of reach: its height 3 m must lie in [l1 - l3, l1 + l3] = [0.45, 1.15] m");
+  expect_failure(dir, "trajectory --from 0,0,0 --to 2,0,0 --duration 1 --vmax 1,1,1 --out t.csv", 1,
+                 "--duration 1 s is too short for joint 1 (2 rad) within --vmax/--amax: it needs at least 3.75 s");
+  expect_failure(dir, "trajectory --from 0,0,0 --to 0,0,0 --vmax 1,1,1 --out t.csv", 1,
+                 "the start and the target are the same: give --duration for a motion at rest");
+}

@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""Plots the CSV files of the rpr tool (docs/tool.md) to a PNG: joint motion and motor torques.
+
+    python3 tools/plot_csv.py traj.csv loads.csv -o loads.png [--title TEXT]
+    python3 tools/plot_csv.py sim.csv -o sim.png
+
+Give one or more CSV files written by `rpr trajectory`, `rpr loads` or `rpr simulate`; their columns are taken by
+name (a later file's column of the same name is ignored). Panels, where the columns exist:
+  revolute joints q1, q3 [rad] | slide q2 [m]
+  motor torques motor1..3 [N m] | motor power power1..3 [W] (else joint velocities dq1..dq3)
+Needs numpy and matplotlib (pip install matplotlib); the build and the tests never need this script.
+"""
+import argparse
+import sys
+
+import numpy as np
+
+
+def read(path):
+    try:
+        data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
+    except (OSError, ValueError) as e:
+        sys.exit(f"{path}: {e}")
+    if data.shape == ():
+        data = data.reshape(1)
+    return {name: data[name] for name in data.dtype.names}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("csv", nargs="+", help="CSV files of rpr trajectory, loads or simulate")
+    ap.add_argument("-o", "--out", required=True, help="output PNG")
+    ap.add_argument("--title", default=None, help="figure title")
+    args = ap.parse_args()
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    # (t, column) per name: each file keeps its own time axis.
+    series = {}
+    for path in args.csv:
+        cols = read(path)
+        if "t" not in cols:
+            sys.exit(f"{path}: no column t")
+        for name, values in cols.items():
+            if name != "t" and name not in series:
+                series[name] = (cols["t"], values)
+
+    def plot(ax, names, labels, ylabel, title):
+        drawn = False
+        for name, label in zip(names, labels):
+            if name in series:
+                t, y = series[name]
+                ax.plot(t, y, label=label)
+                drawn = True
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+        if drawn:
+            ax.legend(fontsize=8)
+        else:
+            ax.text(0.5, 0.5, "no data", ha="center", va="center", transform=ax.transAxes)
+        return drawn
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), constrained_layout=True)
+    plot(axes[0, 0], ["q1", "q3"], ["q1", "q3"], "angle [rad]", "Revolute joints")
+    plot(axes[0, 1], ["q2"], ["q2"], "position [m]", "Slide (joint 2)")
+    plot(axes[1, 0], ["motor1", "motor2", "motor3"], ["drive 1", "drive 2", "drive 3"], "M_D [N m]",
+         "Motor torques")
+    if any(f"power{j}" in series for j in (1, 2, 3)):
+        plot(axes[1, 1], ["power1", "power2", "power3"], ["drive 1", "drive 2", "drive 3"], "P [W]",
+             "Motor mechanical power M_D n qd")
+    else:
+        plot(axes[1, 1], ["dq1", "dq2", "dq3"], ["dq1 [rad/s]", "dq2 [m/s]", "dq3 [rad/s]"], "velocity",
+             "Joint velocities")
+    if args.title:
+        fig.suptitle(args.title)
+    fig.savefig(args.out, dpi=100)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
