@@ -16,6 +16,7 @@ struct LoadsOptions {
   ModelChoice model;
   std::string trajectory;
   std::string out;
+  std::string friction = "exact";
 };
 
 void print_summary(const LoadsTable& loads, const Trajectory& traj, const std::string& model_name,
@@ -49,12 +50,17 @@ void add_loads_command(CLI::App& app, Action& action) {
       ->required();
   cmd->add_option("--out", opt->out,
                   "Write t,tau1,tau2,tau3,motor1,motor2,motor3,speed1,speed2,speed3,power1,power2,power3 here (CSV)");
+  cmd->add_option("--friction", opt->friction,
+                  "Coulomb friction sign: exact (default, sgn 0 = 0) or smooth (as rpr simulate: v / sqrt(v^2 + "
+                  "v_eps^2), v_eps the model's friction_regularisation)")
+      ->check(CLI::IsMember({"exact", "smooth"}));
   cmd->callback([&action, opt]() {
     action = [opt]() {
       if (!opt->model.given()) throw UsageError("--model FILE or --scheme N is required");
       const ModelDescription m = opt->model.load();
       const Trajectory traj = read_trajectory_csv(opt->trajectory);
-      const LoadsTable loads = compute_loads(m, traj);
+      const LoadsTable loads = compute_loads(
+          m, traj, opt->friction == "smooth" ? rpr::FrictionSign::smooth : rpr::FrictionSign::exact);
       if (!opt->out.empty()) {
         AtomicOutput out(opt->out);
         write_loads_csv(out.file(), loads);
@@ -63,7 +69,8 @@ void add_loads_command(CLI::App& app, Action& action) {
       const std::string model_name =
           opt->model.file.empty() ? "built-in model of scheme " + std::to_string(m.scheme)
                                   : opt->model.file + " (scheme " + std::to_string(m.scheme) + ")";
-      print_summary(loads, traj, model_name, opt->trajectory);
+      print_summary(loads, traj, model_name + (opt->friction == "smooth" ? ", smooth friction sign" : ""),
+                    opt->trajectory);
       return 0;
     };
   });

@@ -20,15 +20,17 @@ struct LoadsTable {
   std::vector<rpr::Vector3d> tau, motor, speed, power;
 };
 
-/// \brief Inverse dynamics at every sample of \p traj (exact friction sign, sgn 0 = 0).
-inline LoadsTable compute_loads(const ModelDescription& m, const Trajectory& traj) {
+/// \brief Inverse dynamics at every sample of \p traj, with the exact friction sign (sgn 0 = 0) by default, or the
+/// smooth one of the simulation (v / sqrt(v^2 + v_eps^2), v_eps the model's friction_regularisation).
+inline LoadsTable compute_loads(const ModelDescription& m, const Trajectory& traj,
+                                rpr::FrictionSign friction = rpr::FrictionSign::exact) {
   LoadsTable out;
   out.t = traj.t;
   rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
     rpr::Vector3d n;
     for (int j = 0; j < 3; ++j) n(j) = model.parameters().drives[static_cast<std::size_t>(j)].gear_ratio;
     for (std::size_t k = 0; k < traj.size(); ++k) {
-      const rpr::Vector3d tau = rpr::inverse_dynamics(model, traj.q[k], traj.qd[k], traj.qdd[k]);
+      const rpr::Vector3d tau = rpr::inverse_dynamics(model, traj.q[k], traj.qd[k], traj.qdd[k], friction);
       const rpr::Vector3d motor = rpr::motor_torques(model, tau);
       const rpr::Vector3d speed = n.cwiseProduct(traj.qd[k]);
       out.tau.push_back(tau);

@@ -132,6 +132,15 @@ TEST_CASE("cli: the main job - trajectory then loads", "[tool][cli]") {
   // Without --out: the summary only.
   expect_success(dir, "loads --scheme 1 --trajectory traj.csv", &r);
   CHECK(r.out.find("peak |M_D|") != std::string::npos);
+  // The smooth friction sign of the simulation, on request: the same as the exact one but where a joint is slow.
+  expect_success(dir, "loads --scheme 1 --trajectory traj.csv --friction smooth --out smooth.csv", &r);
+  CHECK(r.out.find("smooth friction sign") != std::string::npos);
+  const rpr_tool::CsvTable smooth = rpr_tool::read_csv((dir / "smooth.csv").string());
+  const std::size_t mid = traj.size() / 2;
+  for (std::size_t i = 1; i < 7; ++i) {
+    CHECK(smooth.rows[0][i] == loads.rows[0][i]);  // at rest both signs are 0
+    CHECK(smooth.rows[mid][i] == Approx(loads.rows[mid][i]).epsilon(1e-4));
+  }
 }
 
 TEST_CASE("cli: loads of a positions-only cubic motion equal those of the exact motion", "[tool][cli]") {
