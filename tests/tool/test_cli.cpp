@@ -317,3 +317,146 @@ TEST_CASE("cli: impossible requests - exit 1 - no output", "[tool][cli]") {
   expect_failure(dir, "trajectory --from 0,0,0 --to 0,0,0 --vmax 1,1,1 --out t.csv", 1,
                  "the start and the target are the same: give --duration for a motion at rest");
 }
+
+#ifdef RPR_TOOL_HAS_SIMULATE
+
+namespace {
+
+/// A model file in \p dir: the built-in model of \p scheme, without friction if \p frictionless.
+std::string write_model(const fs::path& dir, int scheme, bool frictionless) {
+  json j = builtin_json(scheme);
+  if (frictionless)
+    for (auto& d : j["drives"]) d["viscous"] = d["coulomb"] = 0.0;
+  const std::string name = "model" + std::to_string(scheme) + (frictionless ? "_frictionless" : "") + ".json";
+  write_file(dir / name, j.dump(2));
+  return name;
+}
+
+/// Largest |q_sim(t) - q_traj(t)| over the rows of \p sim (times that are samples of \p traj).
+double max_position_error(const rpr_tool::CsvTable& sim, const rpr_tool::Trajectory& traj) {
+  double e = 0;
+  for (const auto& row : sim.rows) {
+    const auto it = std::lower_bound(traj.t.begin(), traj.t.end(), row[0] - 1e-12);
+    REQUIRE(it != traj.t.end());
+    REQUIRE(std::abs(*it - row[0]) < 1e-12);
+    const rpr::Vector3d& q = traj.q[static_cast<std::size_t>(it - traj.t.begin())];
+    for (int j = 0; j < 3; ++j) e = std::max(e, std::abs(row[1 + static_cast<std::size_t>(j)] - q(j)));
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_simulate_basic");
+  // Scheme 2 without drives: the vertical slide falls freely, links 1 and 3 stay (gravity has no torque on them).
+  const std::string minimal = "--model '" + rpr_tool_test::data_file("model_minimal.json").string() + "'";
+  RunResult r;
+  expect_success(dir, "simulate " + minimal + " --duration 0.5 --out sim.csv", &r);
+  const rpr_tool::CsvTable sim = rpr_tool::read_csv((dir / "sim.csv").string());
+  CHECK(sim.header == std::vector<std::string>{"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
+  REQUIRE(sim.rows.size() == 51);
+  for (std::size_t k = 0; k < sim.rows.size(); ++k) {
+    const double t = 0.01 * static_cast<double>(k);
+    CHECK(sim.rows[k][0] == Approx(t).margin(1e-12));
+    CHECK(sim.rows[k][2] == Approx(-9.81 * t * t / 2).margin(1e-7));
+    CHECK(sim.rows[k][5] == Approx(-9.81 * t).margin(1e-7));
+    CHECK(std::abs(sim.rows[k][1]) < 1e-9);
+    CHECK(std::abs(sim.rows[k][3]) < 1e-9);
+    CHECK(sim.rows[k][7] == 0);
+  }
+  CHECK(sim.rows.back()[0] == 0.5);
+  // Constant torques are applied as given; --dt-out sets the rows.
+  expect_success(dir, "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
+  const rpr_tool::CsvTable c = rpr_tool::read_csv((dir / "c.csv").string());
+  REQUIRE(c.rows.size() == 5);
+  for (const auto& row : c.rows) {
+    CHECK(row[7] == 0.1);
+    CHECK(row[8] == 0.06);
+    CHECK(row[9] == -0.01);
+  }
+  CHECK(c.rows[0][2] == 0.4);
+  CHECK(c.rows.back()[4] > 0);  // joint 1 accelerates in the direction of its torque
+}
+
+TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate reproduces the motion", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_round_trip");
+  for (int scheme = 1; scheme <= 3; ++scheme) {
+    for (bool frictionless : {true, false}) {
+      INFO("scheme " << scheme << (frictionless ? " without friction" : " with friction (smooth sign)"));
+      const std::string model = write_model(dir, scheme, frictionless);
+      const std::string from = scheme == 3 ? "0,0.5,0" : "0,0.4,0", to = scheme == 3 ? "0.8,0.6,0.4" : "0.8,0.5,0.4";
+      expect_success(dir, "trajectory --from " + from + " --to " + to + " --duration 1 --dt 0.001 --out traj.csv");
+      // With friction, loads takes the simulation's smooth sign, so that the two models agree near rest too.
+      expect_success(dir, "loads --model " + model + " --trajectory traj.csv --out loads.csv" +
+                              (frictionless ? "" : " --friction smooth"));
+      expect_success(dir, "simulate --model " + model + " --q0 " + from +
+                              " --motor-csv loads.csv --rtol 1e-10 --atol 1e-12 --dt-out 0.01 --out sim.csv");
+      const rpr_tool::CsvTable sim = rpr_tool::read_csv((dir / "sim.csv").string());
+      const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
+      CHECK(sim.rows.size() == 101);
+      CHECK(sim.rows.back()[0] == 1.0);  // the duration defaults to the motor CSV's last time
+      CHECK(max_position_error(sim, traj) < 1e-4);
+    }
+  }
+}
+
+TEST_CASE("cli: simulate --track follows a trajectory by computed torque", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_track");
+  expect_success(dir, "trajectory --from 0,0.4,0 --to 1,0.6,0.5 --profile trapezoidal --vmax 2,1,2 --amax 4,2,4 "
+                      "--dt 0.005 --out traj.csv");
+  const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
+  // Starting on the reference (the default): it stays on it.
+  expect_success(dir, "simulate --scheme 1 --track traj.csv --dt-out 0.005 --out on.csv");
+  CHECK(max_position_error(rpr_tool::read_csv((dir / "on.csv").string()), traj) < 1e-6);
+  // Starting off it: the error decays as (1 + 20 t) exp(-20 t) (Kp = 400, Kd = 40) and the arm ends at the target.
+  expect_success(dir, "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --duration 2 --out off.csv");
+  const rpr_tool::CsvTable off = rpr_tool::read_csv((dir / "off.csv").string());
+  CHECK(std::abs(off.rows[0][1] - 0.05) < 1e-15);
+  for (int j = 0; j < 3; ++j) CHECK(off.rows.back()[1 + static_cast<std::size_t>(j)] == Approx(traj.q.back()(j)).margin(1e-6));
+  // Softer gains: still converges.
+  expect_success(dir, "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --kp 100,100,100 --kd 20,20,20 "
+                      "--duration 3 --out soft.csv");
+}
+
+TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_simulate_errors");
+  write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
+  write_file(dir / "motors.csv", "t,motor1,motor2\n0,0,0\n1,0,0\n");
+  write_file(dir / "motors_bad.csv", "t,motor1,motor2,motor3\n0,0,0,0\n1,0,x,0\n");
+  const std::string see = " (see rpr simulate --help)";
+  const std::vector<std::pair<std::string, std::string>> usage = {
+      {"simulate --scheme 1 --out s.csv", "rpr simulate: --duration is required (it defaults to the file's last time "
+                                          "only with --motor-csv or --track)" + see},
+      {"simulate --scheme 1 --duration 1", "rpr simulate: --out is required" + see},
+      {"simulate --scheme 1 --duration 1 --q0 1,2 --out s.csv",
+       "rpr simulate: --q0: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '1,2')" + see},
+      {"simulate --scheme 1 --duration 0 --out s.csv", "rpr simulate: --duration: must be a number > 0 (got 0)" + see},
+      {"simulate --scheme 1 --duration 1 --rtol 0 --out s.csv", "rpr simulate: --rtol: must be a number > 0 (got 0)" + see},
+      {"simulate --scheme 1 --duration 1 --atol 1,1,1,1,1 --out s.csv",
+       "rpr simulate: --atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got 5)" + see},
+      {"simulate --scheme 1 --duration 1 --torque 1,1,1 --track traj.csv --out s.csv",
+       "rpr simulate: give at most one of --torque, --motor-csv and --track" + see},
+      {"simulate --scheme 1 --duration 1 --kp 1,1,1 --out s.csv", "rpr simulate: --kp and --kd go with --track" + see},
+      {"simulate --scheme 1 --duration 1 --integrator euler --out s.csv",
+       "rpr simulate: --integrator: euler not in {cvode_bdf,cvode_adams,rk4,semi_implicit_euler}" + see},
+  };
+  for (const auto& c : usage) expect_failure(dir, c.first, 2, c.second);
+  expect_failure(dir, "simulate --scheme 1 --motor-csv motors.csv --out s.csv", 1,
+                 "motors.csv:1: header: missing column motor3 (a motor-torque CSV has columns t,motor1,motor2,motor3, "
+                 "as rpr loads writes)");
+  expect_failure(dir, "simulate --scheme 1 --motor-csv motors_bad.csv --out s.csv", 1,
+                 "motors_bad.csv:3: column motor2: not a number ('x')");
+  expect_failure(dir, "simulate --scheme 1 --motor-csv none.csv --out s.csv", 1,
+                 "none.csv: cannot open: No such file or directory");
+  write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n0,0.5,0.4,0.2\n");
+  expect_failure(dir, "simulate --scheme 1 --track traj.csv --out s.csv", 1,
+                 "traj.csv:3: column t: not increasing (0 after 0)");
+  write_file(dir / "model.json", "{\"scheme\": 2}");
+  expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1, "model.json: lengths: missing (required)");
+  // A run that fails: exit 3, one line, no output.
+  expect_failure(dir, "simulate --scheme 1 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 3,
+                 "rpr simulate: simulation failed: ", true);
+}
+
+#endif  // RPR_TOOL_HAS_SIMULATE

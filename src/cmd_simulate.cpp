@@ -1,0 +1,210 @@
+// rpr simulate: forward simulation (rpr::Simulator, SUNDIALS CVODE by default) from t = 0 under zero, constant,
+// tabulated (open-loop) or computed-torque motor torques (docs/tool.md, "rpr simulate").
+#include <rpr/simulation.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <type_traits>
+
+#include "cli_common.hpp"
+#include "spline.hpp"
+#include "trajectory.hpp"
+
+namespace rpr_tool {
+
+namespace {
+
+struct SimulateOptions {
+  ModelChoice model;
+  std::string q0, dq0, atol, torque, motor_csv, track, kp = "400,400,400", kd = "40,40,40", out;
+  std::string integrator = "cvode_bdf", friction = "smooth";
+  double duration = 0, rtol = 1e-8, dt_out = 0.01;
+  CLI::Option* duration_option = nullptr;
+  CLI::Option* kp_option = nullptr;
+  CLI::Option* kd_option = nullptr;
+};
+
+/// Motor torques tabulated against time (a loads CSV): columns t, motor1, motor2, motor3, others ignored.
+struct MotorTable {
+  std::vector<double> t;
+  std::array<std::vector<double>, 3> motor;
+};
+
+MotorTable read_motor_csv(const std::string& path) {
+  auto check = [](const CsvTable& table) {
+    for (const char* name : {"t", "motor1", "motor2", "motor3"})
+      if (table.column(name) < 0)
+        throw InputError(table.path + ":1: header: missing column " + name +
+                         " (a motor-torque CSV has columns t,motor1,motor2,motor3, as rpr loads writes)");
+  };
+  const CsvTable table = read_csv(path, check);
+  const std::size_t ct = static_cast<std::size_t>(table.column("t"));
+  MotorTable m;
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    const double t = table.rows[r][ct];
+    if (r > 0 && !(t > m.t.back()))
+      throw InputError(table.where(r) + ": column t: not increasing (" + format_g(t) + " after " + format_g(m.t.back()) +
+                       ")");
+    m.t.push_back(t);
+    for (int j = 0; j < 3; ++j)
+      m.motor[static_cast<std::size_t>(j)].push_back(
+          table.rows[r][static_cast<std::size_t>(table.column("motor" + std::to_string(j + 1)))]);
+  }
+  return m;
+}
+
+rpr::Integrator integrator_of(const std::string& name) {
+  if (name == "cvode_adams") return rpr::Integrator::cvode_adams;
+  if (name == "rk4") return rpr::Integrator::rk4;
+  if (name == "semi_implicit_euler") return rpr::Integrator::semi_implicit_euler;
+  return rpr::Integrator::cvode_bdf;
+}
+
+int run(const SimulateOptions& o) {
+  // The command line first (exit code 2), then the files (exit code 1).
+  const int sources = !o.torque.empty() + !o.motor_csv.empty() + !o.track.empty();
+  if (sources > 1) throw UsageError("give at most one of --torque, --motor-csv and --track");
+  if (o.duration_option->count() > 0) require_positive_option(o.duration, "--duration");
+  if (o.duration_option->count() == 0 && o.motor_csv.empty() && o.track.empty())
+    throw UsageError("--duration is required (it defaults to the file's last time only with --motor-csv or --track)");
+  require_positive_option(o.rtol, "--rtol");
+  require_positive_option(o.dt_out, "--dt-out");
+  rpr::SimulationOptions options;
+  options.integrator = integrator_of(o.integrator);
+  options.friction = o.friction == "exact" ? rpr::FrictionSign::exact : rpr::FrictionSign::smooth;
+  options.rtol = o.rtol;
+  if (!o.atol.empty()) {
+    const bool one = o.atol.find(',') == std::string::npos;
+    if (one) {
+      double a = 0;
+      const std::string reason = parse_number(csv_detail::trim(o.atol), a);
+      if (!reason.empty()) throw UsageError("--atol: " + reason);
+      require_positive_option(a, "--atol");
+      options.atol.setConstant(a);
+    } else {
+      std::size_t start = 0;
+      std::vector<double> v;
+      while (true) {
+        const std::size_t comma = o.atol.find(',', start);
+        double a = 0;
+        const std::string field = o.atol.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        const std::string reason = parse_number(csv_detail::trim(field), a);
+        if (!reason.empty()) throw UsageError("--atol: value " + std::to_string(v.size() + 1) + ": " + reason);
+        require_positive_option(a, "--atol");
+        v.push_back(a);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+      if (v.size() != 6)
+        throw UsageError("--atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got " + std::to_string(v.size()) + ")");
+      for (int i = 0; i < 6; ++i) options.atol(i) = v[static_cast<std::size_t>(i)];
+    }
+  }
+  const std::optional<rpr::Vector3d> q0 =
+      o.q0.empty() ? std::nullopt : std::optional<rpr::Vector3d>(parse_triplet(o.q0, "--q0"));
+  const std::optional<rpr::Vector3d> dq0 =
+      o.dq0.empty() ? std::nullopt : std::optional<rpr::Vector3d>(parse_triplet(o.dq0, "--dq0"));
+  const rpr::Vector3d torque = o.torque.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.torque, "--torque");
+  const rpr::Vector3d kp = parse_triplet(o.kp, "--kp"), kd = parse_triplet(o.kd, "--kd");
+  if (o.track.empty() && (o.kp_option->count() > 0 || o.kd_option->count() > 0))
+    throw UsageError("--kp and --kd go with --track");
+  if (!o.model.given()) throw UsageError("--model FILE or --scheme N is required");
+
+  const ModelDescription m = o.model.load();
+  double T = o.duration;
+  rpr::Vector3d x0 = q0.value_or(rpr::Vector3d::Zero()), v0 = dq0.value_or(rpr::Vector3d::Zero());
+  MotorTable table;
+  std::unique_ptr<Reference> reference;
+  if (!o.motor_csv.empty()) {
+    table = read_motor_csv(o.motor_csv);
+    if (o.duration_option->count() == 0) T = table.t.back();
+  }
+  if (!o.track.empty()) {
+    const Trajectory traj = read_trajectory_csv(o.track);
+    reference = std::make_unique<Reference>(traj);
+    if (o.duration_option->count() == 0) T = traj.t.back();
+    rpr::Vector3d r, rd, rdd;
+    (*reference)(0.0, r, rd, rdd);
+    if (!q0) x0 = r;
+    if (!dq0) v0 = rd;
+  }
+  if (!(T > 0)) throw InputError("the simulation would end at t = " + format_g(T) + ": give --duration > 0");
+  if (T / o.dt_out > 1e7)
+    throw UsageError("--dt-out: " + format_g(o.dt_out) + " s gives more than 10^7 rows over " + format_g(T) + " s");
+
+  return rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
+    using ModelT = std::decay_t<decltype(model)>;
+    rpr::MotorTorqueFunction motor = rpr::constant_torque(torque);
+    if (!o.motor_csv.empty()) {
+      motor = [&table](double t, const rpr::Vector3d&, const rpr::Vector3d&) {
+        return rpr::Vector3d(interpolate_linear(table.t, table.motor[0], t),
+                             interpolate_linear(table.t, table.motor[1], t),
+                             interpolate_linear(table.t, table.motor[2], t));
+      };
+    } else if (reference) {
+      const rpr::FrictionSign friction = options.friction;
+      const Reference* ref = reference.get();
+      motor = [&model, ref, kp, kd, friction](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
+        rpr::Vector3d r, rd, rdd;
+        (*ref)(t, r, rd, rdd);
+        const rpr::Vector3d qdd_cmd = rdd + kp.cwiseProduct(r - q) + kd.cwiseProduct(rd - qd);
+        return rpr::Vector3d(rpr::motor_torques(model, rpr::inverse_dynamics(model, q, qd, qdd_cmd, friction)));
+      };
+    }
+    rpr::Simulator<ModelT> sim(model, options);
+    rpr::SimulationResult result;
+    try {
+      result = sim.run(0.0, T, x0, v0, o.dt_out, motor);
+    } catch (const rpr::SimulationError& e) {
+      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no output written)");
+    }
+    AtomicOutput out(o.out);
+    CsvWriter w(out.file(), {"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
+    for (const rpr::Sample& s : result.samples)
+      w.row({s.t, s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.motor_torque(0), s.motor_torque(1),
+             s.motor_torque(2)});
+    out.commit();
+    std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
+                format_g(T).c_str(), result.samples.size(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
+    return 0;
+  });
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, Action& action) {
+  auto opt = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Forward simulation from t = 0 (SUNDIALS CVODE BDF by default) under zero motor torque, constant torques "
+      "(--torque), torques tabulated against time (--motor-csv, e.g. a loads CSV: open loop) or computed-torque "
+      "control along a trajectory (--track)");
+  opt->model.add_to(*cmd);
+  cmd->add_option("--q0", opt->q0, "Initial joint positions q1,q2,q3 (default 0,0,0; with --track the reference's)");
+  cmd->add_option("--dq0", opt->dq0, "Initial joint velocities (default 0,0,0; with --track the reference's)");
+  opt->duration_option = cmd->add_option(
+      "--duration", opt->duration, "End time T [s]; with --motor-csv or --track it defaults to the file's last t");
+  cmd->add_option("--rtol", opt->rtol, "Relative tolerance (default 1e-8)");
+  cmd->add_option("--atol", opt->atol, "Absolute tolerance: one number for all, or q1,q2,q3,dq1,dq2,dq3 (default 1e-10)");
+  cmd->add_option("--dt-out", opt->dt_out, "Output interval [s] (default 0.01); rows at t = 0, D, 2D, ... and T");
+  cmd->add_option("--torque", opt->torque, "Constant motor torques M_D a,b,c [N m]");
+  cmd->add_option("--motor-csv", opt->motor_csv,
+                  "Open-loop motor torques from a CSV with columns t,motor1,motor2,motor3 (e.g. rpr loads --out), "
+                  "interpolated linearly, held constant outside its time range");
+  cmd->add_option("--track", opt->track,
+                  "Follow this trajectory CSV by computed-torque control: M_D = motor_torques(inverse_dynamics(q, qd, "
+                  "qdd_ref + Kp e + Kd de))");
+  opt->kp_option = cmd->add_option("--kp", opt->kp, "Position gains of --track a,b,c [1/s^2] (default 400,400,400)");
+  opt->kd_option = cmd->add_option("--kd", opt->kd, "Velocity gains of --track a,b,c [1/s] (default 40,40,40)");
+  cmd->add_option("--integrator", opt->integrator, "cvode_bdf (default), cvode_adams, rk4 or semi_implicit_euler")
+      ->check(CLI::IsMember({"cvode_bdf", "cvode_adams", "rk4", "semi_implicit_euler"}));
+  cmd->add_option("--friction", opt->friction,
+                  "Coulomb friction sign: smooth (default; the model's friction_regularisation) or exact")
+      ->check(CLI::IsMember({"smooth", "exact"}));
+  cmd->add_option("--out", opt->out, "Output CSV: t,q1,q2,q3,dq1,dq2,dq3,motor1,motor2,motor3")->required();
+  cmd->callback([&action, opt]() { action = [opt]() { return run(*opt); }; });
+}
+
+}  // namespace rpr_tool
