@@ -26,3 +26,8 @@ if(TARGET rpr::simulation)
 else()
   message(STATUS "rpr: no SUNDIALS: the simulation tests are skipped")
 endif()
+
+# The command-line tool (tests/tool).
+if(TARGET rpr_tool)
+  add_subdirectory(tool)
+endif()
