@@ -70,7 +70,8 @@ inline rpr::Vector3d parse_triplet(const std::string& text, const std::string& n
 inline rpr::Vector3d parse_positive_triplet(const std::string& text, const std::string& name) {
   const rpr::Vector3d v = parse_triplet(text, name);
   for (int j = 0; j < 3; ++j)
-    if (!(v(j) > 0)) throw UsageError(name + ": value " + std::to_string(j + 1) + " must be > 0 (got " + format_g(v(j)) + ")");
+    if (!(v(j) > 0))
+      throw UsageError(name + ": value " + std::to_string(j + 1) + " must be > 0 (got " + format_g(v(j)) + ")");
   return v;
 }
 

@@ -45,8 +45,8 @@ MotorTable read_motor_csv(const std::string& path) {
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const double t = table.rows[r][ct];
     if (r > 0 && !(t > m.t.back()))
-      throw InputError(table.where(r) + ": column t: not increasing (" + format_g(t) + " after " + format_g(m.t.back()) +
-                       ")");
+      throw InputError(table.where(r) + ": column t: not increasing (" + format_g(t) + " after " +
+                       format_g(m.t.back()) + ")");
     m.t.push_back(t);
     for (int j = 0; j < 3; ++j)
       m.motor[static_cast<std::size_t>(j)].push_back(
@@ -98,7 +98,8 @@ int run(const SimulateOptions& o) {
         start = comma + 1;
       }
       if (v.size() != 6)
-        throw UsageError("--atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got " + std::to_string(v.size()) + ")");
+        throw UsageError("--atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got " + std::to_string(v.size()) +
+                         ")");
       for (int i = 0; i < 6; ++i) options.atol(i) = v[static_cast<std::size_t>(i)];
     }
   }
@@ -187,7 +188,8 @@ void add_simulate_command(CLI::App& app, Action& action) {
   opt->duration_option = cmd->add_option(
       "--duration", opt->duration, "End time T [s]; with --motor-csv or --track it defaults to the file's last t");
   cmd->add_option("--rtol", opt->rtol, "Relative tolerance (default 1e-8)");
-  cmd->add_option("--atol", opt->atol, "Absolute tolerance: one number for all, or q1,q2,q3,dq1,dq2,dq3 (default 1e-10)");
+  cmd->add_option("--atol", opt->atol,
+                  "Absolute tolerance: one number for all, or q1,q2,q3,dq1,dq2,dq3 (default 1e-10)");
   cmd->add_option("--dt-out", opt->dt_out, "Output interval [s] (default 0.01); rows at t = 0, D, 2D, ... and T");
   cmd->add_option("--torque", opt->torque, "Constant motor torques M_D a,b,c [N m]");
   cmd->add_option("--motor-csv", opt->motor_csv,

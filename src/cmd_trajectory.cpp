@@ -39,7 +39,8 @@ int run(const TrajectoryOptions& o) {
   if (cartesian && !o.model.given())
     throw UsageError("--from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N");
   rpr::Vector3d from = rpr::Vector3d::Zero(), to = rpr::Vector3d::Zero();
-  const rpr::Vector3d from_target = o.from_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.from_xyz, "--from-xyz");
+  const rpr::Vector3d from_target =
+      o.from_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.from_xyz, "--from-xyz");
   const rpr::Vector3d to_target = o.to_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.to_xyz, "--to-xyz");
   if (!o.from.empty()) from = parse_triplet(o.from, "--from");
   if (!o.to.empty()) to = parse_triplet(o.to, "--to");

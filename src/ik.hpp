@@ -23,7 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 /// \p a shifted by whole turns to lie within pi of \p ref.
 inline double nearest_turn(double a, double ref) { return a - 2 * kPi * std::round((a - ref) / (2 * kPi)); }
 
-/// asin/acos arguments a hair outside [-1, 1] from rounding are clamped; beyond the tolerance the target is out of reach.
+/// asin/acos arguments a hair outside [-1, 1] from rounding are clamped; beyond the tolerance: out of reach.
 inline bool clamp_unit(double& x) {
   if (std::abs(x) > 1 + 1e-12) return false;
   x = std::max(-1.0, std::min(1.0, x));
@@ -69,8 +69,9 @@ inline std::vector<rpr::Vector3d> gripper_ik_solutions(int scheme, const std::ar
     if (clamp_unit(c3)) {
       const double a = std::acos(c3);
       for (double q3 : {a, -a}) {
-        const double q1 = (r == 0 && l2 == l3) ? q1_free
-                                                : std::atan2(Y, X) - std::atan2(l3 * std::sin(q3), l2 + l3 * std::cos(q3));
+        const double q1 = (r == 0 && l2 == l3)
+                              ? q1_free
+                              : std::atan2(Y, X) - std::atan2(l3 * std::sin(q3), l2 + l3 * std::cos(q3));
         out.emplace_back(q1, z, q3);
       }
     }
@@ -96,13 +97,14 @@ inline std::string unreachable_reason(int scheme, const std::array<double, 3>& l
   const double r = std::hypot(target(0), target(1));
   const std::string where = xyz(target) + " is out of reach: ";
   if (scheme == 1)
-    return where + "its distance from the column axis " + format_short(r) + " m must lie in [max(0, l2 - l3), l2 + l3] = [" +
-           format_short(std::max(0.0, l2 - l3)) + ", " + format_short(l2 + l3) + "] m";
+    return where + "its distance from the column axis " + format_short(r) +
+           " m must lie in [max(0, l2 - l3), l2 + l3] = [" + format_short(std::max(0.0, l2 - l3)) + ", " +
+           format_short(l2 + l3) + "] m";
   if (scheme == 2)
     return where + "its distance from the column axis " + format_short(r) + " m must lie in [|l2 - l3|, l2 + l3] = [" +
            format_short(std::abs(l2 - l3)) + ", " + format_short(l2 + l3) + "] m";
-  return where + "its height " + format_short(target(2)) + " m must lie in [l1 - l3, l1 + l3] = [" + format_short(l1 - l3) +
-         ", " + format_short(l1 + l3) + "] m";
+  return where + "its height " + format_short(target(2)) + " m must lie in [l1 - l3, l1 + l3] = [" +
+         format_short(l1 - l3) + ", " + format_short(l1 + l3) + "] m";
 }
 
 /// \brief The solution nearest \p reference (revolute angles taken within pi of the reference's).

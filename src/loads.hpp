@@ -72,7 +72,8 @@ struct DriveSummary {
 inline double rms_trapezoidal(const std::vector<double>& t, const std::vector<double>& y) {
   if (t.size() < 2) return y.empty() ? 0.0 : std::abs(y.front());
   double integral = 0;
-  for (std::size_t k = 0; k + 1 < t.size(); ++k) integral += 0.5 * (t[k + 1] - t[k]) * (y[k] * y[k] + y[k + 1] * y[k + 1]);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k)
+    integral += 0.5 * (t[k + 1] - t[k]) * (y[k] * y[k] + y[k + 1] * y[k + 1]);
   return std::sqrt(integral / (t.back() - t.front()));
 }
 

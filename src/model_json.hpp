@@ -34,9 +34,9 @@ struct ModelDescription {
   rpr::Parametersd parameters{};
 };
 
-/// \brief The built-in default model of scheme \p scheme: rpr::example_parameters(scheme), its tensors taken as their six
-/// entries [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (symmetric to the last bit), exactly as its model file (`rpr check --out`)
-/// reads back.
+/// \brief The built-in default model of scheme \p scheme: rpr::example_parameters(scheme), its tensors taken as their
+/// six entries [Ixx, Iyy, Izz, Ixy, Ixz, Iyz] (symmetric to the last bit), exactly as its model file
+/// (`rpr check --out`) reads back.
 inline ModelDescription builtin_model(int scheme) {
   ModelDescription m{scheme, rpr::example_parameters(scheme)};
   auto symmetric = [](rpr::RigidBodyd& b) { b = rpr::RigidBodyd::from_entries(b.mass, b.com, b.inertia_entries()); };
