@@ -53,6 +53,11 @@ endif()
 add_library(rpr_native_flags INTERFACE)
 if(RPR_NATIVE)
   target_compile_options(rpr_native_flags INTERFACE -march=native)
+  # With AVX-512, GCC 12 warns about the self-initialised __Y of _mm512_undefined_pd() in its own intrinsics headers,
+  # inlined into Eigen's packet code (-Wuninitialized, -Wmaybe-uninitialized): false positives, off for these builds.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(rpr_native_flags INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # ---- install and package config ----------------------------------------------------------------------------------

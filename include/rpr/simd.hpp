@@ -94,7 +94,15 @@ inline Lanes select(const Lanes& mask, const Lanes& a, const Lanes& b) {
   return r;
 }
 inline Lanes abs(const Lanes& a) { return Lanes::map(a, [](const Packet& x) { return Eigen::internal::pabs(x); }); }
-inline Lanes sqrt(const Lanes& a) { return Lanes::map(a, [](const Packet& x) { return Eigen::internal::psqrt(x); }); }
+/// Correctly rounded square root. (Eigen 3.4's psqrt for AVX-512 doubles is an rsqrt14 estimate refined by Newton
+/// steps under EIGEN_FAST_MATH, its default: not correctly rounded, and NaN for +inf; the instruction is used instead.)
+inline Lanes sqrt(const Lanes& a) {
+#if defined(EIGEN_VECTORIZE_AVX512)
+  return Lanes::map(a, [](const Packet& x) { return Packet(_mm512_sqrt_pd(x)); });
+#else
+  return Lanes::map(a, [](const Packet& x) { return Eigen::internal::psqrt(x); });
+#endif
+}
 inline double sum(const Lanes& a) {
   Packet s = a.v[0];
   for (int i = 1; i < Lanes::P; ++i) s = Eigen::internal::padd(s, a.v[i]);
