@@ -43,8 +43,8 @@ template <typename Scalar> struct MassMatrixEntries {
 
 /// The entries of M and its partials (docs/model.md, eq. (M)); what a caller does not use is optimised away.
 /// EIGEN_ALWAYS_INLINE here and on the other small internals of every evaluation (mass_matrix_times, to_matrix,
-/// coriolis_vector, gravity_torque): GCC 12 at -O3 otherwise calls some of them out of line and passes their results
-/// through memory.
+/// mass_matrix, mass_matrix_partials, coriolis_vector, gravity_torque): GCC 12 at -O3 otherwise calls some of them
+/// out of line and passes their arguments and results through memory.
 template <typename Scalar, int N>
 EIGEN_ALWAYS_INLINE MassMatrixEntries<Scalar> mass_matrix_entries(const Model<Scalar, N>& model, const Scalar& q2,
                                                                   const Scalar& s, const Scalar& c) {
@@ -96,13 +96,14 @@ template <typename Scalar> EIGEN_ALWAYS_INLINE Matrix3<Scalar> to_matrix(const M
 }
 
 template <typename Scalar, int N>
-Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s, const Scalar& c) {
+EIGEN_ALWAYS_INLINE Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s,
+                                                const Scalar& c) {
   return to_matrix(mass_matrix_entries(model, q2, s, c));
 }
 
 template <typename Scalar, int N>
-MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s,
-                                                const Scalar& c) {
+EIGEN_ALWAYS_INLINE MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Scalar& q2,
+                                                                    const Scalar& s, const Scalar& c) {
   const MassMatrixEntries<Scalar> e = mass_matrix_entries(model, q2, s, c);
   MassMatrixPartials<Scalar> d;
   d.dq3(0, 0) = e.d11;
