@@ -13,7 +13,8 @@
 //   rpr/inverse_dynamics_trajectory/schemeN  inverse dynamics along a 100 000-sample trajectory, keeping the peak
 //                                            and the sum of squares of every joint force (drive sizing); items = states
 //   pinocchio/{rnea,aba,crba}/schemeN        see bench/pinocchio_bench.cpp
-// Every loop cycles through a table of 1024 random states (bench/bench_states.hpp); results go to DoNotOptimize.
+// Every loop cycles through a table of random states (bench/bench_states.hpp: RPR_BENCH_STATES, 1024 by default);
+// results go to DoNotOptimize.
 // docs/benchmarks.md has the figures and how to reproduce them; tools/bench_ratios.py makes the ratio table.
 #include <benchmark/benchmark.h>
 
