@@ -16,3 +16,42 @@ if(RPR_BENCH_PINOCCHIO)
   target_link_libraries(rpr_bench PRIVATE pinocchio::pinocchio_headers)
   target_compile_definitions(rpr_bench PRIVATE RPR_BENCH_PINOCCHIO)
 endif()
+
+# The simulation benchmarks (issues #3 and #8) need rpr::simulation, i.e. SUNDIALS 6.
+if(TARGET rpr::simulation)
+  target_sources(rpr_bench PRIVATE simulation_bench.cpp)
+  target_link_libraries(rpr_bench PRIVATE rpr::simulation)
+  target_compile_definitions(rpr_bench PRIVATE RPR_BENCH_SIMULATION)
+elseif(RPR_BENCH_MUJOCO)
+  message(FATAL_ERROR "RPR_BENCH_MUJOCO needs rpr::simulation (SUNDIALS 6): its reference states come from CVODE")
+endif()
+
+if(RPR_BENCH_MUJOCO)
+  # MuJoCo from PyPI's wheel `mujoco` (pip install mujoco): include/mujoco/mujoco.h and libmujoco.so.<version> in
+  # the package directory. RPR_MUJOCO_DIR is that directory; by default it is asked from python3.
+  if(NOT RPR_MUJOCO_DIR)
+    find_package(Python3 COMPONENTS Interpreter REQUIRED)
+    execute_process(COMMAND ${Python3_EXECUTABLE} -c "import mujoco, os; print(os.path.dirname(mujoco.__file__))"
+                    OUTPUT_VARIABLE _rpr_mujoco_dir OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rpr_mujoco_rc)
+    if(NOT _rpr_mujoco_rc EQUAL 0)
+      message(FATAL_ERROR "RPR_BENCH_MUJOCO: python3 cannot import mujoco (pip install mujoco), "
+                          "or set RPR_MUJOCO_DIR to the directory holding include/mujoco/mujoco.h and libmujoco.so*")
+    endif()
+    set(RPR_MUJOCO_DIR "${_rpr_mujoco_dir}" CACHE PATH "Directory with include/mujoco/mujoco.h and libmujoco.so*")
+  endif()
+  file(GLOB _rpr_mujoco_lib "${RPR_MUJOCO_DIR}/libmujoco.so*")
+  if(NOT EXISTS "${RPR_MUJOCO_DIR}/include/mujoco/mujoco.h" OR NOT _rpr_mujoco_lib)
+    message(FATAL_ERROR "RPR_BENCH_MUJOCO: no include/mujoco/mujoco.h or libmujoco.so* in RPR_MUJOCO_DIR = "
+                        "${RPR_MUJOCO_DIR}")
+  endif()
+  list(GET _rpr_mujoco_lib 0 _rpr_mujoco_lib)
+  message(STATUS "rpr: rpr_bench compares with MuJoCo (${_rpr_mujoco_lib})")
+  add_library(rpr_bench_mujoco SHARED IMPORTED)
+  set_target_properties(rpr_bench_mujoco PROPERTIES IMPORTED_LOCATION "${_rpr_mujoco_lib}"
+                        IMPORTED_NO_SONAME FALSE)
+  # SYSTEM: MuJoCo's headers do not reach -Werror.
+  target_include_directories(rpr_bench_mujoco SYSTEM INTERFACE "${RPR_MUJOCO_DIR}/include")
+  target_sources(rpr_bench PRIVATE mujoco_bench.cpp)
+  target_link_libraries(rpr_bench PRIVATE rpr_bench_mujoco)
+  target_compile_definitions(rpr_bench PRIVATE RPR_BENCH_MUJOCO)
+endif()

@@ -17,7 +17,7 @@
 // computeKineticEnergy. MODEL.md's friction F(qd) is not part of the Pinocchio model: add
 // rpr_bench::friction() yourself (the python generator does the same).
 //
-// Header-only; depends on Pinocchio (>= 3; tested with 4.1.0 from PyPI) and Eigen only.
+// Header-only; depends on Pinocchio (>= 3; tested with 4.1.0 from PyPI), Eigen and bench/model_frames.hpp only.
 // Build hints: see tools/README.md.
 #pragma once
 
@@ -25,6 +25,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "model_frames.hpp"
 
 #include <pinocchio/config.hpp>
 #if PINOCCHIO_MAJOR_VERSION >= 4
@@ -35,32 +37,11 @@
 
 namespace rpr_bench {
 
-/// Constant parts C_1, C_2, C_3 of MODEL.md's A_i (C_i = A_i at q_i = 0).
+/// Constant parts C_1, C_2, C_3 of MODEL.md's A_i (C_i = A_i at q_i = 0; bench/model_frames.hpp).
 inline std::array<pinocchio::SE3, 3> constant_parts(int scheme, const std::array<double, 3>& lengths)
 {
-    const double l1 = lengths[0], l2 = lengths[1], l3 = lengths[2];
-    auto se3 = [](double r00, double r01, double r02, double r10, double r11, double r12, double r20,
-                  double r21, double r22, double px, double py, double pz) {
-        Eigen::Matrix3d R;
-        R << r00, r01, r02, r10, r11, r12, r20, r21, r22;
-        return pinocchio::SE3(R, Eigen::Vector3d(px, py, pz));
-    };
-    switch (scheme) {
-    case 1:
-        return {pinocchio::SE3::Identity(),
-                se3(0, 0, 1, 1, 0, 0, 0, 1, 0, 0.0, l2, 0.0),
-                se3(1, 0, 0, 0, 0, 1, 0, -1, 0, 0.0, l3, 0.0)};
-    case 2:
-        return {pinocchio::SE3::Identity(),
-                se3(0, -1, 0, 1, 0, 0, 0, 0, 1, 0.0, l2, 0.0),
-                se3(0, 0, 1, -1, 0, 0, 0, -1, 0, l3, 0.0, 0.0)};
-    case 3:
-        return {se3(1, 0, 0, 0, 0, 1, 0, -1, 0, 0.0, 0.0, l1),
-                se3(0, 0, 1, -1, 0, 0, 0, -1, 0, 0.0, 0.0, 0.0),
-                se3(1, 0, 0, 0, 0, -1, 0, 1, 0, 0.0, -l3, 0.0)};
-    default:
-        throw std::invalid_argument("rpr_bench::constant_parts: scheme must be 1, 2 or 3");
-    }
+    const std::array<Placement, 3> c = model_frames(scheme, lengths);
+    return {pinocchio::SE3(c[0].R, c[0].p), pinocchio::SE3(c[1].R, c[1].p), pinocchio::SE3(c[2].R, c[2].p)};
 }
 
 /// Spatial inertia of a body given in its own frame:

@@ -13,6 +13,9 @@
 //   rpr/inverse_dynamics_trajectory/schemeN  inverse dynamics along a 100 000-sample trajectory, keeping the peak
 //                                            and the sum of squares of every joint force (drive sizing); items = states
 //   pinocchio/{rnea,aba,crba}/schemeN        see bench/pinocchio_bench.cpp
+//   rpr/simulation/..., rpr/free_motion/..., mujoco/rk4_free_motion/...
+//                                            simulations (with SUNDIALS; MuJoCo with -DRPR_BENCH_MUJOCO=ON), see
+//                                            bench/simulation_bench.cpp
 // Every loop cycles through a table of random states (bench/bench_states.hpp: RPR_BENCH_STATES, 1024 by default);
 // results go to DoNotOptimize.
 // docs/benchmarks.md has the figures and how to reproduce them; tools/bench_ratios.py makes the ratio table.
@@ -31,6 +34,12 @@
 #include "bench_states.hpp"
 #ifdef RPR_BENCH_PINOCCHIO
 #include "pinocchio_side.hpp"
+#endif
+#ifdef RPR_BENCH_SIMULATION
+#include "simulation_side.hpp"
+#endif
+#ifdef RPR_BENCH_MUJOCO
+#include "mujoco_side.hpp"
 #endif
 
 #ifndef RPR_BENCH_BUILD_FLAGS
@@ -183,6 +192,12 @@ int main(int argc, char** argv) {
   register_scheme<1>();
   register_scheme<2>();
   register_scheme<3>();
+#ifdef RPR_BENCH_MUJOCO
+  benchmark::AddCustomContext("mujoco_version", rpr_bench::mujoco_version());
+#endif
+#ifdef RPR_BENCH_SIMULATION
+  for (int scheme = 1; scheme <= 3; ++scheme) rpr_bench::register_simulation_benchmarks(scheme);
+#endif
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   std::fprintf(stderr, "load average at the end: %s\n", load_average().c_str());

@@ -84,6 +84,7 @@ inline Context make_context() {
 inline Vector make_vector(sunindextype n, SUNContext ctx) {
   Vector v(N_VNew_Serial(n, ctx));
   if (!v) throw Error("SUNDIALS: N_VNew_Serial failed");
+  N_VEnableFusedOps_Serial(v.get(), SUNTRUE);
   N_VConst(0.0, v.get());
   return v;
 }
