@@ -20,7 +20,7 @@ catch_discover_tests(rpr_tests)
 
 # The simulation layer: its own executable (it counts operator new), only with SUNDIALS.
 if(TARGET rpr::simulation)
-  add_executable(rpr_simulation_tests test_main.cpp test_simulation.cpp allocation_counter.cpp)
+  add_executable(rpr_simulation_tests test_main.cpp test_simulation.cpp test_nvector_kernels.cpp allocation_counter.cpp)
   target_link_libraries(rpr_simulation_tests PRIVATE rpr::simulation rpr_project_flags Catch2::Catch2)
   catch_discover_tests(rpr_simulation_tests)
 else()

@@ -18,6 +18,7 @@
 #include <type_traits>
 
 #include "rpr/errors.hpp"
+#include "rpr/nvector_kernels.hpp"
 
 namespace rpr {
 namespace sundials {
@@ -84,7 +85,10 @@ inline Context make_context() {
 inline Vector make_vector(sunindextype n, SUNContext ctx) {
   Vector v(N_VNew_Serial(n, ctx));
   if (!v) throw Error("SUNDIALS: N_VNew_Serial failed");
+  // Fused operations (one call for CVODE's linear combinations instead of a loop of linear sums), and rpr's own
+  // kernels for the operations of every step (rpr/nvector_kernels.hpp).
   N_VEnableFusedOps_Serial(v.get(), SUNTRUE);
+  detail::use_rpr_vector_kernels(v.get());
   N_VConst(0.0, v.get());
   return v;
 }
