@@ -141,17 +141,26 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// CPU time of one run with \p s: the least of repeated runs over at least 30 ms (and at least 3 runs).
-double time_one_run(CaseRunner& r, const Setting& s) {
-  r.set(s);
-  r.run();  // warm-up
-  double best = std::numeric_limits<double>::infinity(), spent = 0;
-  for (int k = 0; k < 3 || spent < 0.03; ++k) {
-    const double t0 = cpu_seconds();
-    r.run();
-    const double dt = cpu_seconds() - t0;
-    best = std::min(best, dt);
-    spent += dt;
+/// CPU time of one run with each of \p settings (infinity where reached[m] is false): the least of runs made in
+/// rounds, one run of each setting per round, for at least 20 rounds and 300 ms, so that a change of load on the
+/// machine affects all of them alike.
+template <std::size_t K>
+std::array<double, K> time_runs(CaseRunner& r, const std::array<Setting, K>& settings,
+                                const std::array<bool, K>& reached) {
+  std::array<double, K> best;
+  best.fill(std::numeric_limits<double>::infinity());
+  double spent = 0;
+  for (int round = 0; round < 20 || spent < 0.3; ++round) {
+    for (std::size_t m = 0; m < K; ++m) {
+      if (!reached[m]) continue;
+      r.set(settings[m]);
+      if (round == 0) r.run();  // warm-up
+      const double t0 = cpu_seconds();
+      r.run();
+      const double dt = cpu_seconds() - t0;
+      best[m] = std::min(best[m], dt);
+      spent += dt;
+    }
   }
   return best;
 }
@@ -204,20 +213,19 @@ const rpr::Integrator kIntegrators[3] = {rpr::Integrator::rk4, rpr::Integrator::
 
 FreeMotionChoice choose(CaseRunner& r, double target) {
   FreeMotionChoice c;
+  std::array<bool, 3> reached{};
   for (int m = 0; m < 3; ++m) {
     Setting s{kIntegrators[m], 0, 0};
-    bool reached;
     if (m == 0) {
       s.steps = smallest_rk4_steps([&](long n) { return r.error(Setting{rpr::Integrator::rk4, 0, n}); }, target);
-      reached = s.steps > 0;
+      reached[0] = s.steps > 0;
     } else {
       s.rtol = loosest_rtol(r, kIntegrators[m], target);
-      reached = s.rtol > 0;
+      reached[static_cast<std::size_t>(m)] = s.rtol > 0;
     }
     c.settings[static_cast<std::size_t>(m)] = s;
-    c.seconds[static_cast<std::size_t>(m)] =
-        reached ? time_one_run(r, s) : std::numeric_limits<double>::infinity();
   }
+  c.seconds = time_runs(r, c.settings, reached);
   c.fastest = static_cast<int>(std::min_element(c.seconds.begin(), c.seconds.end()) - c.seconds.begin());
   return c;
 }

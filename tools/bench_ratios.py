@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against the goals of issue #5.
+"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against the goals of issue #5;
+the simulation benchmarks (issue #3) and the free motion side by side with MuJoCo against the goal of issue #8.
 
     ./build/bench/rpr_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \\
         --benchmark_format=json --benchmark_out=bench.json --benchmark_out_format=json
@@ -28,28 +29,136 @@ RPR_ONLY = ("inverse_dynamics", "forward_dynamics", "mass_matrix", "coriolis_mat
 STAT_FUNCTIONS = {"median": statistics.median, "mean": statistics.mean, "min": min}
 
 
+COUNTERS = ("steps", "rhs", "error", "h")
+
+
 def load(path, stat, time_field):
-    """{benchmark name: (time per call in ns, items_per_second or None)}."""
+    """({benchmark name: (time per call in ns, items_per_second or None)},
+    {benchmark name: {counter: value, "label": label, "real_ns": real time in ns}}) and the context."""
     with open(path) as f:
         data = json.load(f)
-    aggregates, iterations = {}, defaultdict(list)
+    aggregates, iterations, extra = {}, defaultdict(list), {}
     for b in data["benchmarks"]:
         if "error_message" in b:
             continue
+        name = b.get("run_name", b["name"])
         scale = TO_NS[b.get("time_unit", "ns")]
         entry = (b[time_field] * scale, b.get("items_per_second"))
         if b.get("run_type") == "aggregate":
             if b.get("aggregate_name") == stat:
-                aggregates[b["run_name"]] = entry
+                aggregates[name] = entry
+                e = extra.setdefault(name, {})
+                e["real_ns"] = b["real_time"] * scale
+                if b.get("label"):
+                    e["label"] = b["label"]
+                for c in COUNTERS:
+                    if c in b:
+                        e[c] = b[c]
         else:
-            iterations[b.get("run_name", b["name"])].append(entry)
+            iterations[name].append(entry)
+            e = extra.setdefault(name, {})
+            e.setdefault("real", []).append(b["real_time"] * scale)
+            if b.get("label"):
+                e["label"] = b["label"]
+            for c in COUNTERS:
+                if c in b:
+                    e[c] = b[c]
     out = dict(aggregates)
     f = STAT_FUNCTIONS[stat]
     for name, entries in iterations.items():
         if name not in out:
             items = [e[1] for e in entries if e[1] is not None]
             out[name] = (f([e[0] for e in entries]), f(items) if items else None)
-    return data.get("context", {}), out
+    for e in extra.values():
+        if "real_ns" not in e and "real" in e:
+            e["real_ns"] = f(e["real"])
+        e.pop("real", None)
+    return data.get("context", {}), out, extra
+
+
+def fmt_ms(ns):
+    return f"{ns / 1e6:.3g}"
+
+
+def fmt_us(ns):
+    return f"{ns / 1e3:.4g}"
+
+
+def simulation_tables(t, extra):
+    """Issue #3: CVODE at two tolerances and RK4 at the same final-state error, the tracking case."""
+    rows = []
+    for n in SCHEMES:
+        for rtol in ("1e-6", "1e-10"):
+            for method in ("cvode_bdf", "cvode_adams"):
+                a = f"rpr/simulation/scheme{n}/{method}/rtol{rtol}"
+                b = f"rpr/simulation/scheme{n}/rk4/error_of_{method}_rtol{rtol}"
+                if a in t and b in t:
+                    rows.append((n, method, rtol, a, b))
+    if not rows:
+        return
+    print("Tracking case, 10 s (issue #3): CVODE at rtol = atol = r, RK4 at the largest step dividing 10 s that reaches"
+          " the same final-state error. Times per simulation in ms (CPU; wall in brackets).\n")
+    print("| scheme | CVODE method | r | final-state error | steps | rhs | time [ms] | RK4 error | RK4 steps | "
+          "RK4 rhs | RK4 time [ms] | RK4 / CVODE |")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for n, method, rtol, a, b in rows:
+        ea, eb = extra.get(a, {}), extra.get(b, {})
+        print(f"| {n} | {method[6:]} | {rtol} | {ea.get('error', float('nan')):.2e} | {ea.get('steps', 0):.0f} | "
+              f"{ea.get('rhs', 0):.0f} | {fmt_ms(t[a][0])} ({fmt_ms(ea.get('real_ns', float('nan')))}) | "
+              f"{eb.get('error', float('nan')):.2e} | {eb.get('steps', 0):.0f} | {eb.get('rhs', 0):.0f} | "
+              f"{fmt_ms(t[b][0])} ({fmt_ms(eb.get('real_ns', float('nan')))}) | {t[b][0] / t[a][0]:.2f} |")
+    print()
+
+
+FREE_GOAL = 10.0
+
+
+def free_motion_tables(t, extra):
+    """Issue #8: MuJoCo's RK4 against rpr's fastest way to the same final-state error, free motion."""
+    rows = []
+    for n in SCHEMES:
+        for err in ("1e-6", "1e-10"):
+            rows.append((n, err, f"mujoco/rk4_free_motion/scheme{n}/err{err}", f"rpr/free_motion/scheme{n}/err{err}"))
+    if not any(r[3] in t for r in rows):
+        return
+    have_mujoco = any(r[2] in t for r in rows)
+    print("Free motion, 2 s (issue #8): the CPU time of one whole simulation to a final-state error <= e, in us.\n")
+    if have_mujoco:
+        print("| scheme | e | MuJoCo RK4 steps | MuJoCo error | MuJoCo [us] | rpr's fastest | rpr error | rpr [us] | "
+              "MuJoCo / rpr | goal | met |")
+        print("|---|---|---:|---:|---:|---|---:|---:|---:|---:|---|")
+    else:
+        print("| scheme | e | rpr's fastest | rpr error | rpr [us] |")
+        print("|---|---|---|---:|---:|")
+    for n, err, m, r in rows:
+        if r not in t:
+            continue
+        er = extra.get(r, {})
+        cells = f"{er.get('label', '?')} | {er.get('error', float('nan')):.2e} | {fmt_us(t[r][0])}"
+        if have_mujoco and m in t:
+            em = extra.get(m, {})
+            ratio = t[m][0] / t[r][0]
+            print(f"| {n} | {err} | {em.get('steps', 0):.0f} | {em.get('error', float('nan')):.2e} | "
+                  f"{fmt_us(t[m][0])} | {cells} | {ratio:.1f} | {FREE_GOAL:g} | "
+                  f"{'yes' if ratio >= FREE_GOAL else 'no'} |")
+        else:
+            print(f"| {n} | {err} | {cells} |")
+    print()
+    print("rpr's methods at their cheapest setting reaching e (us per simulation; the fastest is the one above):\n")
+    print("| scheme | e | RK4 | CVODE Adams | CVODE BDF |")
+    print("|---|---|---|---|---|")
+    for n, err, _, r in rows:
+        cells = []
+        for method in ("rk4", "cvode_adams", "cvode_bdf"):
+            name = f"{r}/{method}"
+            if name in t:
+                e = extra.get(name, {})
+                cells.append(f"{fmt_us(t[name][0])} ({e.get('label', '?').split(' ', 1)[-1]}; "
+                             f"{e.get('steps', 0):.0f} steps, {e.get('rhs', 0):.0f} rhs)")
+            else:
+                cells.append("-")
+        print(f"| {n} | {err} | " + " | ".join(cells) + " |")
+    print()
 
 
 def fmt(ns):
@@ -64,13 +173,13 @@ def main():
     ap.add_argument("--time", choices=("cpu_time", "real_time"), default="cpu_time",
                     help="time field (default: cpu_time, which leaves out time the process was not running)")
     args = ap.parse_args()
-    context, t = load(args.json, args.stat, args.time)
+    context, t, extra = load(args.json, args.stat, args.time)
     if not t:
         sys.exit(f"{args.json}: no benchmark results")
 
     print(f"Statistic: {args.stat} of the repetitions, {args.time}; ns per call.\n")
     keys = ("date", "host_name", "num_cpus", "mhz_per_cpu", "load_avg", "load_average_at_start", "compiler",
-            "build_flags", "pinocchio_version", "library_build_type")
+            "build_flags", "pinocchio_version", "mujoco_version", "library_build_type")
     for k in keys:
         if k in context:
             print(f"- {k}: {context[k]}")
@@ -104,6 +213,9 @@ def main():
               " | ".join(f"{c[0] / 1e6:.2f}" if c else "-" for c in cells) + " |")
         print("| inverse_dynamics_trajectory: million states per second | " +
               " | ".join(f"{c[1] / 1e6:.1f}" if c and c[1] else "-" for c in cells) + " |")
+    print()
+    simulation_tables(t, extra)
+    free_motion_tables(t, extra)
 
 
 if __name__ == "__main__":
