@@ -12,7 +12,8 @@ namespace rpr {
 /// Closed form by cofactors (Cramer's rule on the symmetric matrix); M is positive definite for a valid model.
 /// \param M the mass matrix (symmetric positive definite).
 /// \param b the right-hand side.
-template <int N, typename Scalar> Vector3<Scalar> solve_mass_matrix(const Matrix3<Scalar>& M, const Vector3<Scalar>& b) {
+template <int N, typename Scalar>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> solve_mass_matrix(const Matrix3<Scalar>& M, const Vector3<Scalar>& b) {
   const Scalar a = M(0, 0), c = M(0, 2), d = M(1, 1), f = M(2, 2);
   if constexpr (N == 2) {
     const Scalar det = a * f - c * c;

@@ -23,13 +23,15 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model
   const FoldedCoefficients<Scalar>& k = model.coefficients();
   const Vector3<Scalar> g = base_to_column(t.s1, t.c1, model.gravity());  // g in the column frame
   const Vector3<Scalar> h = rotate_about<ModelT::joint3_axis>(t.s3, t.c3, k.h0);
-  Vector3<Scalar> S = k.first_moment0 + h;
+  // Entry by entry: h was just assembled from scalars, and a paired load of it would wait for its stores to retire.
+  Vector3<Scalar> S(k.first_moment0(0) + h(0), k.first_moment0(1) + h(1), k.first_moment0(2) + h(2));
   S(ModelT::slide_axis) += q2 * k.slide_mass;
   Vector3<Scalar> G;
   // V = -g_C(q1) . S(q); d g_C / d q1 = (g_Cy, -g_Cx, 0).
   G(0) = g.x() * S.y() - g.y() * S.x();
   G(1) = -k.slide_mass * g(ModelT::slide_axis);
-  G(2) = -g.dot(axis_cross<ModelT::joint3_axis>(h));
+  const Vector3<Scalar> uh = axis_cross<ModelT::joint3_axis>(h);
+  G(2) = -(g(0) * uh(0) + g(1) * uh(1) + g(2) * uh(2));  // g . (u x h), entry by entry (as for S)
   return G;
 }
 
