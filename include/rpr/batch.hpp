@@ -304,7 +304,7 @@ template <int N, typename Run> void dispatch(const Model<double, N>& model, cons
 }  // namespace detail
 
 /// \brief Inverse dynamics of many states: for every state i,
-/// \f[ \tau_i = \left(M(q_i) + \mathrm{diag}(I_{\rho j} n_j^2)\right)\ddot q_i + C(q_i,\dot q_i)\dot q_i + G(q_i)
+/// \f[ \tau_i = M(q_i)\ddot q_i + C(q_i,\dot q_i)\dot q_i + G(q_i)
 ///     + F(\dot q_i), \f]
 /// the same as rpr::inverse_dynamics(model, q_i, qd_i, qdd_i, options.friction) to rounding, rpr::simd::kWidth states
 /// per instruction. Inputs and outputs are structure of arrays; the output arrays may be input arrays (in place) but
@@ -331,7 +331,7 @@ void inverse_dynamics_batch(const Model<double, N>& model, const StateBatch& sta
 }
 
 /// \brief Forward dynamics of many states: for every state i,
-/// \f[ \ddot q_i = \left(M(q_i) + \mathrm{diag}(I_{\rho j} n_j^2)\right)^{-1}
+/// \f[ \ddot q_i = M(q_i)^{-1}
 ///     \left(\tau_i - C(q_i,\dot q_i)\dot q_i - G(q_i) - F(\dot q_i)\right), \f]
 /// the same as rpr::forward_dynamics(model, q_i, qd_i, tau_i, options.friction) to rounding. Structure of arrays in
 /// and out; the output may be input arrays (in place) but must not overlap them otherwise.

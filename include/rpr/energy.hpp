@@ -8,7 +8,7 @@ namespace rpr {
 
 /// \brief Kinetic energy of the links, the payload and the rotors.
 ///
-/// \f[ T = \tfrac12 \dot q^T \left(M(q) + \mathrm{diag}(I_{\rho j} n_j^2)\right) \dot q \f]
+/// \f[ T = \tfrac12 \dot q^T M(q) \dot q \f]
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

@@ -36,8 +36,9 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> solve_mass_matrix(const Matrix3<Scalar>& M, 
 
 /// \brief Joint accelerations produced by joint-side generalized forces.
 ///
-/// \f[ \ddot q = \left(M(q) + \mathrm{diag}(I_{\rho j} n_j^2)\right)^{-1}
+/// \f[ \ddot q = M(q)^{-1}
 ///               \left(\tau - C(q,\dot q)\dot q - G(q) - F(\dot q)\right) \f]
+/// with M(q) the mass matrix including the reflected rotor inertias \f$I_{\rho j} n_j^2\f$ (mass_matrix()).
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

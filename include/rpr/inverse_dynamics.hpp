@@ -10,7 +10,8 @@ namespace rpr {
 
 /// \brief Joint-side generalized forces for a given motion (torques for joints 1 and 3 [N m], force for joint 2 [N]).
 ///
-/// \f[ \tau = \left(M(q) + \mathrm{diag}(I_{\rho j} n_j^2)\right)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q) \f]
+/// \f[ \tau = M(q)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q) \f]
+/// with M(q) the mass matrix including the reflected rotor inertias \f$I_{\rho j} n_j^2\f$ (mass_matrix())
 /// (the paper's Lagrange equations, corrected: docs/errata.md). One evaluation: a sin/cos pair per revolute joint and
 /// a few dozen flops; no allocation.
 /// \param model the manipulator.

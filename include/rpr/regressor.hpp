@@ -206,7 +206,7 @@ template <int D, typename S> void add_slide_mass(Vector3<S>& col, const Vector3<
 }  // namespace detail
 
 /// \brief The regressor Y(q, qd, qdd) of inverse dynamics in the base parameters:
-/// \f[ \tau = \left(M(q) + \mathrm{diag}(I_{\rho j} n_j^2)\right)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q)
+/// \f[ \tau = M(q)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q)
 ///          = Y(q, \dot q, \ddot q)\, \theta . \f]
 ///
 /// Column k is the generalized force of theta_k = 1 with all other base parameters 0: for an inertial parameter,
