@@ -88,7 +88,7 @@ TEST_CASE("inertia tensors must be symmetric positive semi-definite and satisfy 
 }
 
 TEST_CASE("payload mass may be zero but not negative", "[validation]") {
-  expect_rejected([](auto& p) { p.payload.mass = -0.1; }, "payload.mass", "must be >= 0 (got -0.10000000000000001)");
+  expect_rejected([](auto& p) { p.payload.mass = -0.1; }, "payload.mass", "must be >= 0 (got -0.1)");
   rpr::Model2d model(rpr::example_parameters(2));
   CHECK_THROWS_WITH(model.set_payload(rpr::RigidBodyd{-2.0, rpr::Vector3d::Zero(), rpr::Matrix3d::Zero()}),
                     Catch::StartsWith("payload.mass: must be >= 0"));

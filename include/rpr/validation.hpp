@@ -4,6 +4,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -14,11 +16,17 @@
 namespace rpr {
 namespace detail {
 
+/// The shortest decimal form of \p x that reads back as the same double ("-0.8", not "-0.80000000000000004"), for
+/// error messages; "nan", "inf" and "-inf" for the non-finite values.
 inline std::string format_number(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
 }
 
 inline void require_finite(double x, const std::string& field) {
