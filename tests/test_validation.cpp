@@ -33,6 +33,20 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
+TEST_CASE("example_parameters: inertia tensors symmetric to the last bit, as a model file writes them", "[validation]") {
+  for (int scheme = 1; scheme <= 3; ++scheme) {
+    const rpr::Parametersd p = rpr::example_parameters(scheme);
+    for (const rpr::RigidBodyd* b : {&p.links[0], &p.links[1], &p.links[2], &p.payload}) {
+      INFO("scheme " << scheme);
+      CHECK(b->inertia(0, 1) == b->inertia(1, 0));
+      CHECK(b->inertia(0, 2) == b->inertia(2, 0));
+      CHECK(b->inertia(1, 2) == b->inertia(2, 1));
+      // from_entries (what the tool's model file gives) reproduces the tensor exactly
+      CHECK(rpr::RigidBodyd::from_entries(b->mass, b->com, b->inertia_entries()).inertia == b->inertia);
+    }
+  }
+}
+
 TEST_CASE("valid parameters are accepted", "[validation]") {
   for (int scheme = 1; scheme <= 3; ++scheme) {
     CHECK_NOTHROW(rpr::with_model(scheme, rpr::example_parameters(scheme), [](const auto&) { return 0; }));

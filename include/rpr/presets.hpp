@@ -47,7 +47,8 @@ namespace detail {
 /// Inertia about the centre of mass of a solid box a x b x c, turned by \p R (body axes to frame axes).
 inline Matrix3d box_inertia(double m, double a, double b, double c, const Matrix3d& R) {
   const Vector3d d(b * b + c * c, a * a + c * c, a * a + b * b);
-  return R * (m / 12.0 * d).asDiagonal() * R.transpose();
+  const Matrix3d I = R * (m / 12.0 * d).asDiagonal() * R.transpose();
+  return 0.5 * (I + I.transpose());  // symmetric to the last bit (the product alone is so only to rounding)
 }
 
 inline Matrix3d tilt(double ax, double ay, double az) {
