@@ -99,7 +99,7 @@ std::unique_ptr<CaseRunner> make_runner(const rpr::Parametersd& p, const rpr::Ve
 
 /// Sets the reference final state of \p r: CVODE Adams at rtol 1e-15, atol 1e-17, checked against RK4 with
 /// \p rk4_steps steps. Aborts if they differ by more than 1e-11 (a tenth of the tightest error benchmarked).
-void set_reference(CaseRunner& r, long rk4_steps, const char* what, int scheme, double* difference) {
+void set_reference(CaseRunner& r, long rk4_steps, const char* what, int scheme) {
   Setting tightest{rpr::Integrator::cvode_adams, 1e-15, 0};
   tightest.atol = 1e-17;
   r.set(tightest);
@@ -114,7 +114,6 @@ void set_reference(CaseRunner& r, long rk4_steps, const char* what, int scheme, 
                  what, scheme, rk4_steps, d);
     std::exit(EXIT_FAILURE);
   }
-  if (difference != nullptr) *difference = d;
 }
 
 struct ZeroTorque {
@@ -233,13 +232,12 @@ FreeMotionChoice choose(CaseRunner& r, double target) {
 /// The timed loop: one whole simulation per iteration, with the counters of the last run.
 void simulate(benchmark::State& st, CaseRunner& r, const Setting& s) {
   r.set(s);
-  r.run();
+  const rpr::SimulationResult& res = r.run();  // warm-up; every run overwrites this same result
   for (auto _ : st) {
-    const rpr::SimulationResult& res = r.run();
+    r.run();
     benchmark::DoNotOptimize(res.q.data());
     benchmark::ClobberMemory();
   }
-  const rpr::SimulationResult& res = r.run();
   st.counters["steps"] = static_cast<double>(res.stats.steps);
   st.counters["rhs"] = static_cast<double>(res.stats.rhs_evaluations);
   st.counters["error"] = state_error(res.q, res.qd, r.q_ref, r.qd_ref);
@@ -257,10 +255,7 @@ struct SchemeState {
   std::map<double, FreeMotionChoice> free_choice;
 
   CaseRunner& tracking_runner() {
-    if (!tracking) {
-      double d = 0;
-      tracking = make_tracking_runner(scheme, &d);
-    }
+    if (!tracking) tracking = make_tracking_runner(scheme);
     return *tracking;
   }
   CaseRunner& free_runner() {
@@ -283,7 +278,7 @@ SchemeState& scheme_state(int scheme) {
 
 }  // namespace
 
-std::unique_ptr<CaseRunner> make_free_motion_runner(int scheme, double* rk4_difference) {
+std::unique_ptr<CaseRunner> make_free_motion_runner(int scheme) {
   const FreeMotionCase c = free_motion_case(scheme);
   std::unique_ptr<CaseRunner> r;
   switch (scheme) {
@@ -291,11 +286,11 @@ std::unique_ptr<CaseRunner> make_free_motion_runner(int scheme, double* rk4_diff
     case 2: r = make_runner<2>(c.parameters, c.q0, c.qd0, c.duration, ZeroTorque{}); break;
     default: r = make_runner<3>(c.parameters, c.q0, c.qd0, c.duration, ZeroTorque{}); break;
   }
-  set_reference(*r, 100000, "free-motion", scheme, rk4_difference);
+  set_reference(*r, 100000, "free-motion", scheme);
   return r;
 }
 
-std::unique_ptr<CaseRunner> make_tracking_runner(int scheme, double* rk4_difference) {
+std::unique_ptr<CaseRunner> make_tracking_runner(int scheme) {
   const TrackingCase c = tracking_case(scheme);
   std::unique_ptr<CaseRunner> r;
   switch (scheme) {
@@ -303,7 +298,7 @@ std::unique_ptr<CaseRunner> make_tracking_runner(int scheme, double* rk4_differe
     case 2: r = make_runner<2>(c.parameters, c.q0, c.qd0, c.duration, TrackingController{c}); break;
     default: r = make_runner<3>(c.parameters, c.q0, c.qd0, c.duration, TrackingController{c}); break;
   }
-  set_reference(*r, 1000000, "tracking", scheme, rk4_difference);
+  set_reference(*r, 1000000, "tracking", scheme);
   return r;
 }
 

@@ -44,11 +44,10 @@ class CaseRunner {
 /// The free-motion case of scheme N (issue #8) with its reference final state: CVODE Adams at rtol 1e-15, atol
 /// 1e-17 (rpr's tightest run), cross-checked at construction against RK4 with 100 000 steps (abort if they differ by
 /// more than 1e-11).
-/// \param rk4_difference receives the final-state difference between the two.
-std::unique_ptr<CaseRunner> make_free_motion_runner(int scheme, double* rk4_difference = nullptr);
+std::unique_ptr<CaseRunner> make_free_motion_runner(int scheme);
 
 /// The tracking case of scheme N (issue #3), reference as for free motion (RK4 with 1 000 000 steps).
-std::unique_ptr<CaseRunner> make_tracking_runner(int scheme, double* rk4_difference = nullptr);
+std::unique_ptr<CaseRunner> make_tracking_runner(int scheme);
 
 /// The fewest RK4 steps n with error_of_steps(n) <= target, by doubling from 8 and bisection (the error of RK4
 /// falls with the number of steps); 0 if 2^26 steps do not reach it.
