@@ -26,7 +26,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)  # rpr/batch.hpp may split a batch over std::threads
 
 # ---- the header-only library -------------------------------------------------------------------------------------
-configure_file(include/rpr/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/version.hpp @ONLY)
+configure_file(include/rpr/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/core/version.hpp @ONLY)
 add_library(rpr INTERFACE)
 add_library(rpr::rpr ALIAS rpr)
 target_compile_features(rpr INTERFACE cxx_std_17)
@@ -88,7 +88,7 @@ endif()
 # ---- install and package config ----------------------------------------------------------------------------------
 install(TARGETS rpr EXPORT rprTargets)
 install(DIRECTORY include/rpr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rpr)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rpr/core)
 set(RPR_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rpr)
 install(EXPORT rprTargets NAMESPACE rpr:: DESTINATION ${RPR_CMAKE_DIR})
 if(RPR_HAVE_SIMULATION)

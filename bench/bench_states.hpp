@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include <rpr/types.hpp>
+#include <rpr/core/types.hpp>
 
 namespace rpr_bench {
 

@@ -15,7 +15,7 @@
 #include <cstdio>
 #include <string>
 
-#include <rpr/parameters.hpp>
+#include <rpr/model/parameters.hpp>
 
 #include "model_frames.hpp"
 

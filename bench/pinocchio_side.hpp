@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <rpr/parameters.hpp>
+#include <rpr/model/parameters.hpp>
 
 #include "bench_states.hpp"
 

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include <rpr/batch.hpp>
+#include <rpr/batch/batch.hpp>
 #include <rpr/rpr.hpp>
 
 namespace {

@@ -12,7 +12,7 @@
 
 #include "csv.hpp"
 #include "errors.hpp"
-#include "rpr/types.hpp"
+#include "rpr/core/types.hpp"
 
 namespace rpr_tool {
 

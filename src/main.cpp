@@ -7,7 +7,7 @@
 
 #include "cli_common.hpp"
 #include "errors.hpp"
-#include "rpr/version.hpp"
+#include "rpr/core/version.hpp"
 
 namespace {
 

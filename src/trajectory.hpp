@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "csv.hpp"
-#include "rpr/types.hpp"
+#include "rpr/core/types.hpp"
 #include "spline.hpp"
 
 namespace rpr_tool {

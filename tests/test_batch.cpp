@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "rpr/batch.hpp"
+#include "rpr/batch/batch.hpp"
 #include "test_support.hpp"
 
 using namespace rpr_test;

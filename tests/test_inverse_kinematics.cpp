@@ -5,7 +5,7 @@
 #include <Eigen/SVD>
 #include <string>
 
-#include "rpr/inverse_kinematics.hpp"
+#include "rpr/algorithm/inverse_kinematics.hpp"
 #include "test_support.hpp"
 
 using namespace rpr_test;

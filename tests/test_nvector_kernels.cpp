@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include <rpr/sundials_handles.hpp>
+#include <rpr/simulation/cvode/handles.hpp>
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <set>
 #include <string>
 
-#include "rpr/regressor.hpp"
+#include "rpr/algorithm/regressor.hpp"
 #include "test_support.hpp"
 
 using namespace rpr_test;

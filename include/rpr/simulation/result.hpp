@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include "rpr/errors.hpp"
-#include "rpr/types.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/core/types.hpp"
 
 namespace rpr {
 

@@ -2,7 +2,7 @@
 /// \brief The Coriolis and centrifugal terms: the matrix C(q, qd) in Christoffel form and the vector C(q, qd) qd.
 #pragma once
 
-#include "rpr/mass_matrix.hpp"
+#include "rpr/algorithm/mass_matrix.hpp"
 
 namespace rpr {
 namespace detail {

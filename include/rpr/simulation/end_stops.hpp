@@ -7,7 +7,7 @@
 
 #include <array>
 
-#include "rpr/forward_dynamics.hpp"
+#include "rpr/algorithm/forward_dynamics.hpp"
 
 namespace rpr {
 

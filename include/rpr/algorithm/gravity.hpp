@@ -2,7 +2,7 @@
 /// \brief The gravity and load vector G(q) = dV/dq, payload included, for any gravity direction.
 #pragma once
 
-#include "rpr/mass_matrix.hpp"
+#include "rpr/algorithm/mass_matrix.hpp"
 
 namespace rpr {
 namespace detail {

@@ -17,8 +17,8 @@
 #include <string>
 #include <type_traits>
 
-#include "rpr/errors.hpp"
-#include "rpr/nvector_kernels.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/simulation/cvode/nvector_kernels.hpp"
 
 namespace rpr {
 namespace sundials {

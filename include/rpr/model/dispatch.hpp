@@ -5,8 +5,8 @@
 #include <string>
 #include <utility>
 
-#include "rpr/errors.hpp"
-#include "rpr/model.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/model/model.hpp"
 
 namespace rpr {
 

@@ -45,8 +45,8 @@
 #include <sstream>
 #include <string>
 
-#include "rpr/errors.hpp"
-#include "rpr/jacobian.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/algorithm/jacobian.hpp"
 
 namespace rpr {
 

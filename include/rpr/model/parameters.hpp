@@ -7,7 +7,7 @@
 
 #include <array>
 
-#include "rpr/types.hpp"
+#include "rpr/core/types.hpp"
 
 namespace rpr {
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "rpr/model.hpp"
-#include "rpr/trig.hpp"
+#include "rpr/model/model.hpp"
+#include "rpr/math/trig.hpp"
 
 namespace rpr {
 

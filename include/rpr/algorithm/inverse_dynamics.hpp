@@ -2,9 +2,9 @@
 /// \brief Inverse dynamics: the joint-side generalized forces, and the motor torques, that produce a motion.
 #pragma once
 
-#include "rpr/coriolis.hpp"
-#include "rpr/friction.hpp"
-#include "rpr/gravity.hpp"
+#include "rpr/algorithm/coriolis.hpp"
+#include "rpr/algorithm/friction.hpp"
+#include "rpr/algorithm/gravity.hpp"
 
 namespace rpr {
 

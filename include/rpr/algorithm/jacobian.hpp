@@ -2,7 +2,7 @@
 /// \brief The gripper's geometric Jacobian, its time derivative times qd, and the gripper twist.
 #pragma once
 
-#include "rpr/kinematics.hpp"
+#include "rpr/algorithm/kinematics.hpp"
 
 namespace rpr {
 

@@ -14,9 +14,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "rpr/friction.hpp"
-#include "rpr/model.hpp"
-#include "rpr/simd.hpp"
+#include "rpr/algorithm/friction.hpp"
+#include "rpr/model/model.hpp"
+#include "rpr/math/lanes.hpp"
 
 namespace rpr {
 

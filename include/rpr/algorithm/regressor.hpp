@@ -15,8 +15,8 @@
 #include <array>
 #include <cmath>
 
-#include "rpr/friction.hpp"
-#include "rpr/mass_matrix.hpp"
+#include "rpr/algorithm/friction.hpp"
+#include "rpr/algorithm/mass_matrix.hpp"
 
 namespace rpr {
 

@@ -10,9 +10,9 @@
 #include <limits>
 #include <string>
 
-#include "rpr/errors.hpp"
-#include "rpr/friction.hpp"
-#include "rpr/validation.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/algorithm/friction.hpp"
+#include "rpr/model/validation.hpp"
 
 namespace rpr {
 

@@ -2,7 +2,7 @@
 /// \brief Forward dynamics: joint accelerations from joint-side generalized forces, by a closed-form 3x3 solve.
 #pragma once
 
-#include "rpr/inverse_dynamics.hpp"
+#include "rpr/algorithm/inverse_dynamics.hpp"
 
 namespace rpr {
 

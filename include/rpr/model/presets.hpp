@@ -6,8 +6,8 @@
 #include <array>
 #include <string>
 
-#include "rpr/errors.hpp"
-#include "rpr/parameters.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/model/parameters.hpp"
 
 namespace rpr {
 

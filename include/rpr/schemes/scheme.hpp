@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "rpr/types.hpp"
+#include "rpr/core/types.hpp"
 
 namespace rpr {
 

@@ -6,7 +6,7 @@
 /// returns 0 on success; any other value aborts the step and is returned. No allocation.
 #pragma once
 
-#include "rpr/types.hpp"
+#include "rpr/core/types.hpp"
 
 namespace rpr {
 

@@ -15,7 +15,7 @@
 
 #include <cmath>
 
-#include "rpr/forward_dynamics.hpp"
+#include "rpr/algorithm/forward_dynamics.hpp"
 
 namespace rpr {
 

@@ -8,9 +8,9 @@
 
 #include <string>
 
-#include "rpr/parameters.hpp"
-#include "rpr/scheme.hpp"
-#include "rpr/validation.hpp"
+#include "rpr/model/parameters.hpp"
+#include "rpr/schemes/scheme.hpp"
+#include "rpr/model/validation.hpp"
 
 namespace rpr {
 

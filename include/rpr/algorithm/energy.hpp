@@ -2,7 +2,7 @@
 /// \brief Kinetic and potential energy (rotors included in the kinetic energy).
 #pragma once
 
-#include "rpr/gravity.hpp"
+#include "rpr/algorithm/gravity.hpp"
 
 namespace rpr {
 

@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include "rpr/errors.hpp"
-#include "rpr/parameters.hpp"
-#include "rpr/scalar.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/model/parameters.hpp"
+#include "rpr/core/scalar.hpp"
 
 namespace rpr {
 namespace detail {

@@ -5,7 +5,7 @@
 
 #include <array>
 
-#include "rpr/mass_matrix.hpp"
+#include "rpr/algorithm/mass_matrix.hpp"
 
 namespace rpr {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "rpr/model.hpp"
+#include "rpr/model/model.hpp"
 
 namespace rpr {
 
