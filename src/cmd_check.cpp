@@ -34,19 +34,13 @@ nlohmann::ordered_json derived_figures(const ModelDescription& m) {
     d["gripper_at_zero"] = vec(rpr::gripper_position(model, zero));
     return 0;
   });
-  const double l1 = m.parameters.lengths[0], l2 = m.parameters.lengths[1], l3 = m.parameters.lengths[2];
+  // The gripper's distance from joint 1's axis and its height: the links bound one of them (rpr::reach), the
+  // other is set by the slide, unbounded without joint limits ("slide").
+  const rpr::Reach r = rpr::with_model(m.scheme, m.parameters, [](const auto& model) { return rpr::reach(model); });
+  const bool radius = r.bounded == rpr::Reach::Coordinate::radius;
   nlohmann::ordered_json reach;
-  // Distance of the gripper from joint 1's axis and its height; "slide": set by q2, unbounded (no joint limits).
-  if (m.scheme == 1) {
-    reach["radius"] = range(std::max(0.0, l2 - l3), l2 + l3);
-    reach["height"] = "slide";
-  } else if (m.scheme == 2) {
-    reach["radius"] = range(std::abs(l2 - l3), l2 + l3);
-    reach["height"] = "slide";
-  } else {
-    reach["radius"] = "slide";
-    reach["height"] = range(l1 - l3, l1 + l3);
-  }
+  reach["radius"] = radius ? range(r.lower, r.upper) : nlohmann::ordered_json("slide");
+  reach["height"] = radius ? nlohmann::ordered_json("slide") : range(r.lower, r.upper);
   d["reach"] = reach;
   return d;
 }

@@ -47,8 +47,8 @@ int run(const TrajectoryOptions& o) {
   ModelDescription m;
   if (o.model.given()) m = o.model.load();
   if (!o.from_xyz.empty())
-    from = solve_gripper_ik(m.scheme, m.parameters.lengths, from_target, rpr::Vector3d::Zero(), "--from-xyz");
-  if (!o.to_xyz.empty()) to = solve_gripper_ik(m.scheme, m.parameters.lengths, to_target, from, "--to-xyz");
+    from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
+  if (!o.to_xyz.empty()) to = solve_gripper_ik(m, to_target, from, "--to-xyz");
 
   const PointToPoint motion = plan_point_to_point(from, to, spec);
   if (motion.T / o.dt > 1e7)

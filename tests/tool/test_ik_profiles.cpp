@@ -28,35 +28,40 @@ TEST_CASE("inverse kinematics: every solution reaches the target - the nearest i
       p.lengths = {len(rng), len(rng), len(rng)};
       const rpr::Vector3d q(angle(rng), slide(rng), angle(rng));
       const rpr::Vector3d target = fk(scheme, p, q);
-      const std::vector<rpr::Vector3d> sols = rpr_tool::gripper_ik_solutions(scheme, p.lengths, target);
+      const rpr::IkSolutions<double> sols = rpr::with_model(
+          scheme, p, [&](const auto& m) { return rpr::inverse_kinematics(m, target); });
       INFO("scheme " << scheme << " q = " << q.transpose());
-      REQUIRE(!sols.empty());
-      for (const rpr::Vector3d& s : sols) CHECK((fk(scheme, p, s) - target).norm() < 1e-9);
+      REQUIRE(sols.count > 0);
+      for (int i = 0; i < sols.count; ++i) CHECK((fk(scheme, p, sols.q[i]) - target).norm() < 1e-9);
       // Seeded from the pose itself (up to a small offset), the nearest solution is that pose.
-      const rpr::Vector3d near = rpr_tool::solve_gripper_ik(scheme, p.lengths, target, q + rpr::Vector3d(1e-3, 1e-3, -1e-3), "t");
+      const rpr::Vector3d near =
+          rpr_tool::solve_gripper_ik({scheme, p}, target, q + rpr::Vector3d(1e-3, 1e-3, -1e-3), "t");
       CHECK((near - q).norm() < 1e-7);
     }
   }
 }
 
 TEST_CASE("inverse kinematics: branches - whole turns and out-of-reach targets", "[tool][ik]") {
-  const std::array<double, 3> L{0.8, 0.5, 0.35};
+  // The built-in models: lengths l1, l2, l3 = 0.8, 0.5, 0.35.
+  const rpr_tool::ModelDescription m1 = rpr_tool::builtin_model(1), m2 = rpr_tool::builtin_model(2),
+                                   m3 = rpr_tool::builtin_model(3);
+  const rpr_tool::ModelDescription* models[4] = {nullptr, &m1, &m2, &m3};
   // Scheme 2 elbow: both signs of q3 reach the same point; the reference picks.
   const rpr::Vector3d q_up(0.3, 0.2, 0.9);
   const rpr::Parametersd p2 = rpr::example_parameters(2);
   const rpr::Vector3d target = fk(2, p2, q_up);
-  const rpr::Vector3d a = rpr_tool::solve_gripper_ik(2, L, target, rpr::Vector3d(0, 0, 1), "t");
-  const rpr::Vector3d b = rpr_tool::solve_gripper_ik(2, L, target, rpr::Vector3d(0, 0, -1), "t");
+  const rpr::Vector3d a = rpr_tool::solve_gripper_ik(m2, target, rpr::Vector3d(0, 0, 1), "t");
+  const rpr::Vector3d b = rpr_tool::solve_gripper_ik(m2, target, rpr::Vector3d(0, 0, -1), "t");
   CHECK(a(2) > 0);
   CHECK(b(2) < 0);
   CHECK((fk(2, p2, b) - target).norm() < 1e-12);
   // Angles come within pi of the reference: a reference two turns away gives the same pose two turns away.
-  const rpr::Vector3d turned = rpr_tool::solve_gripper_ik(2, L, target, q_up + rpr::Vector3d(4 * kPi, 0, 0), "t");
+  const rpr::Vector3d turned = rpr_tool::solve_gripper_ik(m2, target, q_up + rpr::Vector3d(4 * kPi, 0, 0), "t");
   CHECK(turned(0) == Approx(q_up(0) + 4 * kPi));
   // Out of reach, with the reason.
   auto message = [&](int scheme, const rpr::Vector3d& t) {
     try {
-      rpr_tool::solve_gripper_ik(scheme, L, t, rpr::Vector3d::Zero(), "--to-xyz");
+      rpr_tool::solve_gripper_ik(*models[scheme], t, rpr::Vector3d::Zero(), "--to-xyz");
     } catch (const rpr_tool::InputError& e) {
       return std::string(e.what());
     }
@@ -72,7 +77,7 @@ TEST_CASE("inverse kinematics: branches - whole turns and out-of-reach targets",
         "--to-xyz: (0, 0.5, 2) is out of reach: its height 2 m must lie in [l1 - l3, l1 + l3] = [0.45, 1.15] m");
   CHECK(message(3, {0, 0.5, 1}).empty());
   // On the column axis q1 is free: the reference's is kept.
-  const rpr::Vector3d on_axis = rpr_tool::solve_gripper_ik(3, L, {0, 0, 1.0}, rpr::Vector3d(0.7, 0, 0), "t");
+  const rpr::Vector3d on_axis = rpr_tool::solve_gripper_ik(m3, {0, 0, 1.0}, rpr::Vector3d(0.7, 0, 0), "t");
   CHECK(on_axis(0) == 0.7);
   CHECK((fk(3, rpr::example_parameters(3), on_axis) - rpr::Vector3d(0, 0, 1.0)).norm() < 1e-12);
 }

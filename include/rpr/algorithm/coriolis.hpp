@@ -5,41 +5,6 @@
 #include "rpr/algorithm/mass_matrix.hpp"
 
 namespace rpr {
-namespace detail {
-
-/// C qd from the partials of M: only q2 and q3 enter M, so with D_p = dM/dq_p
-/// \f$ C\dot q = \sum_p \dot q_p D_p \dot q - \tfrac12 e_p\, \dot q^T D_p \dot q \f$.
-template <typename Scalar, int N>
-Vector3<Scalar> coriolis_vector(const MassMatrixPartials<Scalar>& d, const Vector3<Scalar>& qd) {
-  const Vector3<Scalar> v3 = d.dq3 * qd;
-  Vector3<Scalar> out = qd(2) * v3;
-  out(2) -= Scalar(0.5) * qd.dot(v3);
-  if constexpr (N == 3) {
-    const Vector3<Scalar> v2 = d.dq2 * qd;
-    out += qd(1) * v2;
-    out(1) -= Scalar(0.5) * qd.dot(v2);
-  }
-  return out;
-}
-
-/// C qd from the non-zero entries of the partials of M. Worked out, the sum above is (indices from 1)
-/// \f$ (C\dot q)_1 = (d_{11}\dot q_1 + d_{13}\dot q_3)\dot q_3 + e_{11}\dot q_1\dot q_2 \f$,
-/// \f$ (C\dot q)_2 = d_{23}\dot q_3^2 - \tfrac12 e_{11}\dot q_1^2 \f$,
-/// \f$ (C\dot q)_3 = -\tfrac12 d_{11}\dot q_1^2 \f$ with d = dM/dq3, e = dM/dq2 (MassMatrixEntries): the d13 and d23
-/// terms of the third row cancel exactly and are not computed.
-template <int N, typename Scalar>
-EIGEN_ALWAYS_INLINE Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& qd) {
-  const Scalar half(0.5);
-  Vector3<Scalar> out((e.d11 * qd(0) + e.d13 * qd(2)) * qd(2), Scalar(0), -half * e.d11 * qd(0) * qd(0));
-  if constexpr (N != 2) out(1) = e.d23 * qd(2) * qd(2);
-  if constexpr (N == 3) {
-    out(0) += e.e11 * qd(0) * qd(1);
-    out(1) -= half * e.e11 * qd(0) * qd(0);
-  }
-  return out;
-}
-
-}  // namespace detail
 
 /// \brief Coriolis matrix in Christoffel form, so that \f$\dot M - 2C\f$ is skew-symmetric.
 ///
@@ -53,6 +18,40 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scal
 /// \param q joint positions.
 /// \param qd joint velocities.
 template <typename Scalar, int N>
+Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd);
+
+/// \brief The Coriolis and centrifugal generalized forces.
+///
+/// \f[ C(q,\dot q)\,\dot q = \dot M \dot q - \tfrac12 \frac{\partial}{\partial q}\left(\dot q^T M \dot q\right) \f]
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param qd joint velocities.
+template <typename Scalar, int N>
+Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd);
+
+namespace detail {
+
+/// C qd from the non-zero entries of the partials of M. With D_p = dM/dq_p,
+/// \f$ C\dot q = \sum_p \dot q_p D_p \dot q - \tfrac12 e_p\, \dot q^T D_p \dot q \f$, worked out (indices from 1):
+/// \f$ (C\dot q)_1 = (d_{11}\dot q_1 + d_{13}\dot q_3)\dot q_3 + e_{11}\dot q_1\dot q_2 \f$,
+/// \f$ (C\dot q)_2 = d_{23}\dot q_3^2 - \tfrac12 e_{11}\dot q_1^2 \f$,
+/// \f$ (C\dot q)_3 = -\tfrac12 d_{11}\dot q_1^2 \f$ with d = dM/dq3, e = dM/dq2 (MassMatrixEntries): the d13 and d23
+/// terms of the third row cancel exactly and are not computed.
+template <int N, typename Scalar>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scalar>& e, const Vector3<Scalar>& qd) {
+  const Scalar half(0.5);
+  Vector3<Scalar> out((e.d11 * qd(0) + e.d13 * qd(2)) * qd(2), Scalar(0), -half * e.d11 * qd(0) * qd(0));
+  if constexpr (Scheme<N>::has_m23) out(1) = e.d23 * qd(2) * qd(2);
+  if constexpr (Scheme<N>::m11_depends_on_q2) {
+    out(0) += e.e11 * qd(0) * qd(1);
+    out(1) -= half * e.e11 * qd(0) * qd(0);
+  }
+  return out;
+}
+
+}  // namespace detail
+
+template <typename Scalar, int N>
 Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
@@ -63,7 +62,7 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Sca
   C << qd(2) * e.d11, Scalar(0), qd(2) * e.d13 + v0,  //
       Scalar(0), Scalar(0), qd(2) * e.d23 + v1,       //
       qd(2) * e.d13 - v0, Scalar(0), Scalar(0);
-  if constexpr (N == 3) {  // p = 2: D2 qd = (e11 qd1, 0, 0)
+  if constexpr (Scheme<N>::m11_depends_on_q2) {  // p = 2: D2 qd = (e11 qd1, 0, 0)
     C(0, 0) += qd(1) * e.e11;
     C(0, 1) += e.e11 * qd(0);
     C(1, 0) -= e.e11 * qd(0);
@@ -71,12 +70,6 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Sca
   return Scalar(0.5) * C;
 }
 
-/// \brief The Coriolis and centrifugal generalized forces.
-///
-/// \f[ C(q,\dot q)\,\dot q = \dot M \dot q - \tfrac12 \frac{\partial}{\partial q}\left(\dot q^T M \dot q\right) \f]
-/// \param model the manipulator.
-/// \param q joint positions.
-/// \param qd joint velocities.
 template <typename Scalar, int N>
 Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
   Scalar s, c;

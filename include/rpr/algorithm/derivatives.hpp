@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "rpr/algorithm/forward_dynamics.hpp"
+#include "rpr/math/symmetric3.hpp"
 
 namespace rpr {
 
@@ -37,122 +38,6 @@ template <typename Scalar> struct MassMatrixSecondPartials {
   Matrix3<Scalar> dq3dq3{Matrix3<Scalar>::Zero()};  ///< d^2 M / d q3^2
 };
 
-namespace detail {
-
-template <typename Scalar, int N>
-MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Scalar& q2,
-                                                             const Scalar& s, const Scalar& c) {
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
-  MassMatrixSecondPartials<Scalar> d;
-  // d^2/dq3^2 of c, s, cos 2q3, sin 2q3 are -c, -s, -4 cos 2q3, -4 sin 2q3.
-  Scalar d11 = Scalar(0);
-  if constexpr (N != 3) d11 -= k.m11_c * c + k.m11_s * s;
-  if constexpr (N != 2) d11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
-  if constexpr (N == 3) {
-    d11 -= q2 * (k.m11_qc * c + k.m11_qs * s);
-    d.dq2dq2(0, 0) = Scalar(2) * k.m11_qq;
-    d.dq2dq3(0, 0) = k.m11_qs * c - k.m11_qc * s;
-  }
-  d.dq3dq3(0, 0) = d11;
-  d.dq3dq3(0, 2) = d.dq3dq3(2, 0) = -(k.m13_c * c + k.m13_s * s);
-  if constexpr (N != 2) d.dq3dq3(1, 2) = d.dq3dq3(2, 1) = -(k.m23_c * c + k.m23_s * s);
-  return d;
-}
-
-/// dG/dq = d^2 V / dq^2 with V = -g_C(q1) . S(q2, q3); g_C' = (g_y, -g_x, 0), g_C'' = (-g_x, -g_y, 0),
-/// dS/dq2 = m_slide d2, dS/dq3 = u x h(q3), d^2 S/dq3^2 = u x (u x h(q3)).
-template <typename Scalar, int N>
-Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Scalar& q2, const JointTrig<Scalar>& t) {
-  using ModelT = Model<Scalar, N>;
-  constexpr int U = ModelT::joint3_axis;
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
-  const Vector3<Scalar> g = base_to_column(t.s1, t.c1, model.gravity());
-  const Vector3<Scalar> g1(g.y(), -g.x(), Scalar(0));  // d g_C / d q1
-  const Vector3<Scalar> h = rotate_about<U>(t.s3, t.c3, k.h0);
-  const Vector3<Scalar> uh = axis_cross<U>(h);
-  Vector3<Scalar> S = k.first_moment0 + h;
-  S(ModelT::slide_axis) += q2 * k.slide_mass;
-  Matrix3<Scalar> H;
-  H(0, 0) = g.x() * S.x() + g.y() * S.y();
-  H(0, 1) = H(1, 0) = -k.slide_mass * g1(ModelT::slide_axis);  // zero for a vertical slide (schemes 1, 2)
-  H(0, 2) = H(2, 0) = -g1.dot(uh);
-  H(1, 1) = H(1, 2) = H(2, 1) = Scalar(0);
-  H(2, 2) = -g.dot(axis_cross<U>(uh));
-  return H;
-}
-
-/// d sgn(v)/dv of the friction sign: 0 for the exact sign (also at v = 0, where it is not differentiable),
-/// v_eps^2 / (v^2 + v_eps^2)^(3/2) for the smooth one.
-template <typename Scalar> Scalar friction_sign_derivative(const Scalar& v, FrictionSign mode, const Scalar& v_eps) {
-  if (mode == FrictionSign::smooth) {
-    using std::sqrt;
-    const Scalar e2 = v_eps * v_eps;
-    const Scalar w = v * v + e2;
-    return e2 / (w * sqrt(w));
-  }
-  return Scalar(0);
-}
-
-/// M^-1 for the mass matrix of scheme \p N, by cofactors with its zero pattern (as solve_mass_matrix).
-template <int N, typename Scalar> Matrix3<Scalar> inverse_mass_matrix(const Matrix3<Scalar>& M) {
-  const Scalar a = M(0, 0), c = M(0, 2), d = M(1, 1), f = M(2, 2);
-  Matrix3<Scalar> inv;
-  if constexpr (N == 2) {
-    const Scalar inv_det = Scalar(1) / (a * f - c * c);
-    inv << f * inv_det, Scalar(0), -c * inv_det,  //
-        Scalar(0), Scalar(1) / d, Scalar(0),       //
-        -c * inv_det, Scalar(0), a * inv_det;
-  } else {
-    const Scalar bb = (N == 3) ? M(0, 1) : Scalar(0), e = M(1, 2);
-    const Scalar A00 = d * f - e * e, A01 = c * e - bb * f, A02 = bb * e - c * d;
-    const Scalar A11 = a * f - c * c, A12 = bb * c - a * e, A22 = a * d - bb * bb;
-    const Scalar inv_det = Scalar(1) / (a * A00 + bb * A01 + c * A02);
-    inv << A00 * inv_det, A01 * inv_det, A02 * inv_det,  //
-        A01 * inv_det, A11 * inv_det, A12 * inv_det,      //
-        A02 * inv_det, A12 * inv_det, A22 * inv_det;
-  }
-  return inv;
-}
-
-/// The partial derivatives of tau = M qdd + c(q, qd) + G(q) + F(qd) in q and qd, from precomputed pieces.
-template <typename Scalar, int N>
-void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                  const Vector3<Scalar>& qdd, FrictionSign mode, const JointTrig<Scalar>& t,
-                                  const MassMatrixPartials<Scalar>& d, Matrix3<Scalar>& d_dq, Matrix3<Scalar>& d_dqd) {
-  const MassMatrixSecondPartials<Scalar> dd = mass_matrix_second_partials(model, q(1), t.s3, t.c3);
-  // dc/dq_r = sum_p qd_p D_pr qd - e_p qd^T D_pr qd / 2, D_pr = d^2 M / dq_p dq_r, p, r in {2, 3}.
-  const Vector3<Scalar> w33 = dd.dq3dq3 * qd;
-  Vector3<Scalar> dc_dq3 = qd(2) * w33;
-  dc_dq3(2) -= Scalar(0.5) * qd.dot(w33);
-  d_dq = gravity_torque_jacobian(model, q(1), t);
-  if constexpr (N == 3) {  // M depends on q2 in scheme 3 only
-    const Vector3<Scalar> w22 = dd.dq2dq2 * qd, w23 = dd.dq2dq3 * qd;
-    Vector3<Scalar> dc_dq2 = qd(1) * w22 + qd(2) * w23;
-    dc_dq2(1) -= Scalar(0.5) * qd.dot(w22);
-    dc_dq2(2) -= Scalar(0.5) * qd.dot(w23);
-    dc_dq3 += qd(1) * w23;
-    dc_dq3(1) -= Scalar(0.5) * qd.dot(w23);
-    d_dq.col(1) += d.dq2 * qdd + dc_dq2;
-  }
-  d_dq.col(2) += d.dq3 * qdd + dc_dq3;
-  // dc/dqd = 2 C = sum_p qd_p D_p + (D_p qd) e_p^T - e_p (D_p qd)^T.
-  const Vector3<Scalar> v3 = d.dq3 * qd;
-  d_dqd = qd(2) * d.dq3;
-  d_dqd.col(2) += v3;
-  d_dqd.row(2) -= v3.transpose();
-  if constexpr (N == 3) {
-    const Vector3<Scalar> v2 = d.dq2 * qd;
-    d_dqd += qd(1) * d.dq2;
-    d_dqd.col(1) += v2;
-    d_dqd.row(1) -= v2.transpose();
-  }
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
-  for (int j = 0; j < 3; ++j)
-    d_dqd(j, j) += k.viscous(j) + k.coulomb(j) * friction_sign_derivative(qd(j), mode, model.friction_regularisation());
-}
-
-}  // namespace detail
-
 /// \brief Second partial derivatives of the mass matrix (rotor inertia is constant and drops out).
 ///
 /// \f[ \frac{\partial^2 M}{\partial q_2^2},\; \frac{\partial^2 M}{\partial q_2\,\partial q_3},\;
@@ -163,11 +48,7 @@ void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<S
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N>
-MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  using std::cos;
-  using std::sin;
-  return detail::mass_matrix_second_partials(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
-}
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
 /// \brief Jacobian of the gravity vector, the Hessian of the potential energy (symmetric).
 ///
@@ -181,9 +62,7 @@ MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar,
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N>
-Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  return detail::gravity_torque_jacobian(model, q(1), JointTrig<Scalar>(q));
-}
+Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
 /// \brief The inverse of the mass matrix (rotors included), in closed form using its zero pattern.
 ///
@@ -192,9 +71,7 @@ Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vec
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N>
-Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  return detail::inverse_mass_matrix<N>(mass_matrix(model, q));
-}
+Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
 /// \brief Partial derivatives of inverse dynamics in q, qd and qdd, in closed form.
 ///
@@ -218,14 +95,7 @@ Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3
 template <typename Scalar, int N>
 DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
                                                          const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
-                                                         FrictionSign mode = FrictionSign::exact) {
-  const JointTrig<Scalar> t(q);
-  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
-  DynamicsDerivatives<Scalar> out;
-  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, d, out.d_dq, out.d_dqd);
-  out.d_dthird = detail::mass_matrix(model, q(1), t.s3, t.c3);
-  return out;
-}
+                                                         FrictionSign mode = FrictionSign::exact);
 
 /// \brief Partial derivatives of forward dynamics in q, qd and tau, in closed form.
 ///
@@ -247,17 +117,149 @@ DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>&
 template <typename Scalar, int N>
 DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
                                                          const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
-                                                         FrictionSign mode = FrictionSign::exact) {
+                                                         FrictionSign mode = FrictionSign::exact);
+
+namespace detail {
+
+template <typename Scalar, int N>
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Scalar& q2,
+                                                             const Scalar& s, const Scalar& c) {
+  using Sch = Scheme<N>;
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  MassMatrixSecondPartials<Scalar> d;
+  // d^2/dq3^2 of c, s, cos 2q3, sin 2q3 are -c, -s, -4 cos 2q3, -4 sin 2q3.
+  Scalar d11 = Scalar(0);
+  if constexpr (Sch::m11_first_harmonic) d11 -= k.m11_c * c + k.m11_s * s;
+  if constexpr (Sch::m11_second_harmonic) d11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
+  if constexpr (Sch::m11_depends_on_q2) {
+    d11 -= q2 * (k.m11_qc * c + k.m11_qs * s);
+    d.dq2dq2(0, 0) = Scalar(2) * k.m11_qq;
+    d.dq2dq3(0, 0) = k.m11_qs * c - k.m11_qc * s;
+  }
+  d.dq3dq3(0, 0) = d11;
+  d.dq3dq3(0, 2) = d.dq3dq3(2, 0) = -(k.m13_c * c + k.m13_s * s);
+  if constexpr (Sch::has_m23) d.dq3dq3(1, 2) = d.dq3dq3(2, 1) = -(k.m23_c * c + k.m23_s * s);
+  return d;
+}
+
+/// dG/dq = d^2 V / dq^2 with V = -g_C(q1) . S(q2, q3); g_C' = (g_y, -g_x, 0), g_C'' = (-g_x, -g_y, 0),
+/// dS/dq2 = m_slide d2, dS/dq3 = u x h(q3), d^2 S/dq3^2 = u x (u x h(q3)).
+template <typename Scalar, int N>
+Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Scalar& q2, const JointTrig<Scalar>& t) {
+  using Sch = Scheme<N>;
+  constexpr int U = Sch::joint3_axis;
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  const Vector3<Scalar> g = base_to_column(t.s1, t.c1, model.gravity());
+  const Vector3<Scalar> g1(g.y(), -g.x(), Scalar(0));  // d g_C / d q1
+  const Vector3<Scalar> h = rotate_about<U>(t.s3, t.c3, k.h0);
+  const Vector3<Scalar> uh = axis_cross<U>(h);
+  Vector3<Scalar> S = k.first_moment0 + h;
+  S(Sch::slide_axis) += q2 * k.slide_mass;
+  Matrix3<Scalar> H;
+  H(0, 0) = g.x() * S.x() + g.y() * S.y();
+  H(0, 1) = H(1, 0) = -k.slide_mass * g1(Sch::slide_axis);  // zero for a vertical slide (schemes 1, 2)
+  H(0, 2) = H(2, 0) = -g1.dot(uh);
+  H(1, 1) = H(1, 2) = H(2, 1) = Scalar(0);
+  H(2, 2) = -g.dot(axis_cross<U>(uh));
+  return H;
+}
+
+/// d sgn(v)/dv of the friction sign: 0 for the exact sign (also at v = 0, where it is not differentiable),
+/// v_eps^2 / (v^2 + v_eps^2)^(3/2) for the smooth one.
+template <typename Scalar> Scalar friction_sign_derivative(const Scalar& v, FrictionSign mode, const Scalar& v_eps) {
+  if (mode == FrictionSign::smooth) {
+    using std::sqrt;
+    const Scalar e2 = v_eps * v_eps;
+    const Scalar w = v * v + e2;
+    return e2 / (w * sqrt(w));
+  }
+  return Scalar(0);
+}
+
+/// The partial derivatives of tau = M qdd + c(q, qd) + G(q) + F(qd) in q and qd, from precomputed pieces.
+template <typename Scalar, int N>
+void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
+                                  const Vector3<Scalar>& qdd, FrictionSign mode, const JointTrig<Scalar>& t,
+                                  const MassMatrixPartials<Scalar>& d, Matrix3<Scalar>& d_dq, Matrix3<Scalar>& d_dqd) {
+  const MassMatrixSecondPartials<Scalar> dd = mass_matrix_second_partials(model, q(1), t.s3, t.c3);
+  // dc/dq_r = sum_p qd_p D_pr qd - e_p qd^T D_pr qd / 2, D_pr = d^2 M / dq_p dq_r, p, r in {2, 3}.
+  const Vector3<Scalar> w33 = dd.dq3dq3 * qd;
+  Vector3<Scalar> dc_dq3 = qd(2) * w33;
+  dc_dq3(2) -= Scalar(0.5) * qd.dot(w33);
+  d_dq = gravity_torque_jacobian(model, q(1), t);
+  if constexpr (Scheme<N>::m11_depends_on_q2) {
+    const Vector3<Scalar> w22 = dd.dq2dq2 * qd, w23 = dd.dq2dq3 * qd;
+    Vector3<Scalar> dc_dq2 = qd(1) * w22 + qd(2) * w23;
+    dc_dq2(1) -= Scalar(0.5) * qd.dot(w22);
+    dc_dq2(2) -= Scalar(0.5) * qd.dot(w23);
+    dc_dq3 += qd(1) * w23;
+    dc_dq3(1) -= Scalar(0.5) * qd.dot(w23);
+    d_dq.col(1) += d.dq2 * qdd + dc_dq2;
+  }
+  d_dq.col(2) += d.dq3 * qdd + dc_dq3;
+  // dc/dqd = 2 C = sum_p qd_p D_p + (D_p qd) e_p^T - e_p (D_p qd)^T.
+  const Vector3<Scalar> v3 = d.dq3 * qd;
+  d_dqd = qd(2) * d.dq3;
+  d_dqd.col(2) += v3;
+  d_dqd.row(2) -= v3.transpose();
+  if constexpr (Scheme<N>::m11_depends_on_q2) {
+    const Vector3<Scalar> v2 = d.dq2 * qd;
+    d_dqd += qd(1) * d.dq2;
+    d_dqd.col(1) += v2;
+    d_dqd.row(1) -= v2.transpose();
+  }
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  for (int j = 0; j < 3; ++j)
+    d_dqd(j, j) += k.viscous(j) + k.coulomb(j) * friction_sign_derivative(qd(j), mode, model.friction_regularisation());
+}
+
+}  // namespace detail
+
+template <typename Scalar, int N>
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  using std::cos;
+  using std::sin;
+  return detail::mass_matrix_second_partials(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+}
+
+template <typename Scalar, int N>
+Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  return detail::gravity_torque_jacobian(model, q(1), JointTrig<Scalar>(q));
+}
+
+template <typename Scalar, int N>
+Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  Scalar s, c;
+  detail::sin_cos(q(2), s, c);
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), s, c);
+  return inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(e));
+}
+
+template <typename Scalar, int N>
+DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
+                                                         FrictionSign mode) {
   const JointTrig<Scalar> t(q);
-  const Matrix3<Scalar> M = detail::mass_matrix(model, q(1), t.s3, t.c3);
-  const MassMatrixPartials<Scalar> d = detail::mass_matrix_partials(model, q(1), t.s3, t.c3);
-  const Vector3<Scalar> rhs = tau - detail::coriolis_vector<Scalar, N>(d, qd) - detail::gravity_torque(model, q(1), t) -
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
+  DynamicsDerivatives<Scalar> out;
+  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(e), out.d_dq, out.d_dqd);
+  out.d_dthird = detail::to_matrix(e);
+  return out;
+}
+
+template <typename Scalar, int N>
+DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
+                                                         FrictionSign mode) {
+  const JointTrig<Scalar> t(q);
+  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
+  const Vector3<Scalar> rhs = tau - detail::coriolis_vector<N>(e, qd) - detail::gravity_torque(model, q(1), t) -
                               friction_torque(model, qd, mode);
   DynamicsDerivatives<Scalar> out;
-  out.d_dthird = detail::inverse_mass_matrix<N>(M);
+  out.d_dthird = inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(e));
   const Vector3<Scalar> qdd = out.d_dthird * rhs;
   Matrix3<Scalar> A_q, A_qd;
-  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, d, A_q, A_qd);
+  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(e), A_q, A_qd);
   out.d_dq = -(out.d_dthird * A_q);
   out.d_dqd = -(out.d_dthird * A_qd);
   return out;

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
-#include "rpr/model/model.hpp"
+#include "rpr/math/lanes.hpp"
+#include "rpr/schemes/registry.hpp"
 
 namespace rpr {
 
@@ -14,20 +16,17 @@ enum class FrictionSign {
   smooth,  ///< v / sqrt(v^2 + v_eps^2), v_eps = Model::friction_regularisation(): simulation (smooth right-hand side)
 };
 
+/// \brief A friction sign fixed at compile time; converts to FrictionSign, so it can stand wherever a mode is taken
+/// (the batch functions choose the kernel once per batch this way).
+template <FrictionSign Mode> using FrictionSignConstant = std::integral_constant<FrictionSign, Mode>;
+
 /// \brief The sign function used by Coulomb friction.
+///
+/// \f[ \mathrm{sgn}(v) \in \{-1, 0, 1\}\ \text{(exact)},\qquad \frac{v}{\sqrt{v^2 + v_\varepsilon^2}}\ \text{(smooth)} \f]
 /// \param v joint velocity.
 /// \param mode exact or smooth.
 /// \param v_eps regularisation velocity of the smooth sign.
-template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mode, const Scalar& v_eps) {
-  if (mode == FrictionSign::smooth) {
-    using std::sqrt;
-    return v / sqrt(v * v + v_eps * v_eps);
-  }
-  // (x > 0) - (x < 0) rather than nested ?: so that compilers emit no branch: a branch on the sign of a velocity is
-  // mispredicted about half the time on states whose velocities change sign at random.
-  const double x = value_of(v);
-  return Scalar((x > 0) - (x < 0));
-}
+template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mode, const Scalar& v_eps);
 
 /// \brief Friction generalized forces at the joints.
 ///
@@ -37,12 +36,48 @@ template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mo
 /// \param mode the sign function (exact by default).
 template <typename Scalar, int N>
 Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& qd,
-                                FrictionSign mode = FrictionSign::exact) {
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
+                                FrictionSign mode = FrictionSign::exact);
+
+namespace detail {
+
+/// sgn(v), sgn(0) = 0, for any scalar (the batch lanes have their own, rpr::simd::signum, found by ADL).
+/// (x > 0) - (x < 0) rather than nested ?: so that compilers emit no branch: a branch on the sign of a velocity is
+/// mispredicted about half the time on states whose velocities change sign at random.
+template <typename Scalar> Scalar signum(const Scalar& v) {
+  const double x = value_of(v);
+  return Scalar((x > 0) - (x < 0));
+}
+
+/// friction_sign() for a run-time FrictionSign or a FrictionSignConstant.
+template <typename Mode, typename Scalar>
+EIGEN_ALWAYS_INLINE Scalar friction_sign(const Scalar& v, Mode mode, const Scalar& v_eps) {
+  if (mode == FrictionSign::smooth) {
+    using std::sqrt;
+    return v / sqrt(v * v + v_eps * v_eps);
+  }
+  using detail::signum;
+  return signum(v);
+}
+
+/// F(qd) for a Model or the batch lanes' model.
+template <typename ModelT, typename Mode, typename Scalar = typename ModelT::Scalar>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> friction_torque(const ModelT& model, const Vector3<Scalar>& qd, Mode mode) {
+  const auto& k = model.coefficients();
   Vector3<Scalar> F;
   for (int j = 0; j < 3; ++j)
     F(j) = k.viscous(j) * qd(j) + k.coulomb(j) * friction_sign(qd(j), mode, model.friction_regularisation());
   return F;
+}
+
+}  // namespace detail
+
+template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mode, const Scalar& v_eps) {
+  return detail::friction_sign(v, mode, v_eps);
+}
+
+template <typename Scalar, int N>
+Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& qd, FrictionSign mode) {
+  return detail::friction_torque(model, qd, mode);
 }
 
 }  // namespace rpr

@@ -2,40 +2,11 @@
 /// \brief The gravity and load vector G(q) = dV/dq, payload included, for any gravity direction.
 #pragma once
 
+#include <type_traits>
+
 #include "rpr/algorithm/mass_matrix.hpp"
 
 namespace rpr {
-namespace detail {
-
-/// First moment sum(m c) of links and payload in the column frame: S(q) = S0 + q2 m_slide d2 + Rot_u(q3) h0.
-template <typename Scalar, int N>
-Vector3<Scalar> first_moment(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s3, const Scalar& c3) {
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
-  Vector3<Scalar> S = k.first_moment0 + rotate_about<Model<Scalar, N>::joint3_axis>(s3, c3, k.h0);
-  S(Model<Scalar, N>::slide_axis) += q2 * k.slide_mass;
-  return S;
-}
-
-template <typename Scalar, int N>
-EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Scalar& q2,
-                                                   const JointTrig<Scalar>& t) {
-  using ModelT = Model<Scalar, N>;
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
-  const Vector3<Scalar> g = base_to_column(t.s1, t.c1, model.gravity());  // g in the column frame
-  const Vector3<Scalar> h = rotate_about<ModelT::joint3_axis>(t.s3, t.c3, k.h0);
-  // Entry by entry: h was just assembled from scalars, and a paired load of it would wait for its stores to retire.
-  Vector3<Scalar> S(k.first_moment0(0) + h(0), k.first_moment0(1) + h(1), k.first_moment0(2) + h(2));
-  S(ModelT::slide_axis) += q2 * k.slide_mass;
-  Vector3<Scalar> G;
-  // V = -g_C(q1) . S(q); d g_C / d q1 = (g_Cy, -g_Cx, 0).
-  G(0) = g.x() * S.y() - g.y() * S.x();
-  G(1) = -k.slide_mass * g(ModelT::slide_axis);
-  const Vector3<Scalar> uh = axis_cross<ModelT::joint3_axis>(h);
-  G(2) = -(g(0) * uh(0) + g(1) * uh(1) + g(2) * uh(2));  // g . (u x h), entry by entry (as for S)
-  return G;
-}
-
-}  // namespace detail
 
 /// \brief Gravity and load vector: the generalized forces of the weights of the links and the payload.
 ///
@@ -44,6 +15,61 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model
 /// (The paper's Q'_jB + Q''_jB with the sign of a load, i.e. G = -(Q'_B + Q''_B).)
 /// \param model the manipulator.
 /// \param q joint positions.
+template <typename Scalar, int N>
+Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+
+namespace detail {
+
+/// First moment sum(m c) of links and payload in the column frame: S(q) = S0 + q2 m_slide d2 + R_u(q3) h0.
+template <typename ModelT, typename Scalar = typename ModelT::Scalar>
+Vector3<Scalar> first_moment(const ModelT& model, const Scalar& q2, const Scalar& s3, const Scalar& c3) {
+  using Sch = Scheme<ModelT::scheme>;
+  const auto& k = model.coefficients();
+  Vector3<Scalar> S = k.first_moment0 + rotate_about<Sch::joint3_axis>(s3, c3, k.h0);
+  S(Sch::slide_axis) += q2 * k.slide_mass;
+  return S;
+}
+
+/// \brief G from sin, cos of q3 and the gravity vector in the column frame, \f$g_C = R_z(q_1)^T g_0\f$:
+/// \f$ V = -g_C(q_1) \cdot S(q) \f$, \f$dg_C/dq_1 = (g_{Cy}, -g_{Cx}, 0)\f$, so
+/// \f$ G_1 = g_{Cx} S_y - g_{Cy} S_x,\ G_2 = -m_{slide}\, g_C \cdot d_2,\ G_3 = -g_C \cdot (u \times R_u h_0) \f$.
+///
+/// With \p vertical = std::true_type the caller promises g0 along z0, so g_C = (z, z, g_0z) where z is zero (or
+/// NaN, carrying a non-finite q1 on as sin and cos would): then q1 does not enter, the terms of g_Cx and g_Cy vanish
+/// and are not formed, and z stands for them (the batch functions take this path for a vertical gravity).
+template <typename ModelT, typename Vertical = std::false_type, typename Scalar = typename ModelT::Scalar>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const ModelT& model, const Scalar& q2, const Scalar& s3,
+                                                   const Scalar& c3, const Vector3<Scalar>& g, Vertical = {}) {
+  using Sch = Scheme<ModelT::scheme>;
+  const auto& k = model.coefficients();
+  const Vector3<Scalar> h = rotate_about<Sch::joint3_axis>(s3, c3, k.h0);
+  Vector3<Scalar> G;
+  if constexpr (Vertical::value) {
+    const Scalar& z = g(0);
+    G(0) = z;
+    G(1) = Sch::slide_axis == kZ ? Scalar(-(k.slide_mass * g(2))) : z;
+    G(2) = Sch::joint3_axis == kX ? Scalar(z - g(2) * h(1)) : z;  // -g . (e_t x h) = -g_z h_y
+    return G;
+  }
+  // Entry by entry: h was just assembled from scalars, and a paired load of it would wait for its stores to retire.
+  Vector3<Scalar> S(k.first_moment0(0) + h(0), k.first_moment0(1) + h(1), k.first_moment0(2) + h(2));
+  S(Sch::slide_axis) += q2 * k.slide_mass;
+  G(0) = g.x() * S.y() - g.y() * S.x();
+  G(1) = -k.slide_mass * g(Sch::slide_axis);
+  const Vector3<Scalar> uh = axis_cross<Sch::joint3_axis>(h);
+  G(2) = -(g(0) * uh(0) + g(1) * uh(1) + g(2) * uh(2));  // g . (u x h), entry by entry (as for S)
+  return G;
+}
+
+/// G with the gravity vector turned into the column frame by q1's sine and cosine.
+template <typename Scalar, int N>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Scalar& q2,
+                                                   const JointTrig<Scalar>& t) {
+  return gravity_torque(model, q2, t.s3, t.c3, base_to_column(t.s1, t.c1, model.gravity()));
+}
+
+}  // namespace detail
+
 template <typename Scalar, int N>
 Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
   return detail::gravity_torque(model, q(1), JointTrig<Scalar>(q));

@@ -21,12 +21,7 @@ namespace rpr {
 /// \param mode the friction sign (exact by default, sgn 0 = 0).
 template <typename Scalar, int N>
 Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                 const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact) {
-  const JointTrig<Scalar> t(q);
-  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
-  return detail::mass_matrix_times<N>(e, qdd) + detail::coriolis_vector<N>(e, qd) +
-         detail::gravity_torque(model, q(1), t) + friction_torque(model, qd, mode);
-}
+                                 const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact);
 
 /// \brief Motor torques from joint-side generalized forces.
 ///
@@ -34,16 +29,49 @@ Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Sc
 /// \param model the manipulator.
 /// \param tau joint-side generalized forces.
 template <typename Scalar, int N>
-Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& tau) {
-  const auto& d = model.parameters().drives;
-  return {tau(0) / d[0].gear_ratio, tau(1) / d[1].gear_ratio, tau(2) / d[2].gear_ratio};
-}
+Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& tau);
 
 /// \brief Joint-side generalized forces from motor torques.
 ///
 /// \f[ \tau_j = n_j M_{jD} \f]
 /// \param model the manipulator.
 /// \param motor motor torques M_D [N m].
+template <typename Scalar, int N>
+Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& motor);
+
+namespace detail {
+
+/// tau from q2, sin and cos of q3 and the gravity vector in the column frame \p g: the one evaluation that the
+/// per-state function and the batch lanes share
+/// (\p vertical: see gravity_torque).
+template <typename ModelT, typename Mode, typename Vertical = std::false_type,
+          typename Scalar = typename ModelT::Scalar>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> inverse_dynamics(const ModelT& model, const Scalar& q2, const Scalar& s3,
+                                                     const Scalar& c3, const Vector3<Scalar>& g,
+                                                     const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
+                                                     Mode mode, Vertical vertical = {}) {
+  constexpr int N = ModelT::scheme;
+  const MassMatrixEntries<Scalar> e = mass_matrix_entries(model, q2, s3, c3);
+  return mass_matrix_times<N>(e, qdd) + coriolis_vector<N>(e, qd) + gravity_torque(model, q2, s3, c3, g, vertical) +
+         friction_torque(model, qd, mode);
+}
+
+}  // namespace detail
+
+template <typename Scalar, int N>
+Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
+                                 const Vector3<Scalar>& qdd, FrictionSign mode) {
+  const JointTrig<Scalar> t(q);
+  return detail::inverse_dynamics(model, q(1), t.s3, t.c3, detail::base_to_column(t.s1, t.c1, model.gravity()), qd,
+                                  qdd, mode);
+}
+
+template <typename Scalar, int N>
+Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& tau) {
+  const auto& d = model.parameters().drives;
+  return {tau(0) / d[0].gear_ratio, tau(1) / d[1].gear_ratio, tau(2) / d[2].gear_ratio};
+}
+
 template <typename Scalar, int N>
 Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& motor) {
   const auto& d = model.parameters().drives;

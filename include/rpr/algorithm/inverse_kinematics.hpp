@@ -3,26 +3,18 @@
 /// velocity kinematics with singularity detection and a damped least-squares fallback (docs/derivatives_and_ik.md).
 ///
 /// Position level. With (x, y, z) the target in the base frame, \f$\rho = \sqrt{x^2 + y^2}\f$ its distance from the
-/// joint-1 axis and \f$\varphi = \mathrm{atan2}(-x, y)\f$ its azimuth (the q1 that points e_r at it), MODEL.md's
-/// gripper formulas invert as follows; the prismatic q2 has no built-in stroke limit (give JointLimits for one).
-///  - Scheme 1, \f$O_3 = R_z(q_1)(0,\ r,\ q_2 + l_3 c_3)\f$, \f$r = l_2 - l_3 s_3\f$ (the arm's signed radius):
-///    \f$r = \pm\rho\f$ with \f$q_1 = \varphi\f$ or \f$\varphi + \pi\f$, \f$s_3 = (l_2 - r)/l_3\f$,
-///    \f$c_3 = \pm\sqrt{1 - s_3^2}\f$, \f$q_2 = z - l_3 c_3\f$: up to 4 solutions. Reachable iff
-///    \f$\max(0, l_2 - l_3) \le \rho \le l_2 + l_3\f$ (both signs of r only while \f$\rho \le l_3 - l_2\f$).
-///  - Scheme 2, a horizontal 2R arm (l2, l3) on a vertical slide: \f$q_2 = z\f$,
-///    \f$c_3 = (\rho^2 - l_2^2 - l_3^2)/(2 l_2 l_3)\f$, \f$s_3 = \pm\sqrt{1 - c_3^2}\f$ (the two elbows),
-///    \f$q_1 = \varphi - \mathrm{atan2}(l_3 s_3, l_2 + l_3 c_3)\f$: up to 2 solutions, reachable iff
-///    \f$|l_2 - l_3| \le \rho \le l_2 + l_3\f$.
-///  - Scheme 3, \f$O_3 = R_z(q_1)(0,\ R,\ l_1 + l_3 s_3)\f$, \f$R = q_2 + l_3 c_3\f$: \f$s_3 = (z - l_1)/l_3\f$,
-///    \f$c_3 = \pm\sqrt{1 - s_3^2}\f$, \f$R = \pm\rho\f$ with \f$q_1 = \varphi\f$ or \f$\varphi + \pi\f$,
-///    \f$q_2 = R - l_3 c_3\f$: up to 4 solutions, reachable iff \f$|z - l_1| \le l_3\f$.
+/// joint-1 axis and \f$\varphi = \mathrm{atan2}(-x, y)\f$ its azimuth (the q1 that points e_r at it), each scheme
+/// inverts its gripper formula of docs/model.md in closed form (rpr::Scheme<N>::inverse_kinematics: up to 4 solutions
+/// in schemes 1 and 3, the two elbows in scheme 2) and bounds one cylindrical coordinate of the workspace
+/// (rpr::Scheme<N>::reach, reach()); the prismatic q2 has no built-in stroke limit (give JointLimits for one).
 /// Angles are returned in (-pi, pi] (or, with joint limits, as the representative q + 2 pi k inside them). A
 /// target within rounding of the workspace boundary is snapped onto it, where two branches merge into one solution.
 /// On the joint-1 axis (\f$\rho = 0\f$: schemes 1 and 3, and scheme 2 with l2 = l3) q1 does not move the gripper and
 /// is free: the solutions are returned with q1 = the caller's choice and the status IkStatus::singular_axis.
 ///
 /// Velocity level. In the column frame the 3x3 position Jacobian (top rows of gripper_jacobian) is block diagonal
-/// after a permutation, a 1x1 block a and a 2x2 block B (docs/derivatives_and_ik.md, "Singularities"):
+/// after a permutation, a 1x1 block a and a 2x2 block B (docs/derivatives_and_ik.md, "Singularities";
+/// rpr::Scheme<N>::jacobian_blocks):
 ///  - scheme 1: \f$\det J = -l_3 c_3 (l_2 - l_3 s_3)\f$: singular on the joint-1 axis (r = 0, a = 0) and at
 ///    \f$c_3 = 0\f$, \f$q_3 = \pm\pi/2\f$ (link 3 horizontal: joint 3 moves the gripper vertically, like the slide);
 ///    the outer (and inner) workspace boundary \f$\rho = l_2 \pm l_3\f$ is such a configuration;
@@ -86,14 +78,6 @@ template <typename Scalar> struct IkSolutions {
   unsigned violated_joints = 0;  ///< bit j set: a solution was rejected by the limits of joint j + 1
 };
 
-/// \brief The singularity that the smallest singular value of the position Jacobian belongs to.
-enum class Singularity {
-  none,                       ///< not singular
-  gripper_on_joint1_axis,     ///< schemes 1, 3: the gripper is on the joint-1 axis, q1 does not move it
-  link3_along_slide,          ///< schemes 1, 3: cos q3 = 0, joint 3 moves the gripper along the slide axis
-  elbow_stretched_or_folded,  ///< scheme 2: sin q3 = 0, the horizontal arm is stretched (q3 = 0) or folded (q3 = pi)
-};
-
 /// \brief Conditioning of the 3x3 position Jacobian at q (see the file comment).
 template <typename Scalar> struct PositionJacobianConditioning {
   Scalar det{0};        ///< det of the position Jacobian [m^2]
@@ -120,9 +104,84 @@ class IkError : public Error {
   IkStatus status_;
 };
 
+/// \brief Every joint solution that puts the gripper point O3 at \p target, in closed form.
+///
+/// \f[ \{\, q : O_3(q) = x \,\} \f]
+/// by the scheme's branch formulas (rpr::Scheme<N>::inverse_kinematics; scheme 1: up to 4 solutions, r = +-rho times
+/// the two signs of cos q3; scheme 2: the two elbows; scheme 3: the two signs of cos q3 times R = +-rho). With \p limits, only the
+/// solutions inside them are kept (angles moved to their representative inside), and \c violated_joints tells which
+/// joints excluded the others. No allocation.
+/// \param model the manipulator.
+/// \param target gripper position in the base frame [m].
+/// \param limits joint limits, or nullptr for none.
+/// \param q1_on_axis the q1 used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
+///        the limits of joint 1 if it is outside.
+/// \return the solutions and the status (ok, singular_axis, out_of_reach, outside_joint_limits).
+template <typename Scalar, int N>
+IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
+                                       const JointLimits* limits = nullptr, const Scalar& q1_on_axis = Scalar(0));
+
+/// \brief The inverse-kinematics solution closest to \p q_near; throws IkError saying why if there is none.
+///
+/// \f[ q^* = \arg\min_{q:\ O_3(q) = x} \sum_j w_j (q_j - q_{near,j})^2 \f]
+/// over the solutions of inverse_kinematics, each revolute angle taken as its representative q + 2 pi k closest to
+/// q_near (inside the limits, if given), so that a tracking loop does not jump by 2 pi. On the joint-1 axis q1 is
+/// free and q1 = q_near(0) is chosen (moved into the limits of joint 1 if it is outside).
+/// \param model the manipulator.
+/// \param target gripper position in the base frame [m].
+/// \param q_near the joint values to stay close to (typically the current ones).
+/// \param limits joint limits, or nullptr for none.
+/// \param weights the weights w_j of the distance (q2 is in metres, q1 and q3 in radians).
+/// \throws IkError (an rpr::Error) when the target is out of reach, naming the reach interval it misses, or when
+///         every solution violates a joint limit, naming for each solution the joint and its limits.
+template <typename Scalar, int N>
+Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
+                                           const Vector3<Scalar>& q_near, const JointLimits* limits = nullptr,
+                                           const Vector3d& weights = Vector3d::Ones());
+
+/// \brief Conditioning of the 3x3 position Jacobian (top rows of gripper_jacobian), in closed form.
+///
+/// \f[ \det J_p = \begin{cases} -l_3 c_3 (l_2 - l_3 s_3) & \text{scheme 1} \\ -l_2 l_3 s_3 & \text{scheme 2}
+///     \\ -l_3 c_3 (q_2 + l_3 c_3) & \text{scheme 3} \end{cases},\qquad
+///     \sigma_{min}\left(J_p\,\mathrm{diag}(1/L, 1, 1/l_3)\right) = \min\left(|a|,\ \sigma_{min}(B)\right) \f]
+/// with a and B the 1x1 and 2x2 blocks of the normalised column-frame Jacobian (docs/derivatives_and_ik.md).
+/// \param model the manipulator.
+/// \param q joint positions.
+template <typename Scalar, int N>
+PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<Scalar, N>& model,
+                                                                    const Vector3<Scalar>& q);
+
+/// \brief Joint velocities for a gripper velocity: the exact solution of \f$J_p\dot q = v\f$ away from singularities,
+/// damped least squares near them.
+///
+/// With \f$J_n = J_p D\f$, \f$D = \mathrm{diag}(1/L, 1, 1/l_3)\f$, \f$L = l_2 + l_3\f$ (dimensionless columns) and
+/// \f$\sigma_{min}\f$ its smallest singular value (position_jacobian_conditioning):
+/// \f[ \dot q = D\, J_n^T \left(J_n J_n^T + \lambda^2 I\right)^{-1} v,\qquad
+///     \lambda^2 = \begin{cases} 0 & \sigma_{min} \ge \varepsilon
+///     \\ \lambda_{max}^2 \left(1 - (\sigma_{min}/\varepsilon)^2\right) & \sigma_{min} < \varepsilon \end{cases} \f]
+/// (the variable damping of Nakamura and Hanafusa / Chiaverini: continuous in q, exact where \f$\sigma_{min} \ge
+/// \varepsilon\f$). Near a singularity the velocity stays bounded,
+/// \f$\|D^{-1}\dot q\| \le \|v\| \max(1/\varepsilon, 1/(\sqrt2\,\lambda_{max}))\f$, and the component of v along the
+/// lost direction is not tracked. Solved block by block in closed form: no allocation, no SVD.
+/// \param model the manipulator.
+/// \param q joint positions.
+/// \param v gripper linear velocity in the base frame [m/s].
+/// \param lambda_max the damping at the singularity, \f$\lambda_{max} > 0\f$ (dimensionless, as \f$J_n\f$).
+/// \param threshold \f$\varepsilon > 0\f$: below this \f$\sigma_{min}\f$ the configuration counts as singular.
+/// \throws ParameterError if lambda_max or threshold is not > 0.
+template <typename Scalar, int N>
+VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                     const Vector3<Scalar>& v, const Scalar& lambda_max = Scalar(0.05),
+                                                     const Scalar& threshold = Scalar(0.05));
+
+/// \brief The workspace of the gripper point without joint limits: the cylindrical coordinate the links bound and its
+/// interval (scheme 1: distance from the joint-1 axis in [max(0, l2 - l3), l2 + l3]; scheme 2: in
+/// [|l2 - l3|, l2 + l3]; scheme 3: height in [l1 - l3, l1 + l3]); the other coordinate is set by the slide.
+/// \param model the manipulator (its lengths).
+template <typename Scalar, int N> Reach reach(const Model<Scalar, N>& model);
+
 namespace detail {
 
-inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kTwoPi = 2.0 * kPi;
 
 /// a wrapped into (-pi, pi].
@@ -142,25 +201,6 @@ template <typename Scalar> std::string ik_vector(const Vector3<Scalar>& v) {
   return "(" + ik_number(value_of(v(0))) + ", " + ik_number(value_of(v(1))) + ", " + ik_number(value_of(v(2))) + ")";
 }
 
-/// Rounding tolerance of the boundary tests: \p ulps epsilons of the scalar, relative to \p scale.
-template <typename Scalar> double ik_tolerance(double scale, double ulps) {
-  return ulps * epsilon_of<Scalar>() * scale;
-}
-
-/// sqrt(1 - x^2) for |x| <= 1 (snapped onto +-1 within \p tol); false if |x| > 1 + tol.
-template <typename Scalar> bool complement(Scalar& x, Scalar& root, double tol) {
-  using std::sqrt;
-  const double v = value_of(x);
-  if (std::abs(v) > 1 + tol) return false;
-  if (std::abs(v) >= 1 - tol) {
-    x = Scalar(v > 0 ? 1 : -1);
-    root = Scalar(0);
-  } else {
-    root = sqrt(Scalar(1) - x * x);
-  }
-  return true;
-}
-
 template <typename Scalar> void push(IkSolutions<Scalar>& out, const Scalar& q1, const Scalar& q2, const Scalar& q3) {
   out.q[out.count++] = Vector3<Scalar>(wrap_angle(q1), q2, wrap_angle(q3));
 }
@@ -171,51 +211,20 @@ IkSolutions<Scalar> ik_geometric(const Model<Scalar, N>& model, const Vector3<Sc
   using std::atan2;
   using std::sqrt;
   IkSolutions<Scalar> out;
-  const Scalar l1 = model.l1(), l2 = model.l2(), l3 = model.l3();
-  const Scalar &x = target(0), &y = target(1), &z = target(2);
-  const double L1 = value_of(l1), L2 = value_of(l2), L3 = value_of(l3);
-  const double rho_value = std::hypot(value_of(x), value_of(y));
-  // Rounding tolerances: a few ulps of the quantities that enter each test.
-  const bool on_axis =
-      rho_value <= ik_tolerance<Scalar>(L2 + L3 + std::abs(value_of(x)) + std::abs(value_of(y)), 16);
-  const Scalar rho = on_axis ? Scalar(0) : Scalar(sqrt(x * x + y * y));
-  const Scalar phi = on_axis ? q1_free : Scalar(atan2(-x, y));
-  const Scalar pi(kPi);
-  const double ratio_tol = N == 1 ? ik_tolerance<Scalar>(1 + (L2 + rho_value) / L3, 8)
-                                  : ik_tolerance<Scalar>(1 + (std::abs(value_of(z)) + L1) / L3, 8);
-  if constexpr (N == 1) {
-    for (int branch = 0; branch < (on_axis ? 1 : 2); ++branch) {  // r = +rho (q1 = phi), r = -rho (q1 = phi + pi)
-      const Scalar r = branch == 0 ? rho : Scalar(-rho);
-      Scalar s3 = (l2 - r) / l3, c3;
-      if (!complement(s3, c3, ratio_tol)) continue;
-      const Scalar q1 = branch == 0 ? phi : Scalar(phi + pi);
-      push(out, q1, Scalar(z - l3 * c3), Scalar(atan2(s3, c3)));
-      if (value_of(c3) != 0) push(out, q1, Scalar(z + l3 * c3), Scalar(atan2(s3, Scalar(-c3))));
-    }
-  } else if constexpr (N == 2) {
-    Scalar c3 = (x * x + y * y - l2 * l2 - l3 * l3) / (Scalar(2) * l2 * l3), s3;
-    const double c3_tol = ik_tolerance<Scalar>(1 + (rho_value * rho_value + L2 * L2 + L3 * L3) / (2 * L2 * L3), 8);
-    if (complement(c3, s3, c3_tol)) {
-      if (on_axis) {  // l2 = l3 and the arm folded back onto the axis
-        push(out, q1_free, z, pi);
-      } else {
-        push(out, Scalar(phi - atan2(l3 * s3, l2 + l3 * c3)), z, Scalar(atan2(s3, c3)));
-        if (value_of(s3) != 0) push(out, Scalar(phi - atan2(-l3 * s3, l2 + l3 * c3)), z, Scalar(atan2(-s3, c3)));
-      }
-    }
-  } else {
-    Scalar s3 = (z - l1) / l3, c3;
-    if (complement(s3, c3, ratio_tol)) {
-      for (int branch = 0; branch < (on_axis ? 1 : 2); ++branch) {  // R = +rho (q1 = phi), R = -rho (q1 = phi + pi)
-        const Scalar R = branch == 0 ? rho : Scalar(-rho);
-        const Scalar q1 = branch == 0 ? phi : Scalar(phi + pi);
-        push(out, q1, Scalar(R - l3 * c3), Scalar(atan2(s3, c3)));
-        if (value_of(c3) != 0) push(out, q1, Scalar(R + l3 * c3), Scalar(atan2(s3, Scalar(-c3))));
-      }
-    }
-  }
+  IkTarget<Scalar> t;
+  t.l1 = model.l1(), t.l2 = model.l2(), t.l3 = model.l3();
+  t.x = target(0), t.y = target(1), t.z = target(2);
+  const double L2 = value_of(t.l2), L3 = value_of(t.l3);
+  t.rho_value = std::hypot(value_of(t.x), value_of(t.y));
+  // Rounding tolerance: a few ulps of the quantities that enter the test.
+  t.on_axis = t.rho_value <= ik_tolerance<Scalar>(L2 + L3 + std::abs(value_of(t.x)) + std::abs(value_of(t.y)), 16);
+  t.rho = t.on_axis ? Scalar(0) : Scalar(sqrt(t.x * t.x + t.y * t.y));
+  t.phi = t.on_axis ? q1_free : Scalar(atan2(-t.x, t.y));
+  Scheme<N>::inverse_kinematics(t, [&out](const Scalar& q1, const Scalar& q2, const Scalar& q3) {
+    push(out, q1, q2, q3);
+  });
   out.geometric_count = out.count;
-  out.status = out.count == 0 ? IkStatus::out_of_reach : (on_axis ? IkStatus::singular_axis : IkStatus::ok);
+  out.status = out.count == 0 ? IkStatus::out_of_reach : (t.on_axis ? IkStatus::singular_axis : IkStatus::ok);
   return out;
 }
 
@@ -287,60 +296,13 @@ void apply_limits(IkSolutions<Scalar>& sol, const JointLimits* limits, const Vec
 /// Why a target is out of reach, with the reach interval of the scheme.
 template <typename Scalar, int N>
 std::string reach_reason(const Model<Scalar, N>& model, const Vector3<Scalar>& target) {
-  const double l1 = value_of(model.l1()), l2 = value_of(model.l2()), l3 = value_of(model.l3());
+  const Reach r = reach(model);
+  const std::string interval = "[" + std::string(r.lower_formula) + ", " + r.upper_formula + "] = [" +
+                               ik_number(r.lower) + ", " + ik_number(r.upper) + "] m";
+  if (r.bounded == Reach::Coordinate::height)
+    return "its height z = " + ik_number(value_of(target(2))) + " m is outside " + interval;
   const double rho = std::hypot(value_of(target(0)), value_of(target(1)));
-  if constexpr (N == 3) {
-    return "its height z = " + ik_number(value_of(target(2))) + " m is outside [l1 - l3, l1 + l3] = [" +
-           ik_number(l1 - l3) + ", " + ik_number(l1 + l3) + "] m";
-  } else {
-    const double lo = N == 1 ? std::max(0.0, l2 - l3) : std::abs(l2 - l3);
-    return "its distance from the joint-1 axis, " + ik_number(rho) + " m, is outside [" +
-           std::string(N == 1 ? "max(0, l2 - l3)" : "|l2 - l3|") + ", l2 + l3] = [" + ik_number(lo) + ", " +
-           ik_number(l2 + l3) + "] m";
-  }
-}
-
-/// Normalised position Jacobian in the column frame as its two blocks: a (row ra, column ca) and B (rows rb, columns
-/// cb). J_C = R_z(q1)^T J_p, J_n = J_C diag(1/L, 1, 1/l3).
-template <typename Scalar> struct JacobianBlocks {
-  Scalar a;
-  Eigen::Matrix<Scalar, 2, 2> B;
-  int ra, ca;
-  int rb[2], cb[2];
-  Scalar L;    ///< l2 + l3: the joint-1 column's scale
-  Scalar det;  ///< det of the (unnormalised) position Jacobian
-};
-
-template <typename Scalar, int N>
-JacobianBlocks<Scalar> jacobian_blocks(const Model<Scalar, N>& model, const Scalar& q2, const Scalar& s3,
-                                       const Scalar& c3) {
-  const Scalar l2 = model.l2(), l3 = model.l3();
-  JacobianBlocks<Scalar> b;
-  b.L = l2 + l3;
-  if constexpr (N == 2) {
-    // J_C = [-(l2 + l3 c3), 0, -l3 c3; -l3 s3, 0, -l3 s3; 0, 1, 0]
-    b.a = Scalar(1);
-    b.ra = kZ;
-    b.ca = 1;
-    b.rb[0] = kX, b.rb[1] = kY, b.cb[0] = 0, b.cb[1] = 2;
-    b.B << -(l2 + l3 * c3) / b.L, -c3, -l3 * s3 / b.L, -s3;
-    b.det = -l2 * l3 * s3;
-  } else {
-    // Scheme 1: J_C = [-r, 0, 0; 0, 0, -l3 c3; 0, 1, -l3 s3], r = l2 - l3 s3.
-    // Scheme 3: J_C = [-R, 0, 0; 0, 1, -l3 s3; 0, 0, l3 c3], R = q2 + l3 c3.
-    const Scalar radius = N == 1 ? Scalar(l2 - l3 * s3) : Scalar(q2 + l3 * c3);
-    b.a = -radius / b.L;
-    b.ra = kX;
-    b.ca = 0;
-    b.rb[0] = kY, b.rb[1] = kZ, b.cb[0] = 1, b.cb[1] = 2;
-    if constexpr (N == 1) {
-      b.B << Scalar(0), -c3, Scalar(1), -s3;
-    } else {
-      b.B << Scalar(1), -s3, Scalar(0), c3;
-    }
-    b.det = -radius * l3 * c3;
-  }
-  return b;
+  return "its distance from the joint-1 axis, " + ik_number(rho) + " m, is outside " + interval;
 }
 
 /// Smallest singular value of a 2x2 matrix, in closed form: sigma_max^2 = (F + sqrt(F^2 - 4 D^2)) / 2 with F the
@@ -357,45 +319,23 @@ template <typename Scalar> Scalar sigma_min_2x2(const Eigen::Matrix<Scalar, 2, 2
 
 }  // namespace detail
 
-/// \brief Every joint solution that puts the gripper point O3 at \p target, in closed form.
-///
-/// \f[ \{\, q : O_3(q) = x \,\} \f]
-/// by the per-scheme formulas of the file comment (scheme 1: up to 4 solutions, r = +-rho times the two signs of
-/// cos q3; scheme 2: the two elbows; scheme 3: the two signs of cos q3 times R = +-rho). With \p limits, only the
-/// solutions inside them are kept (angles moved to their representative inside), and \c violated_joints tells which
-/// joints excluded the others. No allocation.
-/// \param model the manipulator.
-/// \param target gripper position in the base frame [m].
-/// \param limits joint limits, or nullptr for none.
-/// \param q1_on_axis the q1 used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
-///        the limits of joint 1 if it is outside.
-/// \return the solutions and the status (ok, singular_axis, out_of_reach, outside_joint_limits).
+template <typename Scalar, int N> Reach reach(const Model<Scalar, N>& model) {
+  return Scheme<N>::reach(value_of(model.l1()), value_of(model.l2()), value_of(model.l3()));
+}
+
 template <typename Scalar, int N>
 IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
-                                       const JointLimits* limits = nullptr, const Scalar& q1_on_axis = Scalar(0)) {
+                                       const JointLimits* limits, const Scalar& q1_on_axis) {
   if (limits != nullptr) detail::check_limits(*limits);
   IkSolutions<Scalar> sol = detail::ik_geometric(model, target, detail::free_q1(q1_on_axis, limits));
   detail::apply_limits(sol, limits, static_cast<const Vector3d*>(nullptr));
   return sol;
 }
 
-/// \brief The inverse-kinematics solution closest to \p q_near; throws IkError saying why if there is none.
-///
-/// \f[ q^* = \arg\min_{q:\ O_3(q) = x} \sum_j w_j (q_j - q_{near,j})^2 \f]
-/// over the solutions of inverse_kinematics, each revolute angle taken as its representative q + 2 pi k closest to
-/// q_near (inside the limits, if given), so that a tracking loop does not jump by 2 pi. On the joint-1 axis q1 is
-/// free and q1 = q_near(0) is chosen (moved into the limits of joint 1 if it is outside).
-/// \param model the manipulator.
-/// \param target gripper position in the base frame [m].
-/// \param q_near the joint values to stay close to (typically the current ones).
-/// \param limits joint limits, or nullptr for none.
-/// \param weights the weights w_j of the distance (q2 is in metres, q1 and q3 in radians).
-/// \throws IkError (an rpr::Error) when the target is out of reach, naming the reach interval it misses, or when
-///         every solution violates a joint limit, naming for each solution the joint and its limits.
 template <typename Scalar, int N>
 Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
-                                           const Vector3<Scalar>& q_near, const JointLimits* limits = nullptr,
-                                           const Vector3d& weights = Vector3d::Ones()) {
+                                           const Vector3<Scalar>& q_near, const JointLimits* limits,
+                                           const Vector3d& weights) {
   if (limits != nullptr) detail::check_limits(*limits);
   const IkSolutions<Scalar> geometric = detail::ik_geometric(model, target, detail::free_q1(q_near(0), limits));
   IkSolutions<Scalar> sol = geometric;
@@ -437,61 +377,34 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
   return sol.q[best];
 }
 
-/// \brief Conditioning of the 3x3 position Jacobian (top rows of gripper_jacobian), in closed form.
-///
-/// \f[ \det J_p = \begin{cases} -l_3 c_3 (l_2 - l_3 s_3) & \text{scheme 1} \\ -l_2 l_3 s_3 & \text{scheme 2}
-///     \\ -l_3 c_3 (q_2 + l_3 c_3) & \text{scheme 3} \end{cases},\qquad
-///     \sigma_{min}\left(J_p\,\mathrm{diag}(1/L, 1, 1/l_3)\right) = \min\left(|a|,\ \sigma_{min}(B)\right) \f]
-/// with a and B the 1x1 and 2x2 blocks of the normalised column-frame Jacobian (docs/derivatives_and_ik.md).
-/// \param model the manipulator.
-/// \param q joint positions.
 template <typename Scalar, int N>
 PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<Scalar, N>& model,
                                                                     const Vector3<Scalar>& q) {
   using std::abs;
   using std::cos;
   using std::sin;
-  const detail::JacobianBlocks<Scalar> b = detail::jacobian_blocks(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  const detail::JacobianBlocks<Scalar> b = Scheme<N>::jacobian_blocks(model.l2(), model.l3(), q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
   const Scalar sb = detail::sigma_min_2x2(b.B), sa = abs(b.a);
   PositionJacobianConditioning<Scalar> out;
   out.det = b.det;
-  const bool axis = N != 2 && value_of(sa) < value_of(sb);
+  const bool axis = Scheme<N>::axis_singularity != Singularity::none && value_of(sa) < value_of(sb);
   out.sigma_min = axis ? sa : sb;
-  out.nearest = axis ? Singularity::gripper_on_joint1_axis
-                     : (N == 2 ? Singularity::elbow_stretched_or_folded : Singularity::link3_along_slide);
+  out.nearest = axis ? Scheme<N>::axis_singularity : Scheme<N>::block_singularity;
   return out;
 }
 
-/// \brief Joint velocities for a gripper velocity: the exact solution of \f$J_p\dot q = v\f$ away from singularities,
-/// damped least squares near them.
-///
-/// With \f$J_n = J_p D\f$, \f$D = \mathrm{diag}(1/L, 1, 1/l_3)\f$, \f$L = l_2 + l_3\f$ (dimensionless columns) and
-/// \f$\sigma_{min}\f$ its smallest singular value (position_jacobian_conditioning):
-/// \f[ \dot q = D\, J_n^T \left(J_n J_n^T + \lambda^2 I\right)^{-1} v,\qquad
-///     \lambda^2 = \begin{cases} 0 & \sigma_{min} \ge \varepsilon
-///     \\ \lambda_{max}^2 \left(1 - (\sigma_{min}/\varepsilon)^2\right) & \sigma_{min} < \varepsilon \end{cases} \f]
-/// (the variable damping of Nakamura and Hanafusa / Chiaverini: continuous in q, exact where \f$\sigma_{min} \ge
-/// \varepsilon\f$). Near a singularity the velocity stays bounded,
-/// \f$\|D^{-1}\dot q\| \le \|v\| \max(1/\varepsilon, 1/(\sqrt2\,\lambda_{max}))\f$, and the component of v along the
-/// lost direction is not tracked. Solved block by block in closed form: no allocation, no SVD.
-/// \param model the manipulator.
-/// \param q joint positions.
-/// \param v gripper linear velocity in the base frame [m/s].
-/// \param lambda_max the damping at the singularity, \f$\lambda_{max} > 0\f$ (dimensionless, as \f$J_n\f$).
-/// \param threshold \f$\varepsilon > 0\f$: below this \f$\sigma_{min}\f$ the configuration counts as singular.
-/// \throws ParameterError if lambda_max or threshold is not > 0.
 template <typename Scalar, int N>
 VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                     const Vector3<Scalar>& v, const Scalar& lambda_max = Scalar(0.05),
-                                                     const Scalar& threshold = Scalar(0.05)) {
+                                                     const Vector3<Scalar>& v, const Scalar& lambda_max,
+                                                     const Scalar& threshold) {
   using std::abs;
   detail::require_positive(value_of(lambda_max), "lambda_max");
   detail::require_positive(value_of(threshold), "threshold");
   const JointTrig<Scalar> t(q);
-  const detail::JacobianBlocks<Scalar> b = detail::jacobian_blocks(model, q(1), t.s3, t.c3);
+  const detail::JacobianBlocks<Scalar> b = Scheme<N>::jacobian_blocks(model.l2(), model.l3(), q(1), t.s3, t.c3);
   const Vector3<Scalar> vc = detail::base_to_column(t.s1, t.c1, v);
   const Scalar sb = detail::sigma_min_2x2(b.B), sa = abs(b.a);
-  const bool axis = N != 2 && value_of(sa) < value_of(sb);
+  const bool axis = Scheme<N>::axis_singularity != Singularity::none && value_of(sa) < value_of(sb);
   VelocityIkResult<Scalar> out;
   out.sigma_min = axis ? sa : sb;
   out.singular = value_of(out.sigma_min) < value_of(threshold);
@@ -508,8 +421,7 @@ VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& mod
     const Scalar lambda2 = lambda_max * lambda_max * (Scalar(1) - ratio * ratio);
     using std::sqrt;
     out.damping = sqrt(lambda2);
-    out.singularity = axis ? Singularity::gripper_on_joint1_axis
-                           : (N == 2 ? Singularity::elbow_stretched_or_folded : Singularity::link3_along_slide);
+    out.singularity = axis ? Scheme<N>::axis_singularity : Scheme<N>::block_singularity;
     y(b.ca) = b.a * va / (b.a * b.a + lambda2);
     // (B^T B + lambda^2 I)^-1 B^T vb.
     Eigen::Matrix<Scalar, 2, 2> A = b.B.transpose() * b.B;

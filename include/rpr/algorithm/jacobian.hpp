@@ -16,7 +16,7 @@ namespace rpr {
 /// \param q joint positions.
 template <typename Scalar, int N>
 Matrix63<Scalar> gripper_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  using T = SchemeTraits<N>;
+  using T = Scheme<N>;
   const JointTrig<Scalar> t(q);
   const Vector3<Scalar> rho = detail::gripper_arm(model, t.s3, t.c3);
   const Vector3<Scalar> x = detail::pivot(model, q(1)) + rho;
@@ -53,7 +53,7 @@ Vector6<Scalar> gripper_velocity(const Model<Scalar, N>& model, const Vector3<Sc
 template <typename Scalar, int N>
 Vector6<Scalar> gripper_jacobian_dot_times_qd(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
                                               const Vector3<Scalar>& qd) {
-  using T = SchemeTraits<N>;
+  using T = Scheme<N>;
   constexpr int U = T::joint3_axis;
   const JointTrig<Scalar> t(q);
   const Vector3<Scalar> rho = detail::gripper_arm(model, t.s3, t.c3);

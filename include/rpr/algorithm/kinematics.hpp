@@ -19,86 +19,27 @@ template <typename Scalar> struct LinkKinematics {
   std::array<Vector3<Scalar>, 3> angular_acceleration;  ///< epsilon_i in frame i
 };
 
-namespace detail {
-
-template <typename Scalar> Matrix4<Scalar> homogeneous(const Matrix3<Scalar>& R, const Vector3<Scalar>& p) {
-  Matrix4<Scalar> A = Matrix4<Scalar>::Identity();
-  A.template topLeftCorner<3, 3>() = R;
-  A.template topRightCorner<3, 1>() = p;
-  return A;
-}
-
-/// Rz(q1) R for a rotation R given in the column frame.
-template <typename Scalar> Matrix3<Scalar> column_to_base(const Scalar& s1, const Scalar& c1, const Matrix3<Scalar>& R) {
-  Matrix3<Scalar> out;
-  for (int j = 0; j < 3; ++j) out.col(j) = column_to_base(s1, c1, Vector3<Scalar>(R.col(j)));
-  return out;
-}
-
-/// z0 x v.
-template <typename Scalar> Vector3<Scalar> z_cross(const Vector3<Scalar>& v) { return {-v.y(), v.x(), Scalar(0)}; }
-
-/// Pivot p(q2) = p0 + q2 d2: the origin of frame 2, about which link 3 turns.
-template <typename Scalar, int N> Vector3<Scalar> pivot(const Model<Scalar, N>& model, const Scalar& q2) {
-  Vector3<Scalar> p = SchemeTraits<N>::template pivot0<Scalar>(model.l1(), model.l2());
-  p(SchemeTraits<N>::slide_axis) += q2;
-  return p;
-}
-
-/// Gripper O3 relative to the pivot, column frame.
-template <typename Scalar, int N>
-Vector3<Scalar> gripper_arm(const Model<Scalar, N>& model, const Scalar& s3, const Scalar& c3) {
-  return rotate_about<SchemeTraits<N>::joint3_axis>(s3, c3, SchemeTraits<N>::template gripper0<Scalar>(model.l3()));
-}
-
-/// R_C3(q3) = Rot_u(q3) R_C3(0).
-template <int N, typename Scalar> Matrix3<Scalar> rotation_C3(const Scalar& s3, const Scalar& c3) {
-  return rotation_about<SchemeTraits<N>::joint3_axis>(s3, c3) * SchemeTraits<N>::template R_C3_zero<Scalar>();
-}
-
-}  // namespace detail
-
-/// \brief The link frames A_01, A_02, A_03 of MODEL.md (4x4 homogeneous, frame i in the base frame).
+/// \brief The link frames A_01, A_02, A_03 of docs/model.md (4x4 homogeneous, frame i in the base frame).
 ///
 /// \f[ A_{0i} = A_1 \cdots A_i = \begin{bmatrix} R_z(q_1) R_{Ci}(q) & R_z(q_1)\, o_{Ci}(q) \\ 0 & 1 \end{bmatrix} \f]
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N>
-std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  using T = SchemeTraits<N>;
-  const JointTrig<Scalar> t(q);
-  const Vector3<Scalar> p = detail::pivot(model, q(1));
-  const Matrix3<Scalar> R3 = detail::rotation_C3<N>(t.s3, t.c3);
-  const Vector3<Scalar> o3 = p + detail::gripper_arm(model, t.s3, t.c3);
-  return {detail::homogeneous(detail::column_to_base(t.s1, t.c1, T::template R_C1<Scalar>()),
-                              detail::column_to_base(t.s1, t.c1, T::template origin1<Scalar>(model.l1()))),
-          detail::homogeneous(detail::column_to_base(t.s1, t.c1, T::template R_C2<Scalar>()),
-                              detail::column_to_base(t.s1, t.c1, p)),
-          detail::homogeneous(detail::column_to_base(t.s1, t.c1, R3), detail::column_to_base(t.s1, t.c1, o3))};
-}
+std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
 /// \brief Gripper pose A_03: frame 3, origin at the gripper point O3, z3 along link 3.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N>
-Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  const JointTrig<Scalar> t(q);
-  const Vector3<Scalar> o3 = detail::pivot(model, q(1)) + detail::gripper_arm(model, t.s3, t.c3);
-  return detail::homogeneous(detail::column_to_base(t.s1, t.c1, detail::rotation_C3<N>(t.s3, t.c3)),
-                             detail::column_to_base(t.s1, t.c1, o3));
-}
+Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
-/// \brief Gripper point O3 in the base frame (MODEL.md's "gripper O3" of each scheme).
+/// \brief Gripper point O3 in the base frame (docs/model.md's "gripper O3" of each scheme).
 ///
 /// \f[ O_3 = R_z(q_1)\left(p_0 + q_2 d_2 + \mathrm{Rot}_u(q_3)\, o_3^0\right) \f]
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N>
-Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
-  const JointTrig<Scalar> t(q);
-  return detail::column_to_base(t.s1, t.c1,
-                                Vector3<Scalar>(detail::pivot(model, q(1)) + detail::gripper_arm(model, t.s3, t.c3)));
-}
+Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
 /// \brief Centre-of-mass motion and link angular velocities/accelerations.
 ///
@@ -114,8 +55,70 @@ Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Sc
 /// \param qdd joint accelerations.
 template <typename Scalar, int N>
 LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                       const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd);
+
+namespace detail {
+
+template <typename Scalar> Matrix4<Scalar> homogeneous(const Matrix3<Scalar>& R, const Vector3<Scalar>& p) {
+  Matrix4<Scalar> A = Matrix4<Scalar>::Identity();
+  A.template topLeftCorner<3, 3>() = R;
+  A.template topRightCorner<3, 1>() = p;
+  return A;
+}
+
+/// Pivot p(q2) = p0 + q2 d2: the origin of frame 2, about which link 3 turns.
+template <typename Scalar, int N> Vector3<Scalar> pivot(const Model<Scalar, N>& model, const Scalar& q2) {
+  Vector3<Scalar> p = Scheme<N>::template pivot0<Scalar>(model.l1(), model.l2());
+  p(Scheme<N>::slide_axis) += q2;
+  return p;
+}
+
+/// Gripper O3 relative to the pivot, column frame.
+template <typename Scalar, int N>
+Vector3<Scalar> gripper_arm(const Model<Scalar, N>& model, const Scalar& s3, const Scalar& c3) {
+  return rotate_about<Scheme<N>::joint3_axis>(s3, c3, Scheme<N>::template gripper0<Scalar>(model.l3()));
+}
+
+/// R_C3(q3) = Rot_u(q3) R_C3(0).
+template <int N, typename Scalar> Matrix3<Scalar> rotation_C3(const Scalar& s3, const Scalar& c3) {
+  return rotation_about<Scheme<N>::joint3_axis>(s3, c3) * Scheme<N>::template R_C3_zero<Scalar>();
+}
+
+}  // namespace detail
+
+template <typename Scalar, int N>
+std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  using T = Scheme<N>;
+  const JointTrig<Scalar> t(q);
+  const Vector3<Scalar> p = detail::pivot(model, q(1));
+  const Matrix3<Scalar> R3 = detail::rotation_C3<N>(t.s3, t.c3);
+  const Vector3<Scalar> o3 = p + detail::gripper_arm(model, t.s3, t.c3);
+  return {detail::homogeneous(detail::column_to_base(t.s1, t.c1, T::template R_C1<Scalar>()),
+                              detail::column_to_base(t.s1, t.c1, T::template origin1<Scalar>(model.l1()))),
+          detail::homogeneous(detail::column_to_base(t.s1, t.c1, T::template R_C2<Scalar>()),
+                              detail::column_to_base(t.s1, t.c1, p)),
+          detail::homogeneous(detail::column_to_base(t.s1, t.c1, R3), detail::column_to_base(t.s1, t.c1, o3))};
+}
+
+template <typename Scalar, int N>
+Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  const JointTrig<Scalar> t(q);
+  const Vector3<Scalar> o3 = detail::pivot(model, q(1)) + detail::gripper_arm(model, t.s3, t.c3);
+  return detail::homogeneous(detail::column_to_base(t.s1, t.c1, detail::rotation_C3<N>(t.s3, t.c3)),
+                             detail::column_to_base(t.s1, t.c1, o3));
+}
+
+template <typename Scalar, int N>
+Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+  const JointTrig<Scalar> t(q);
+  return detail::column_to_base(t.s1, t.c1,
+                                Vector3<Scalar>(detail::pivot(model, q(1)) + detail::gripper_arm(model, t.s3, t.c3)));
+}
+
+template <typename Scalar, int N>
+LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
                                        const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd) {
-  using T = SchemeTraits<N>;
+  using T = Scheme<N>;
   constexpr int U = T::joint3_axis;
   // std::sin and std::cos, one angle at a time, rather than the two-lane path of JointTrig(q): with that, GCC 12's
   // SLP vectoriser made this function slower (90 -> 110 ns per call measured, where the other callers got faster).

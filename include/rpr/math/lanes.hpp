@@ -1,4 +1,4 @@
-/// \file simd.hpp
+/// \file lanes.hpp
 /// \brief Several doubles processed at once: a thin value type over Eigen's packet math, and a vectorised,
 /// branch-free sin/cos accurate to about 1 ulp (docs/batch.md).
 ///
@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+
+#include "rpr/math/fdlibm.hpp"
 
 namespace rpr {
 namespace simd {
@@ -94,6 +96,11 @@ inline Lanes select(const Lanes& mask, const Lanes& a, const Lanes& b) {
   return r;
 }
 inline Lanes abs(const Lanes& a) { return Lanes::map(a, [](const Packet& x) { return Eigen::internal::pabs(x); }); }
+/// The sign of every lane as a number, +1, -1, or 0 for +-0 (and +-1 with the sign bit of a NaN), without a branch:
+/// 1 with the sign bit of the lane, masked to zero where the lane equals zero.
+inline Lanes signum(const Lanes& a) {
+  return bit_and_not(bit_or(bit_and(a, Lanes(-0.0)), Lanes(1.0)), equal(a, Lanes(0.0)));
+}
 /// Correctly rounded square root. (Eigen 3.4's psqrt for AVX-512 doubles is an rsqrt14 estimate refined by Newton
 /// steps under EIGEN_FAST_MATH, its default: not correctly rounded, and NaN for +inf; the instruction is used instead.)
 inline Lanes sqrt(const Lanes& a) {
@@ -128,14 +135,6 @@ inline constexpr double kPio2_2t = 2.02226624879595063154e-21;  // pi/2 - pio2_1
 /// 1.5 * 2^52: adding it rounds a double of magnitude below 2^51 to an integer, held in the low mantissa bits.
 inline constexpr double kRoundMagic = 6755399441055744.0;
 inline constexpr double kTwo52 = 4503599627370496.0;
-// Minimax coefficients of sin y = y + S1 y^3 + ... + S6 y^13 and cos y = 1 - y^2/2 + C1 y^4 + ... + C6 y^14 on
-// [-pi/4, pi/4] (fdlibm, FreeBSD msun k_sin.c and k_cos.c).
-inline constexpr double kS1 = -1.66666666666666324348e-01, kS2 = 8.33333333332248946124e-03,
-                        kS3 = -1.98412698298579493134e-04, kS4 = 2.75573137070700676789e-06,
-                        kS5 = -2.50507602534068634195e-08, kS6 = 1.58969099521155010221e-10;
-inline constexpr double kC1 = 4.16666666666666019037e-02, kC2 = -1.38888888888741095749e-03,
-                        kC3 = 2.48015872894767294178e-05, kC4 = -2.75573143513906633035e-07,
-                        kC5 = 2.08757232129817482790e-09, kC6 = -1.13596475577881948265e-11;
 /// Above this magnitude (and for inf and NaN) the lanes are recomputed with std::sin and std::cos.
 inline constexpr double kReductionLimit = 1e5;
 
@@ -168,15 +167,9 @@ inline void sincos(const Lanes& x, Lanes& s, Lanes& c) {
   const Lanes y0 = hi - lo;                // Fast2Sum: |lo| <= |hi| but for |y| < 3e-16 (then y1 is ~exact still)
   const Lanes y1 = (hi - y0) - lo;
 
-  // Kernels on [-pi/4, pi/4] with the tail y1 (FreeBSD msun k_sin.c, k_cos.c).
-  const Lanes z = y0 * y0, z2 = z * z;
-  const Lanes rs = Lanes(kS2) + z * (Lanes(kS3) + z * kS4) + z * z2 * (Lanes(kS5) + z * kS6);
-  const Lanes v = z * y0;
-  const Lanes sin_y = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * kS1);
-  const Lanes rc = z * (Lanes(kC1) + z * (Lanes(kC2) + z * kC3)) + z2 * z2 * (Lanes(kC4) + z * (Lanes(kC5) + z * kC6));
-  const Lanes hz = 0.5 * z;
-  const Lanes one_hz = 1.0 - hz;
-  const Lanes cos_y = one_hz + (((1.0 - one_hz) - hz) + (z * rc - y0 * y1));
+  // Kernels on [-pi/4, pi/4] with the tail y1 (rpr/math/fdlibm.hpp).
+  Lanes sin_y, cos_y;
+  rpr::detail::fdlibm_sin_cos(y0, y1, sin_y, cos_y);
 
   // Quadrant: the low bits of n sit in the mantissa of t (t = 1.5 * 2^52 + n), read as 2^52 + (n & bit).
   const Lanes bit0 = bit_and(t, from_bits(0x4330000000000001ull));             // 2^52 + (n & 1)
@@ -236,3 +229,25 @@ inline void sincos(const double* x, double* s, double* c, std::size_t n) {
 
 }  // namespace simd
 }  // namespace rpr
+
+namespace Eigen {
+
+/// rpr::simd::Lanes as the scalar of fixed-size Eigen vectors and matrices, so that the closed forms written for one
+/// state (Vector3<Scalar>, Matrix3<Scalar>) run unchanged on kWidth states at once (rpr/batch/batch.hpp). Eigen does
+/// not vectorise over it; each Lanes operation is itself a packet operation.
+template <> struct NumTraits<rpr::simd::Lanes> : NumTraits<double> {
+  typedef rpr::simd::Lanes Real;
+  typedef rpr::simd::Lanes NonInteger;
+  typedef rpr::simd::Lanes Nested;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 0,
+    ReadCost = 1,
+    AddCost = 1,
+    MulCost = 1,
+  };
+};
+
+}  // namespace Eigen

@@ -21,17 +21,14 @@
 /// The lanes are a GCC/Clang vector type where available (its arithmetic is built in, so it is inlined whatever the
 /// size of the caller), Eigen::Array2d otherwise.
 ///
-/// The polynomial coefficients and the kernels are fdlibm's k_sin.c and k_cos.c (the form of musl's __sin.c and
-/// __cos.c), with their notice:
-///
-///     Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
-///     Developed at SunPro, a Sun Microsystems, Inc. business.
-///     Permission to use, copy, modify, and distribute this software is freely granted, provided that this notice
-///     is preserved.
+/// The kernels on [-pi/4, pi/4] are fdlibm's, shared with the batch lanes (rpr/math/fdlibm.hpp, with their notice).
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+
+#include "rpr/core/types.hpp"
+#include "rpr/math/fdlibm.hpp"
 
 namespace rpr {
 namespace detail {
@@ -45,24 +42,6 @@ using Lanes2 = Eigen::Array2d;
 
 /// Largest |x| the fast path takes: n = round(x 2/pi) < 2^19, so that n times the 31-bit head of pi/2 is exact.
 inline constexpr double kFastTrigLimit = 0x1p19;
-
-/// \brief sin(x + y) and cos(x + y) for |x| <= ~pi/4 and a tail |y| below half an ulp of x, on each lane:
-/// fdlibm's __kernel_sin (with iy = 1) and __kernel_cos.
-EIGEN_ALWAYS_INLINE void sin_cos_kernel(const Lanes2& x, const Lanes2& y, Lanes2& s, Lanes2& c) {
-  constexpr double S1 = -0x1.5555555555549p-3, S2 = 0x1.111111110f8a6p-7, S3 = -0x1.a01a019c161d5p-13,
-                   S4 = 0x1.71de357b1fe7dp-19, S5 = -0x1.ae5e68a2b9cebp-26, S6 = 0x1.5d93a5acfd57cp-33;
-  constexpr double C1 = 0x1.555555555554cp-5, C2 = -0x1.6c16c16c15177p-10, C3 = 0x1.a01a019cb1590p-16,
-                   C4 = -0x1.27e4f809c52adp-22, C5 = 0x1.1ee9ebdb4b1c4p-29, C6 = -0x1.8fae9be8838d4p-37;
-  const Lanes2 z = x * x;
-  const Lanes2 v = z * x;
-  const Lanes2 zz = z * z;
-  const Lanes2 rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-  s = x - ((z * (0.5 * y - v * rs) - y) - v * S1);
-  const Lanes2 rc = z * (C1 + z * (C2 + z * C3)) + zz * zz * (C4 + z * (C5 + z * C6));
-  const Lanes2 hz = 0.5 * z;
-  const Lanes2 w = 1.0 - hz;
-  c = w + (((1.0 - w) - hz) + (z * rc - x * y));
-}
 
 /// \brief Reduction x = n pi/2 + (y0 + y1), |y0 + y1| <= ~pi/4, on each lane, for |x| <= kFastTrigLimit;
 /// \p fn is n as a double.
@@ -130,7 +109,7 @@ EIGEN_ALWAYS_INLINE void sin_cos2(const double& a, const double& b, double& sa, 
   const Lanes2 x = {a, b};
   Lanes2 fn, y0, y1, sy, cy;
   reduce_pio2(x, fn, y0, y1);
-  sin_cos_kernel(y0, y1, sy, cy);
+  fdlibm_sin_cos(y0, y1, sy, cy);
   if (reduction_is_accurate(a, y0[0]))
     apply_quadrant(fn[0], sy[0], cy[0], sa, ca);
   else
@@ -143,4 +122,20 @@ EIGEN_ALWAYS_INLINE void sin_cos2(const double& a, const double& b, double& sa, 
 }
 
 }  // namespace detail
+
+/// \brief sin and cos of the joint angles, computed once per call and shared by the terms of one evaluation
+/// (detail::sin_cos2: both angles at once through the two-lane fast path for double, std::sin and std::cos
+/// otherwise).
+template <typename Scalar> struct JointTrig {
+  Scalar s1, c1;  ///< sin q1, cos q1
+  Scalar s3, c3;  ///< sin q3, cos q3
+
+  /// \brief The sines and cosines of q1 and q3.
+  /// \param q joint positions.
+  EIGEN_ALWAYS_INLINE explicit JointTrig(const Vector3<Scalar>& q) { detail::sin_cos2(q(0), q(2), s1, c1, s3, c3); }
+  /// \brief From sines and cosines the caller computed.
+  JointTrig(const Scalar& sin_q1, const Scalar& cos_q1, const Scalar& sin_q3, const Scalar& cos_q3)
+      : s1(sin_q1), c1(cos_q1), s3(sin_q3), c3(cos_q3) {}
+};
+
 }  // namespace rpr

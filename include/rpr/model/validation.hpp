@@ -10,24 +10,12 @@
 #include <string>
 
 #include "rpr/core/errors.hpp"
+#include "rpr/core/format.hpp"
 #include "rpr/model/parameters.hpp"
 #include "rpr/core/scalar.hpp"
 
 namespace rpr {
 namespace detail {
-
-/// The shortest decimal form of \p x that reads back as the same double ("-0.8", not "-0.80000000000000004"), for
-/// error messages; "nan", "inf" and "-inf" for the non-finite values.
-inline std::string format_number(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
 
 inline void require_finite(double x, const std::string& field) {
   if (!std::isfinite(x)) throw ParameterError(field, "must be a finite number (got " + format_number(x) + ")");

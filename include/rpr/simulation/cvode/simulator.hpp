@@ -119,9 +119,6 @@ inline std::string describe(const std::exception_ptr& e) {
   }
 }
 
-inline std::string format_vector(const Vector3d& v) {
-  return "(" + format_number(v(0)) + ", " + format_number(v(1)) + ", " + format_number(v(2)) + ")";
-}
 
 }  // namespace detail
 

@@ -1,0 +1,36 @@
+/// \file format.hpp
+/// \brief Numbers and vectors in messages: the shortest text that reads back as the same double.
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "rpr/core/types.hpp"
+
+namespace rpr {
+namespace detail {
+
+/// \brief The shortest decimal form of \p x that reads back as the same double ("-0.8", not
+/// "-0.80000000000000004"), for error messages; "nan", "inf" and "-inf" for the non-finite values.
+/// \param x the number.
+inline std::string format_number(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+/// \brief "(x, y, z)" with format_number() for each entry.
+/// \param v the vector.
+inline std::string format_vector(const Vector3d& v) {
+  return "(" + format_number(v(0)) + ", " + format_number(v(1)) + ", " + format_number(v(2)) + ")";
+}
+
+}  // namespace detail
+}  // namespace rpr
