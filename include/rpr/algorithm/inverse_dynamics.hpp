@@ -41,19 +41,19 @@ Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scala
 
 namespace detail {
 
-/// tau from q2, sin and cos of q3 and the gravity vector in the column frame \p g: the one evaluation that the
-/// per-state function and the batch lanes share
-/// (\p vertical: see gravity_torque).
-template <typename ModelT, typename Mode, typename Vertical = std::false_type,
+/// tau from q2, sin and cos of q3 and the gravity vector in the column frame, g = column_gravity(): the one
+/// evaluation that the per-state function and the batch lanes share (\p vertical: see gravity_torque). g is asked for
+/// where it is used, so that it does not hold registers through the mass matrix.
+template <typename ModelT, typename ColumnGravity, typename Mode, typename Vertical = std::false_type,
           typename Scalar = typename ModelT::Scalar>
 EIGEN_ALWAYS_INLINE Vector3<Scalar> inverse_dynamics(const ModelT& model, const Scalar& q2, const Scalar& s3,
-                                                     const Scalar& c3, const Vector3<Scalar>& g,
+                                                     const Scalar& c3, const ColumnGravity& column_gravity,
                                                      const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
                                                      Mode mode, Vertical vertical = {}) {
   constexpr int N = ModelT::scheme;
   const MassMatrixEntries<Scalar> e = mass_matrix_entries(model, q2, s3, c3);
-  return mass_matrix_times<N>(e, qdd) + coriolis_vector<N>(e, qd) + gravity_torque(model, q2, s3, c3, g, vertical) +
-         friction_torque(model, qd, mode);
+  return mass_matrix_times<N>(e, qdd) + coriolis_vector<N>(e, qd) +
+         gravity_torque(model, q2, s3, c3, column_gravity(), vertical) + friction_torque(model, qd, mode);
 }
 
 }  // namespace detail
@@ -62,8 +62,8 @@ template <typename Scalar, int N>
 Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
                                  const Vector3<Scalar>& qdd, FrictionSign mode) {
   const JointTrig<Scalar> t(q);
-  return detail::inverse_dynamics(model, q(1), t.s3, t.c3, detail::base_to_column(t.s1, t.c1, model.gravity()), qd,
-                                  qdd, mode);
+  const auto column_gravity = [&] { return detail::base_to_column(t.s1, t.c1, model.gravity()); };
+  return detail::inverse_dynamics(model, q(1), t.s3, t.c3, column_gravity, qd, qdd, mode);
 }
 
 template <typename Scalar, int N>

@@ -80,32 +80,33 @@ template <int N> struct LaneModel {
   Lanes v_eps_;
 };
 
-/// sin and cos of q3 and the gravity vector in the column frame, for kWidth states. \p Vertical: the model's gravity
-/// is along z0 (g0x = g0y = 0); then q1 does not enter the dynamics, sin q1 and cos q1 are not computed, and the
-/// horizontal components are 0 * (q1 - q1): zero, or NaN where q1 is inf or NaN (as sin and cos would make it), so
-/// that the results stay those of the general path.
-template <bool Vertical, int N>
-EIGEN_ALWAYS_INLINE void lane_trig(const LaneModel<N>& m, const Lanes& q1, const Lanes& q3, Lanes& s3, Lanes& c3,
-                                   Vector3<Lanes>& g) {
-  simd::sincos(q3, s3, c3);
-  if constexpr (Vertical) {
-    const Lanes zero = 0.0 * (q1 - q1);
-    g = Vector3<Lanes>(zero, zero, m.gravity()(2));
-  } else {
-    Lanes s1, c1;
-    simd::sincos(q1, s1, c1);
-    g = base_to_column(s1, c1, m.gravity());
+/// \brief The gravity vector in the column frame for kWidth states (a callable, asked for where G is formed).
+/// \p Vertical: the model's gravity is along z0 (g0x = g0y = 0); then q1 does not enter the dynamics, sin q1 and
+/// cos q1 are not computed, and the horizontal components are 0 * (q1 - q1): zero, or NaN where q1 is inf or NaN (as
+/// sin and cos would make it), so that the results stay those of the general path.
+template <bool Vertical, int N> struct LaneColumnGravity {
+  const LaneModel<N>& m;
+  const Lanes& q1;
+  EIGEN_ALWAYS_INLINE Vector3<Lanes> operator()() const {
+    if constexpr (Vertical) {
+      const Lanes zero = 0.0 * (q1 - q1);
+      return Vector3<Lanes>(zero, zero, m.gravity()(2));
+    } else {
+      Lanes s1, c1;
+      simd::sincos(q1, s1, c1);
+      return base_to_column(s1, c1, m.gravity());
+    }
   }
-}
+};
 
 /// tau = M qdd + C qd + G + F for kWidth states: detail::inverse_dynamics on the lanes.
 template <int N, typename Mode, bool Vertical>
 EIGEN_ALWAYS_INLINE void lane_inverse_dynamics(const LaneModel<N>& m, const Lanes (&q)[3], const Lanes (&qd)[3],
                                                const Lanes (&qdd)[3], Lanes (&tau)[3]) {
   Lanes s3, c3;
-  Vector3<Lanes> g;
-  lane_trig<Vertical>(m, q[0], q[2], s3, c3, g);
-  const Vector3<Lanes> r = inverse_dynamics(m, q[1], s3, c3, g, Vector3<Lanes>(qd[0], qd[1], qd[2]),
+  simd::sincos(q[2], s3, c3);
+  const Vector3<Lanes> r = inverse_dynamics(m, q[1], s3, c3, LaneColumnGravity<Vertical, N>{m, q[0]},
+                                            Vector3<Lanes>(qd[0], qd[1], qd[2]),
                                             Vector3<Lanes>(qdd[0], qdd[1], qdd[2]), Mode{},
                                             std::integral_constant<bool, Vertical>{});
   for (int j = 0; j < 3; ++j) tau[j] = r(j);
@@ -116,9 +117,9 @@ template <int N, typename Mode, bool Vertical>
 EIGEN_ALWAYS_INLINE void lane_forward_dynamics(const LaneModel<N>& m, const Lanes (&q)[3], const Lanes (&qd)[3],
                                                const Lanes (&tau)[3], Lanes (&qdd)[3]) {
   Lanes s3, c3;
-  Vector3<Lanes> g;
-  lane_trig<Vertical>(m, q[0], q[2], s3, c3, g);
-  const Vector3<Lanes> r = forward_dynamics(m, q[1], s3, c3, g, Vector3<Lanes>(qd[0], qd[1], qd[2]),
+  simd::sincos(q[2], s3, c3);
+  const Vector3<Lanes> r = forward_dynamics(m, q[1], s3, c3, LaneColumnGravity<Vertical, N>{m, q[0]},
+                                            Vector3<Lanes>(qd[0], qd[1], qd[2]),
                                             Vector3<Lanes>(tau[0], tau[1], tau[2]), Mode{},
                                             std::integral_constant<bool, Vertical>{});
   for (int j = 0; j < 3; ++j) qdd[j] = r(j);

@@ -27,7 +27,7 @@ template <typename S, int A> Vector3<S> unit() {
 /// \param s sin q.
 /// \param c cos q.
 /// \param v the vector.
-template <int A, typename S> Vector3<S> rotate_about(const S& s, const S& c, const Vector3<S>& v) {
+template <int A, typename S> EIGEN_ALWAYS_INLINE Vector3<S> rotate_about(const S& s, const S& c, const Vector3<S>& v) {
   static_assert(A == kX || A == kZ, "joint 3 turns about x or z of the column frame");
   if constexpr (A == kX) {
     return {v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z()};
@@ -52,7 +52,7 @@ template <int A, typename S> Matrix3<S> rotation_about(const S& s, const S& c) {
 
 /// \brief \f$e_A \times v\f$ for the axis \p A.
 /// \param v the vector.
-template <int A, typename S> Vector3<S> axis_cross(const Vector3<S>& v) {
+template <int A, typename S> EIGEN_ALWAYS_INLINE Vector3<S> axis_cross(const Vector3<S>& v) {
   if constexpr (A == kX) {
     return {S(0), -v.z(), v.y()};
   } else if constexpr (A == kY) {
@@ -70,7 +70,7 @@ template <typename S> Vector3<S> z_cross(const Vector3<S>& v) { return axis_cros
 /// \param s1 sin q1.
 /// \param c1 cos q1.
 /// \param v column-frame coordinates.
-template <typename S> Vector3<S> column_to_base(const S& s1, const S& c1, const Vector3<S>& v) {
+template <typename S> EIGEN_ALWAYS_INLINE Vector3<S> column_to_base(const S& s1, const S& c1, const Vector3<S>& v) {
   return {c1 * v.x() - s1 * v.y(), s1 * v.x() + c1 * v.y(), v.z()};
 }
 
@@ -88,7 +88,7 @@ template <typename S> Matrix3<S> column_to_base(const S& s1, const S& c1, const 
 /// \param s1 sin q1.
 /// \param c1 cos q1.
 /// \param v base-frame coordinates.
-template <typename S> Vector3<S> base_to_column(const S& s1, const S& c1, const Vector3<S>& v) {
+template <typename S> EIGEN_ALWAYS_INLINE Vector3<S> base_to_column(const S& s1, const S& c1, const Vector3<S>& v) {
   return {c1 * v.x() + s1 * v.y(), -s1 * v.x() + c1 * v.y(), v.z()};
 }
 

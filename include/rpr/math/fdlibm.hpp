@@ -2,8 +2,8 @@
 /// \brief The sine and cosine kernels of fdlibm on [-pi/4, pi/4], written once for every lane type: the two-lane
 /// GCC vector of rpr/math/trig.hpp and the packet lanes of rpr/math/lanes.hpp.
 ///
-/// The polynomial coefficients and the kernels are fdlibm's k_sin.c and k_cos.c, in the form of musl's __sin.c and
-/// __cos.c (FreeBSD msun), with their notice:
+/// The polynomial coefficients and the kernels are fdlibm's k_sin.c and k_cos.c (FreeBSD msun, musl's __sin.c and
+/// __cos.c), with their notice:
 ///
 ///     Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
 ///     Developed at SunPro, a Sun Microsystems, Inc. business.
@@ -21,7 +21,9 @@ namespace detail {
 ///
 /// \f[ \sin y \approx y + y^3 P(y^2),\qquad \cos y \approx 1 - y^2/2 + y^4 Q(y^2) \f]
 /// minimax polynomials of degree 13 and 14 on [-pi/4, pi/4], error below 1 ulp; the tail y1 of the reduced argument
-/// enters to first order. \p V is any type with +, - and * (also with a double on either side).
+/// enters to first order. P is evaluated by Horner's rule, which takes the fewest operations (the batch
+/// lanes are bound by throughput). \p V is any type with +, - and *
+/// (also with a double on either side).
 /// \param y0 the reduced argument.
 /// \param y1 its tail (the rounding error of y0).
 /// \param s receives the sine.
@@ -34,7 +36,7 @@ template <typename V> EIGEN_ALWAYS_INLINE void fdlibm_sin_cos(const V& y0, const
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
   const V z = y0 * y0, zz = z * z;
-  const V rs = (S2 + z * (S3 + z * S4)) + z * zz * (S5 + z * S6);
+  const V rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
   const V v = z * y0;
   s = y0 - ((z * (0.5 * y1 - v * rs) - y1) - v * S1);
   const V rc = z * (C1 + z * (C2 + z * C3)) + zz * zz * (C4 + z * (C5 + z * C6));
