@@ -3,25 +3,6 @@
 /// layers (docs/architecture.md). Needs only Eigen; the CVODE simulator is added by rpr/simulation.hpp.
 #pragma once
 
-#include "rpr/core/errors.hpp"
-#include "rpr/core/format.hpp"
-#include "rpr/core/scalar.hpp"
-#include "rpr/core/types.hpp"
-#include "rpr/core/version.hpp"
-
-#include "rpr/math/axes.hpp"
-#include "rpr/math/lanes.hpp"
-#include "rpr/math/symmetric3.hpp"
-#include "rpr/math/trig.hpp"
-
-#include "rpr/model/coefficients.hpp"
-#include "rpr/model/model.hpp"
-#include "rpr/model/parameters.hpp"
-#include "rpr/model/presets.hpp"
-#include "rpr/model/validation.hpp"
-
-#include "rpr/schemes/registry.hpp"
-
 #include "rpr/algorithm/coriolis.hpp"
 #include "rpr/algorithm/derivatives.hpp"
 #include "rpr/algorithm/energy.hpp"
@@ -34,5 +15,19 @@
 #include "rpr/algorithm/kinematics.hpp"
 #include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/algorithm/regressor.hpp"
-
 #include "rpr/batch/batch.hpp"
+#include "rpr/core/errors.hpp"
+#include "rpr/core/format.hpp"
+#include "rpr/core/scalar.hpp"
+#include "rpr/core/types.hpp"
+#include "rpr/core/version.hpp"
+#include "rpr/math/axes.hpp"
+#include "rpr/math/lanes.hpp"
+#include "rpr/math/symmetric3.hpp"
+#include "rpr/math/trig.hpp"
+#include "rpr/model/coefficients.hpp"
+#include "rpr/model/model.hpp"
+#include "rpr/model/parameters.hpp"
+#include "rpr/model/presets.hpp"
+#include "rpr/model/validation.hpp"
+#include "rpr/schemes/registry.hpp"

@@ -61,8 +61,7 @@ MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar,
 /// is zero but for its q1 entry.
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <class S, int N> Matrix3<S> gravity_torque_jacobian(const Model<S, N>& model, const Vector3<S>& q);
 
 /// \brief The inverse of the mass matrix (rotors included), in closed form using its zero pattern.
 ///
@@ -70,8 +69,7 @@ Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vec
 /// (scheme 2: q2 decouples and the (q1, q3) block is a 2x2 inverse; scheme 1: M12 = 0; scheme 3: full).
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <class S, int N> Matrix3<S> inverse_mass_matrix(const Model<S, N>& model, const Vector3<S>& q);
 
 /// \brief Partial derivatives of inverse dynamics in q, qd and qdd, in closed form.
 ///
@@ -130,7 +128,8 @@ MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar,
   // d^2/dq3^2 of c, s, cos 2q3, sin 2q3 are -c, -s, -4 cos 2q3, -4 sin 2q3.
   Scalar d11 = Scalar(0);
   if constexpr (Sch::m11_first_harmonic) d11 -= k.m11_c * c + k.m11_s * s;
-  if constexpr (Sch::m11_second_harmonic) d11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
+  if constexpr (Sch::m11_second_harmonic)
+    d11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
   if constexpr (Sch::m11_depends_on_q2) {
     d11 -= q2 * (k.m11_qc * c + k.m11_qs * s);
     d.dq2dq2(0, 0) = Scalar(2) * k.m11_qq;
@@ -252,14 +251,13 @@ DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>&
                                                          const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
                                                          FrictionSign mode) {
   const JointTrig<Scalar> t(q);
-  const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
-  const Vector3<Scalar> rhs = tau - detail::coriolis_vector<N>(e, qd) - detail::gravity_torque(model, q(1), t) -
-                              friction_torque(model, qd, mode);
+  const auto column_gravity = [&] { return detail::base_to_column(t.s1, t.c1, model.gravity()); };
+  const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q(1), t.s3, t.c3, column_gravity, qd, mode);
   DynamicsDerivatives<Scalar> out;
-  out.d_dthird = inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(e));
-  const Vector3<Scalar> qdd = out.d_dthird * rhs;
+  out.d_dthird = inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(r.mass));
+  const Vector3<Scalar> qdd = out.d_dthird * (tau - r.bias);  // the forward-dynamics solution
   Matrix3<Scalar> A_q, A_qd;
-  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(e), A_q, A_qd);
+  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(r.mass), A_q, A_qd);
   out.d_dq = -(out.d_dthird * A_q);
   out.d_dqd = -(out.d_dthird * A_qd);
   return out;

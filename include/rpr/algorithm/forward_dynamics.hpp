@@ -29,33 +29,11 @@ Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Vector3<Sc
 /// \param b the right-hand side.
 template <int N, typename Scalar> Vector3<Scalar> solve_mass_matrix(const Matrix3<Scalar>& M, const Vector3<Scalar>& b);
 
-namespace detail {
-
-/// qdd from q2, sin and cos of q3 and the gravity vector in the column frame, g = column_gravity(): the one
-/// evaluation that the per-state function and the batch lanes share (\p vertical: see gravity_torque). g is asked for
-/// where it is used, so that it does not hold registers through the mass matrix.
-template <typename ModelT, typename ColumnGravity, typename Mode, typename Vertical = std::false_type,
-          typename Scalar = typename ModelT::Scalar>
-EIGEN_ALWAYS_INLINE Vector3<Scalar> forward_dynamics(const ModelT& model, const Scalar& q2, const Scalar& s3,
-                                                     const Scalar& c3, const ColumnGravity& column_gravity,
-                                                     const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
-                                                     Mode mode, Vertical vertical = {}) {
-  constexpr int N = ModelT::scheme;
-  const MassMatrixEntries<Scalar> e = mass_matrix_entries(model, q2, s3, c3);
-  const Vector3<Scalar> rhs = tau - coriolis_vector<N>(e, qd) - gravity_torque(model, q2, s3, c3, column_gravity(), vertical) -
-                              friction_torque(model, qd, mode);
-  return solve_mass_matrix<N>(e, rhs);
-}
-
-}  // namespace detail
-
 template <typename Scalar, int N>
 Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
                                  const Vector3<Scalar>& tau, FrictionSign mode) {
-  const JointTrig<Scalar> t(q);
-  const auto column_gravity = [&] { return detail::base_to_column(t.s1, t.c1, model.gravity()); };
-  return detail::forward_dynamics(model, q(1), t.s3, t.c3, column_gravity, qd,
-                                  tau, mode);
+  const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q, qd, mode);
+  return detail::solve_mass_matrix<N>(r.mass, Vector3<Scalar>(tau - r.bias));
 }
 
 template <int N, typename Scalar>

@@ -22,10 +22,8 @@ template <FrictionSign Mode> using FrictionSignConstant = std::integral_constant
 
 /// \brief The sign function used by Coulomb friction.
 ///
-/// \f[ \mathrm{sgn}(v) \in \{-1, 0, 1\}\ \text{(exact)},\qquad \frac{v}{\sqrt{v^2 + v_\varepsilon^2}}\ \text{(smooth)} \f]
-/// \param v joint velocity.
-/// \param mode exact or smooth.
-/// \param v_eps regularisation velocity of the smooth sign.
+/// \f[ \mathrm{sgn}(v) \in \{-1, 0, 1\}\ \text{(exact)},\qquad \frac{v}{\sqrt{v^2 + v_\varepsilon^2}}\ \text{(smooth)}
+/// \f] \param v joint velocity. \param mode exact or smooth. \param v_eps regularisation velocity of the smooth sign.
 template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mode, const Scalar& v_eps);
 
 /// \brief Friction generalized forces at the joints.

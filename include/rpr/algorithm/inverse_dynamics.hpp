@@ -41,19 +41,35 @@ Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scala
 
 namespace detail {
 
-/// tau from q2, sin and cos of q3 and the gravity vector in the column frame, g = column_gravity(): the one
-/// evaluation that the per-state function and the batch lanes share (\p vertical: see gravity_torque). g is asked for
-/// where it is used, so that it does not hold registers through the mass matrix.
+/// The entries of M and the bias forces h = C(q, qd) qd + G(q) + F(qd) of one state.
+template <typename Scalar> struct MassAndBias {
+  MassMatrixEntries<Scalar> mass;
+  Vector3<Scalar> bias;
+};
+
+/// \brief M and the bias forces from q2, sin and cos of q3 and the gravity vector in the column frame,
+/// g = column_gravity(): the one evaluation that inverse and forward dynamics, per state and on the batch lanes,
+/// share (\p vertical: see gravity_torque). g is asked for where it is used, so that it does not hold registers
+/// through the mass matrix.
 template <typename ModelT, typename ColumnGravity, typename Mode, typename Vertical = std::false_type,
           typename Scalar = typename ModelT::Scalar>
-EIGEN_ALWAYS_INLINE Vector3<Scalar> inverse_dynamics(const ModelT& model, const Scalar& q2, const Scalar& s3,
-                                                     const Scalar& c3, const ColumnGravity& column_gravity,
-                                                     const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
-                                                     Mode mode, Vertical vertical = {}) {
-  constexpr int N = ModelT::scheme;
-  const MassMatrixEntries<Scalar> e = mass_matrix_entries(model, q2, s3, c3);
-  return mass_matrix_times<N>(e, qdd) + coriolis_vector<N>(e, qd) +
-         gravity_torque(model, q2, s3, c3, column_gravity(), vertical) + friction_torque(model, qd, mode);
+EIGEN_ALWAYS_INLINE MassAndBias<Scalar> mass_and_bias(const ModelT& model, const Scalar& q2, const Scalar& s3,
+                                                      const Scalar& c3, const ColumnGravity& column_gravity,
+                                                      const Vector3<Scalar>& qd, Mode mode, Vertical vertical = {}) {
+  MassAndBias<Scalar> r;
+  r.mass = mass_matrix_entries(model, q2, s3, c3);
+  r.bias = coriolis_vector<ModelT::scheme>(r.mass, qd) + gravity_torque(model, q2, s3, c3, column_gravity(), vertical) +
+           friction_torque(model, qd, mode);
+  return r;
+}
+
+/// M and the bias forces of one state, gravity turned into the column frame by q1.
+template <typename Scalar, int N>
+EIGEN_ALWAYS_INLINE MassAndBias<Scalar> mass_and_bias(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                      const Vector3<Scalar>& qd, FrictionSign mode) {
+  const JointTrig<Scalar> t(q);
+  const auto column_gravity = [&] { return base_to_column(t.s1, t.c1, model.gravity()); };
+  return mass_and_bias(model, q(1), t.s3, t.c3, column_gravity, qd, mode);
 }
 
 }  // namespace detail
@@ -61,9 +77,8 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> inverse_dynamics(const ModelT& model, const 
 template <typename Scalar, int N>
 Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
                                  const Vector3<Scalar>& qdd, FrictionSign mode) {
-  const JointTrig<Scalar> t(q);
-  const auto column_gravity = [&] { return detail::base_to_column(t.s1, t.c1, model.gravity()); };
-  return detail::inverse_dynamics(model, q(1), t.s3, t.c3, column_gravity, qd, qdd, mode);
+  const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q, qd, mode);
+  return detail::mass_matrix_times<N>(r.mass, qdd) + r.bias;
 }
 
 template <typename Scalar, int N>

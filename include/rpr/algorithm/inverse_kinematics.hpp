@@ -37,8 +37,8 @@
 #include <sstream>
 #include <string>
 
-#include "rpr/core/errors.hpp"
 #include "rpr/algorithm/jacobian.hpp"
+#include "rpr/core/errors.hpp"
 
 namespace rpr {
 
@@ -53,10 +53,14 @@ enum class IkStatus {
 /// \brief A short English description of \p s ("ok", "out of reach", ...).
 inline const char* to_string(IkStatus s) {
   switch (s) {
-    case IkStatus::ok: return "ok";
-    case IkStatus::singular_axis: return "target on the joint-1 axis (q1 free)";
-    case IkStatus::out_of_reach: return "out of reach";
-    case IkStatus::outside_joint_limits: return "outside the joint limits";
+    case IkStatus::ok:
+      return "ok";
+    case IkStatus::singular_axis:
+      return "target on the joint-1 axis (q1 free)";
+    case IkStatus::out_of_reach:
+      return "out of reach";
+    case IkStatus::outside_joint_limits:
+      return "outside the joint limits";
   }
   return "?";
 }
@@ -74,23 +78,23 @@ template <typename Scalar> struct IkSolutions {
   std::array<Vector3<Scalar>, 4> q{};  ///< the first \c count entries are the solutions
   int count = 0;
   IkStatus status = IkStatus::out_of_reach;
-  int geometric_count = 0;      ///< solutions before the joint limits were applied
+  int geometric_count = 0;       ///< solutions before the joint limits were applied
   unsigned violated_joints = 0;  ///< bit j set: a solution was rejected by the limits of joint j + 1
 };
 
 /// \brief Conditioning of the 3x3 position Jacobian at q (see the file comment).
 template <typename Scalar> struct PositionJacobianConditioning {
-  Scalar det{0};        ///< det of the position Jacobian [m^2]
-  Scalar sigma_min{0};  ///< smallest singular value of the normalised Jacobian J diag(1/L, 1, 1/l3)
+  Scalar det{0};                            ///< det of the position Jacobian [m^2]
+  Scalar sigma_min{0};                      ///< smallest singular value of the normalised Jacobian J diag(1/L, 1, 1/l3)
   Singularity nearest = Singularity::none;  ///< the singularity sigma_min measures the distance to
 };
 
 /// \brief Result of inverse_velocity_kinematics.
 template <typename Scalar> struct VelocityIkResult {
   Vector3<Scalar> qd{Vector3<Scalar>::Zero()};  ///< joint velocities
-  bool singular = false;       ///< sigma_min < threshold: qd is the damped least-squares solution
-  Scalar sigma_min{0};         ///< smallest singular value of the normalised position Jacobian
-  Scalar damping{0};           ///< the lambda used (0: exact solution of J qd = v)
+  bool singular = false;                        ///< sigma_min < threshold: qd is the damped least-squares solution
+  Scalar sigma_min{0};                          ///< smallest singular value of the normalised position Jacobian
+  Scalar damping{0};                            ///< the lambda used (0: exact solution of J qd = v)
   Singularity singularity = Singularity::none;  ///< which singularity, when singular
 };
 
@@ -108,13 +112,11 @@ class IkError : public Error {
 ///
 /// \f[ \{\, q : O_3(q) = x \,\} \f]
 /// by the scheme's branch formulas (rpr::Scheme<N>::inverse_kinematics; scheme 1: up to 4 solutions, r = +-rho times
-/// the two signs of cos q3; scheme 2: the two elbows; scheme 3: the two signs of cos q3 times R = +-rho). With \p limits, only the
-/// solutions inside them are kept (angles moved to their representative inside), and \c violated_joints tells which
-/// joints excluded the others. No allocation.
-/// \param model the manipulator.
-/// \param target gripper position in the base frame [m].
-/// \param limits joint limits, or nullptr for none.
-/// \param q1_on_axis the q1 used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
+/// the two signs of cos q3; scheme 2: the two elbows; scheme 3: the two signs of cos q3 times R = +-rho). With \p
+/// limits, only the solutions inside them are kept (angles moved to their representative inside), and \c
+/// violated_joints tells which joints excluded the others. No allocation. \param model the manipulator. \param target
+/// gripper position in the base frame [m]. \param limits joint limits, or nullptr for none. \param q1_on_axis the q1
+/// used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
 ///        the limits of joint 1 if it is outside.
 /// \return the solutions and the status (ok, singular_axis, out_of_reach, outside_joint_limits).
 template <typename Scalar, int N>
@@ -220,9 +222,8 @@ IkSolutions<Scalar> ik_geometric(const Model<Scalar, N>& model, const Vector3<Sc
   t.on_axis = t.rho_value <= ik_tolerance<Scalar>(L2 + L3 + std::abs(value_of(t.x)) + std::abs(value_of(t.y)), 16);
   t.rho = t.on_axis ? Scalar(0) : Scalar(sqrt(t.x * t.x + t.y * t.y));
   t.phi = t.on_axis ? q1_free : Scalar(atan2(-t.x, t.y));
-  Scheme<N>::inverse_kinematics(t, [&out](const Scalar& q1, const Scalar& q2, const Scalar& q3) {
-    push(out, q1, q2, q3);
-  });
+  Scheme<N>::inverse_kinematics(
+      t, [&out](const Scalar& q1, const Scalar& q2, const Scalar& q3) { push(out, q1, q2, q3); });
   out.geometric_count = out.count;
   out.status = out.count == 0 ? IkStatus::out_of_reach : (t.on_axis ? IkStatus::singular_axis : IkStatus::ok);
   return out;
@@ -266,9 +267,9 @@ template <typename Scalar> Scalar free_q1(const Scalar& wanted, const JointLimit
 inline void check_limits(const JointLimits& limits) {
   for (int j = 0; j < 3; ++j)
     if (!(limits.lower(j) <= limits.upper(j)))
-      throw ParameterError("limits[" + std::to_string(j) + "]", "lower limit " + ik_number(limits.lower(j)) +
-                                                                    " is above the upper limit " +
-                                                                    ik_number(limits.upper(j)));
+      throw ParameterError(
+          "limits[" + std::to_string(j) + "]",
+          "lower limit " + ik_number(limits.lower(j)) + " is above the upper limit " + ik_number(limits.upper(j)));
 }
 
 /// Solutions inside the limits, angle representatives closest to \p reference (per solution when null: the
@@ -343,12 +344,12 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
   for (int j = 0; j < 3; ++j) reference(j) = value_of(q_near(j));
   detail::apply_limits(sol, limits, &reference);
   if (sol.count == 0) {
-    const std::string head = "inverse kinematics of scheme " + std::to_string(N) + ": target " +
-                             detail::ik_vector(target);
+    const std::string head =
+        "inverse kinematics of scheme " + std::to_string(N) + ": target " + detail::ik_vector(target);
     if (sol.status == IkStatus::out_of_reach)
       throw IkError(sol.status, head + " is out of reach: " + detail::reach_reason(model, target));
-    std::string why = head + " is reachable, but all " + std::to_string(geometric.count) +
-                      " solutions violate the joint limits:";
+    std::string why =
+        head + " is reachable, but all " + std::to_string(geometric.count) + " solutions violate the joint limits:";
     static const JointLimits unlimited{};
     const JointLimits& lim = limits != nullptr ? *limits : unlimited;
     for (int i = 0; i < geometric.count; ++i) {
@@ -383,7 +384,8 @@ PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<
   using std::abs;
   using std::cos;
   using std::sin;
-  const detail::JacobianBlocks<Scalar> b = Scheme<N>::jacobian_blocks(model.l2(), model.l3(), q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
+  const detail::JacobianBlocks<Scalar> b =
+      Scheme<N>::jacobian_blocks(model.l2(), model.l3(), q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
   const Scalar sb = detail::sigma_min_2x2(b.B), sa = abs(b.a);
   PositionJacobianConditioning<Scalar> out;
   out.det = b.det;

@@ -64,8 +64,8 @@ Vector6<Scalar> gripper_jacobian_dot_times_qd(const Model<Scalar, N>& model, con
                             qd(0) * qd(0) * detail::z_cross(detail::z_cross(x));
   Vector6<Scalar> out;
   out.template head<3>() = detail::column_to_base(t.s1, t.c1, a);
-  out.template tail<3>() = detail::column_to_base(
-      t.s1, t.c1, Vector3<Scalar>(qd(0) * qd(2) * detail::z_cross(detail::unit<Scalar, U>())));
+  out.template tail<3>() =
+      detail::column_to_base(t.s1, t.c1, Vector3<Scalar>(qd(0) * qd(2) * detail::z_cross(detail::unit<Scalar, U>())));
   return out;
 }
 

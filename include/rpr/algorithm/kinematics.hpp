@@ -30,8 +30,7 @@ std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const 
 /// \brief Gripper pose A_03: frame 3, origin at the gripper point O3, z3 along link 3.
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N> Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
 
 /// \brief Gripper point O3 in the base frame (docs/model.md's "gripper O3" of each scheme).
 ///
@@ -133,9 +132,9 @@ LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vect
   const Vector3<Scalar> p = detail::pivot(model, q(1));
   const Matrix3<Scalar> R[3] = {T::template R_C1<Scalar>(), T::template R_C2<Scalar>(),
                                 detail::rotation_C3<N>(t.s3, t.c3)};
-  const Vector3<Scalar> rho =
-      detail::rotate_about<U>(t.s3, t.c3, Vector3<Scalar>(T::template gripper0<Scalar>(model.l3()) +
-                                                          T::template R_C3_zero<Scalar>() * links[2].com));
+  const Vector3<Scalar> rho = detail::rotate_about<U>(
+      t.s3, t.c3,
+      Vector3<Scalar>(T::template gripper0<Scalar>(model.l3()) + T::template R_C3_zero<Scalar>() * links[2].com));
   const Vector3<Scalar> u_rho = detail::axis_cross<U>(rho);
   const Vector3<Scalar> x[3] = {T::template origin1<Scalar>(model.l1()) + R[0] * links[0].com, p + R[1] * links[1].com,
                                 p + rho};
@@ -147,10 +146,10 @@ LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vect
     const Vector3<Scalar> zx = detail::z_cross(x[i]);
     out.com_position[i] = detail::column_to_base(t.s1, t.c1, x[i]);
     out.com_velocity[i] = detail::column_to_base(t.s1, t.c1, Vector3<Scalar>(xd[i] + qd(0) * zx));
-    out.com_acceleration[i] = detail::column_to_base(
-        t.s1, t.c1,
-        Vector3<Scalar>(xdd[i] + Scalar(2) * qd(0) * detail::z_cross(xd[i]) + qdd(0) * zx +
-                        qd(0) * qd(0) * detail::z_cross(zx)));
+    out.com_acceleration[i] =
+        detail::column_to_base(t.s1, t.c1,
+                               Vector3<Scalar>(xdd[i] + Scalar(2) * qd(0) * detail::z_cross(xd[i]) + qdd(0) * zx +
+                                               qd(0) * qd(0) * detail::z_cross(zx)));
     Vector3<Scalar> w = qd(0) * z, e = qdd(0) * z;
     if (i == 2) {
       w += qd(2) * u;

@@ -92,8 +92,8 @@ EIGEN_ALWAYS_INLINE MassMatrixEntries<Scalar> mass_matrix_entries(const ModelT& 
   if constexpr (Sch::m11_depends_on_q2) e.d11 += q2 * (k.m11_qs * c - k.m11_qc * s);
   e.d13 = k.m13_s * c - k.m13_c * s;
   e.d23 = Sch::has_m23 ? Scalar(k.m23_s * c - k.m23_c * s) : Scalar(0);
-  e.e11 = Sch::m11_depends_on_q2 ? Scalar(k.m11_q + Scalar(2) * k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s)
-                                 : Scalar(0);
+  e.e11 =
+      Sch::m11_depends_on_q2 ? Scalar(k.m11_q + Scalar(2) * k.m11_qq * q2 + k.m11_qc * c + k.m11_qs * s) : Scalar(0);
   return e;
 }
 
@@ -113,7 +113,8 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> mass_matrix_times(const MassMatrixEntries<Sc
 }
 
 /// The upper triangle of M, for the symmetric solve (rpr/math/symmetric3.hpp).
-template <typename Scalar> EIGEN_ALWAYS_INLINE SymmetricEntries<Scalar> upper_triangle(const MassMatrixEntries<Scalar>& e) {
+template <typename Scalar>
+EIGEN_ALWAYS_INLINE SymmetricEntries<Scalar> upper_triangle(const MassMatrixEntries<Scalar>& e) {
   return {e.m11, e.m12, e.m13, e.m22, e.m23, e.m33};
 }
 
@@ -142,8 +143,7 @@ template <typename Scalar> MassMatrixPartials<Scalar> to_partials(const MassMatr
 
 }  // namespace detail
 
-template <typename Scalar, int N>
-Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N> Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
   return detail::to_matrix(detail::mass_matrix_entries(model, q(1), s, c));

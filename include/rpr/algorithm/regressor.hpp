@@ -78,9 +78,8 @@ template <typename Scalar, int N> BaseParameterVector<Scalar, N> base_parameters
 /// \param mode the friction sign, as in inverse_dynamics (exact by default, sgn 0 = 0).
 /// \return the 3 x kBaseParameterCount<N> matrix Y.
 template <typename Scalar, int N>
-RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                     const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
-                                     FrictionSign mode = FrictionSign::exact);
+RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
+                                     const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact);
 
 /// \brief Which base parameters the joint torques can determine under the model's gravity.
 ///
@@ -97,8 +96,7 @@ RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector
 /// \param tolerance a gravity component counts as zero if its size is at most tolerance * |g0| (or |g0| = 0).
 /// \return entry k is true if theta(k) is identifiable.
 template <typename Scalar, int N>
-std::array<bool, kBaseParameterCount<N>> identifiable_columns(const Model<Scalar, N>& model,
-                                                              double tolerance = 1e-9);
+std::array<bool, kBaseParameterCount<N>> identifiable_columns(const Model<Scalar, N>& model, double tolerance = 1e-9);
 
 namespace detail {
 
@@ -107,17 +105,15 @@ template <int N> struct RegressorTable {
   static constexpr std::size_t own = std::size(Scheme<N>::regressor_columns);
   static constexpr std::size_t size = own + std::size(kFrictionColumns);
 
-  template <std::size_t... I> static constexpr std::array<RegressorColumn, size> concat(std::index_sequence<I...>) {
-    return {{(I < own ? Scheme<N>::regressor_columns[I] : kFrictionColumns[I - own])...}};
-  }
   template <std::size_t... I> static constexpr std::array<const char*, size> names_of(std::index_sequence<I...>) {
-    return {{concat(std::make_index_sequence<size>{})[I].name...}};
+    return {{columns[I].name...}};
   }
   template <std::size_t... I> static constexpr std::array<const char*, size> meanings_of(std::index_sequence<I...>) {
-    return {{concat(std::make_index_sequence<size>{})[I].meaning...}};
+    return {{columns[I].meaning...}};
   }
 
-  static constexpr std::array<RegressorColumn, size> columns = concat(std::make_index_sequence<size>{});
+  static constexpr std::array<RegressorColumn, size> columns =
+      join_columns(Scheme<N>::regressor_columns, kFrictionColumns);
   static constexpr std::array<const char*, size> names = names_of(std::make_index_sequence<size>{});
   static constexpr std::array<const char*, size> meanings = meanings_of(std::make_index_sequence<size>{});
 };
@@ -170,54 +166,48 @@ template <int D, typename S> void add_slide_mass(Vector3<S>& col, const Vector3<
 
 /// What the generalized forces per unit of a folded coefficient depend on, for one state.
 template <typename S> struct RegressorState {
-  S q2, s, c, c2, s2;  ///< q2, sin q3, cos q3, cos 2q3, sin 2q3
+  S power[3], dpower[3];  ///< q2^p and its derivative in q2, p = 0, 1, 2
+  S trig[5], dtrig[5];    ///< 1, cos q3, sin q3, cos 2q3, sin 2q3 and their derivatives in q3
   Vector3<S> qd, qdd;
-  Vector3<S> g;        ///< gravity in the column frame
-  Vector3<S> sign;     ///< the friction sign of each joint's velocity
+  Vector3<S> g;     ///< gravity in the column frame
+  Vector3<S> sign;  ///< the friction sign of each joint's velocity
+  S q2, s, c;       ///< q2, sin q3, cos q3
 };
+
+/// Where each coefficient of M stands (docs/model.md, eq. (M)): entry (i, j) of M, times q2^power times trig(q3),
+/// one of 1, cos q3, sin q3, cos 2q3, sin 2q3 (0 .. 4). In the order of Coefficient, m11_0 to m33.
+struct MassMatrixTerm {
+  int i, j, power, trig;
+};
+inline constexpr MassMatrixTerm kMassMatrixTerms[] = {
+    {0, 0, 0, 0}, {0, 0, 0, 1}, {0, 0, 0, 2}, {0, 0, 0, 3}, {0, 0, 0, 4},  // m11_0, m11_c, m11_s, m11_c2, m11_s2
+    {0, 0, 1, 0}, {0, 0, 2, 0}, {0, 0, 1, 1}, {0, 0, 1, 2},                // m11_q, m11_qq, m11_qc, m11_qs
+    {0, 1, 0, 0}, {0, 2, 0, 0}, {0, 2, 0, 1}, {0, 2, 0, 2},                // m12, m13_0, m13_c, m13_s
+    {1, 1, 0, 0}, {1, 2, 0, 1}, {1, 2, 0, 2}, {2, 2, 0, 0}};               // m22, m23_c, m23_s, m33
 
 /// \brief The generalized forces per unit of folded coefficient \p k, \f$\partial\tau/\partial k\f$, added to \p col
 /// times \p f (docs/model.md, eq. (M) and (G)).
-template <int N, typename S> void add_coefficient_forces(Vector3<S>& col, Coefficient k, const S& f,
-                                                         const RegressorState<S>& x) {
+template <int N, typename S>
+void add_coefficient_forces(Vector3<S>& col, Coefficient k, const S& f, const RegressorState<S>& x) {
   constexpr int U = Scheme<N>::joint3_axis, D = Scheme<N>::slide_axis;
-  const S zero(0), one(1), two(2);
-  const S &s = x.s, &c = x.c, &q2 = x.q2;
+  const int i = static_cast<int>(k);
   Vector3<S> t = Vector3<S>::Zero();
-  switch (k) {
-    // Entries of M: (i, j, f(q2, q3), df/dq2, df/dq3).
-    case Coefficient::m11_0: add_mass_entry(t, 0, 0, one, zero, zero, x.qd, x.qdd); break;
-    case Coefficient::m11_c: add_mass_entry(t, 0, 0, c, zero, S(-s), x.qd, x.qdd); break;
-    case Coefficient::m11_s: add_mass_entry(t, 0, 0, s, zero, c, x.qd, x.qdd); break;
-    case Coefficient::m11_c2: add_mass_entry(t, 0, 0, x.c2, zero, S(-two * x.s2), x.qd, x.qdd); break;
-    case Coefficient::m11_s2: add_mass_entry(t, 0, 0, x.s2, zero, S(two * x.c2), x.qd, x.qdd); break;
-    case Coefficient::m11_q: add_mass_entry(t, 0, 0, q2, one, zero, x.qd, x.qdd); break;
-    case Coefficient::m11_qq: add_mass_entry(t, 0, 0, S(q2 * q2), S(two * q2), zero, x.qd, x.qdd); break;
-    case Coefficient::m11_qc: add_mass_entry(t, 0, 0, S(q2 * c), c, S(-q2 * s), x.qd, x.qdd); break;
-    case Coefficient::m11_qs: add_mass_entry(t, 0, 0, S(q2 * s), s, S(q2 * c), x.qd, x.qdd); break;
-    case Coefficient::m12: add_mass_entry(t, 0, 1, one, zero, zero, x.qd, x.qdd); break;
-    case Coefficient::m13_0: add_mass_entry(t, 0, 2, one, zero, zero, x.qd, x.qdd); break;
-    case Coefficient::m13_c: add_mass_entry(t, 0, 2, c, zero, S(-s), x.qd, x.qdd); break;
-    case Coefficient::m13_s: add_mass_entry(t, 0, 2, s, zero, c, x.qd, x.qdd); break;
-    case Coefficient::m22: add_mass_entry(t, 1, 1, one, zero, zero, x.qd, x.qdd); break;
-    case Coefficient::m23_c: add_mass_entry(t, 1, 2, c, zero, S(-s), x.qd, x.qdd); break;
-    case Coefficient::m23_s: add_mass_entry(t, 1, 2, s, zero, c, x.qd, x.qdd); break;
-    case Coefficient::m33: add_mass_entry(t, 2, 2, one, zero, zero, x.qd, x.qdd); break;
-    // Gravity: S = S0 + q2 m_slide d2 + R_u(q3) h0.
-    case Coefficient::first_moment0_x: add_first_moment(t, x.g, Vector3<S>(one, zero, zero)); break;
-    case Coefficient::first_moment0_y: add_first_moment(t, x.g, Vector3<S>(zero, one, zero)); break;
-    case Coefficient::first_moment0_z: add_first_moment(t, x.g, Vector3<S>(zero, zero, one)); break;
-    case Coefficient::h0_x: add_link3_moment<U>(t, x.g, s, c, kX); break;
-    case Coefficient::h0_y: add_link3_moment<U>(t, x.g, s, c, kY); break;
-    case Coefficient::h0_z: add_link3_moment<U>(t, x.g, s, c, kZ); break;
-    case Coefficient::slide_mass: add_slide_mass<D>(t, x.g, q2); break;
-    // Friction: viscous n^2 b and Coulomb |n| tau_c of each drive.
-    case Coefficient::viscous_1: t(0) = x.qd(0); break;
-    case Coefficient::viscous_2: t(1) = x.qd(1); break;
-    case Coefficient::viscous_3: t(2) = x.qd(2); break;
-    case Coefficient::coulomb_1: t(0) = x.sign(0); break;
-    case Coefficient::coulomb_2: t(1) = x.sign(1); break;
-    case Coefficient::coulomb_3: t(2) = x.sign(2); break;
+  if (k < Coefficient::first_moment0_x) {  // an entry of M: f(q2, q3) = q2^p trig(q3)
+    const MassMatrixTerm& m = kMassMatrixTerms[i];
+    add_mass_entry(t, m.i, m.j, S(x.power[m.power] * x.trig[m.trig]), S(x.dpower[m.power] * x.trig[m.trig]),
+                   S(x.power[m.power] * x.dtrig[m.trig]), x.qd, x.qdd);
+  } else if (k <= Coefficient::first_moment0_z) {  // gravity: S = S0 + q2 m_slide d2 + R_u(q3) h0
+    add_first_moment(t, x.g, Vector3<S>(Vector3<S>::Unit(i - static_cast<int>(Coefficient::first_moment0_x))));
+  } else if (k <= Coefficient::h0_z) {
+    add_link3_moment<U>(t, x.g, x.s, x.c, i - static_cast<int>(Coefficient::h0_x));
+  } else if (k == Coefficient::slide_mass) {
+    add_slide_mass<D>(t, x.g, x.q2);
+  } else if (k <= Coefficient::viscous_3) {  // friction: viscous n^2 b and Coulomb |n| tau_c of each drive
+    const int j = i - static_cast<int>(Coefficient::viscous_1);
+    t(j) = x.qd(j);
+  } else {
+    const int j = i - static_cast<int>(Coefficient::coulomb_1);
+    t(j) = x.sign(j);
   }
   col += f * t;
 }
@@ -256,15 +246,18 @@ template <typename Scalar, int N> BaseParameterVector<Scalar, N> base_parameters
 }
 
 template <typename Scalar, int N>
-RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                     const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd, FrictionSign mode) {
+RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
+                                     const Vector3<Scalar>& qdd, FrictionSign mode) {
   const JointTrig<Scalar> t(q);
   detail::RegressorState<Scalar> x;
-  x.q2 = q(1);
-  x.s = t.s3;
-  x.c = t.c3;
-  x.c2 = t.c3 * t.c3 - t.s3 * t.s3;
-  x.s2 = Scalar(2) * t.s3 * t.c3;
+  const Scalar &q2 = q(1), &s = t.s3, &c = t.c3, c2 = c * c - s * s, s2 = Scalar(2) * s * c, one(1), zero(0);
+  const Scalar power[3] = {one, q2, q2 * q2}, dpower[3] = {zero, one, Scalar(2) * q2};
+  const Scalar trig[5] = {one, c, s, c2, s2}, dtrig[5] = {zero, Scalar(-s), c, Scalar(-2 * s2), Scalar(2 * c2)};
+  for (int p = 0; p < 3; ++p) x.power[p] = power[p], x.dpower[p] = dpower[p];
+  for (int f = 0; f < 5; ++f) x.trig[f] = trig[f], x.dtrig[f] = dtrig[f];
+  x.q2 = q2;
+  x.s = s;
+  x.c = c;
   x.qd = qd;
   x.qdd = qdd;
   x.g = detail::base_to_column(t.s1, t.c1, model.gravity());
@@ -273,7 +266,8 @@ RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector
   for (int i = 0; i < kBaseParameterCount<N>; ++i) {
     Vector3<Scalar> col = Vector3<Scalar>::Zero();
     for (const CoefficientTerm& term : regressor_columns<N>()[static_cast<std::size_t>(i)].column)
-      if (term.factor != 0) detail::add_coefficient_forces<N>(col, term.coefficient, detail::term_factor(model, term), x);
+      if (term.factor != 0)
+        detail::add_coefficient_forces<N>(col, term.coefficient, detail::term_factor(model, term), x);
     Y.col(i) = col;
   }
   return Y;
@@ -289,9 +283,15 @@ std::array<bool, kBaseParameterCount<N>> identifiable_columns(const Model<Scalar
   std::array<bool, kBaseParameterCount<N>> ok;
   for (int i = 0; i < kBaseParameterCount<N>; ++i) {
     switch (regressor_columns<N>()[static_cast<std::size_t>(i)].identified_by) {
-      case IdentifiedBy::motion: ok[static_cast<std::size_t>(i)] = true; break;
-      case IdentifiedBy::horizontal_gravity: ok[static_cast<std::size_t>(i)] = horizontal; break;
-      case IdentifiedBy::vertical_gravity: ok[static_cast<std::size_t>(i)] = vertical; break;
+      case IdentifiedBy::motion:
+        ok[static_cast<std::size_t>(i)] = true;
+        break;
+      case IdentifiedBy::horizontal_gravity:
+        ok[static_cast<std::size_t>(i)] = horizontal;
+        break;
+      case IdentifiedBy::vertical_gravity:
+        ok[static_cast<std::size_t>(i)] = vertical;
+        break;
     }
   }
   return ok;

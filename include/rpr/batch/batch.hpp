@@ -99,45 +99,46 @@ template <bool Vertical, int N> struct LaneColumnGravity {
   }
 };
 
-/// tau = M qdd + C qd + G + F for kWidth states: detail::inverse_dynamics on the lanes.
-template <int N, typename Mode, bool Vertical>
-EIGEN_ALWAYS_INLINE void lane_inverse_dynamics(const LaneModel<N>& m, const Lanes (&q)[3], const Lanes (&qd)[3],
-                                               const Lanes (&qdd)[3], Lanes (&tau)[3]) {
+/// Which of the two maps a batch evaluates.
+enum class BatchMap { inverse_dynamics, forward_dynamics };
+
+/// For kWidth states: tau = M qdd + h (inverse dynamics, \p x = qdd) or qdd = M^-1 (tau - h) (forward dynamics,
+/// \p x = tau), with M and the bias forces h = C qd + G + F from detail::mass_and_bias on the lanes.
+template <BatchMap Map, int N, typename Mode, bool Vertical>
+EIGEN_ALWAYS_INLINE void lane_dynamics(const LaneModel<N>& m, const Vector3<Lanes>& q, const Vector3<Lanes>& qd,
+                                       const Vector3<Lanes>& x, Vector3<Lanes>& y) {
   Lanes s3, c3;
-  simd::sincos(q[2], s3, c3);
-  const Vector3<Lanes> r = inverse_dynamics(m, q[1], s3, c3, LaneColumnGravity<Vertical, N>{m, q[0]},
-                                            Vector3<Lanes>(qd[0], qd[1], qd[2]),
-                                            Vector3<Lanes>(qdd[0], qdd[1], qdd[2]), Mode{},
-                                            std::integral_constant<bool, Vertical>{});
-  for (int j = 0; j < 3; ++j) tau[j] = r(j);
+  simd::sincos(q(2), s3, c3);
+  const MassAndBias<Lanes> r = mass_and_bias(m, q(1), s3, c3, LaneColumnGravity<Vertical, N>{m, q(0)}, qd, Mode{},
+                                             std::integral_constant<bool, Vertical>{});
+  if constexpr (Map == BatchMap::inverse_dynamics)
+    y = mass_matrix_times<N>(r.mass, x) + r.bias;
+  else
+    y = solve_mass_matrix<N>(r.mass, Vector3<Lanes>(x - r.bias));
 }
 
-/// qdd = M^-1 (tau - C qd - G - F) for kWidth states: detail::forward_dynamics on the lanes.
-template <int N, typename Mode, bool Vertical>
-EIGEN_ALWAYS_INLINE void lane_forward_dynamics(const LaneModel<N>& m, const Lanes (&q)[3], const Lanes (&qd)[3],
-                                               const Lanes (&tau)[3], Lanes (&qdd)[3]) {
-  Lanes s3, c3;
-  simd::sincos(q[2], s3, c3);
-  const Vector3<Lanes> r = forward_dynamics(m, q[1], s3, c3, LaneColumnGravity<Vertical, N>{m, q[0]},
-                                            Vector3<Lanes>(qd[0], qd[1], qd[2]),
-                                            Vector3<Lanes>(tau[0], tau[1], tau[2]), Mode{},
-                                            std::integral_constant<bool, Vertical>{});
-  for (int j = 0; j < 3; ++j) qdd[j] = r(j);
-}
+/// lane_dynamics as a function object, inlined into the packet loop.
+template <BatchMap Map, int N, typename Mode, bool Vertical> struct LaneKernel {
+  const LaneModel<N>& model;
+  EIGEN_ALWAYS_INLINE void operator()(const Vector3<Lanes>& q, const Vector3<Lanes>& qd, const Vector3<Lanes>& x,
+                                      Vector3<Lanes>& y) const {
+    lane_dynamics<Map, N, Mode, Vertical>(model, q, qd, x, y);
+  }
+};
 
-/// Runs \p kernel(in[3][3] lanes, out[3] lanes) over states [begin, end): full packets, then one padded packet.
+/// Runs \p kernel(q, qd, x, y) (3-vectors of lanes) over states [begin, end): full packets, then one padded packet.
 /// \p in are three groups of three arrays, \p out three arrays.
 template <typename Kernel>
 void for_each_packet(const std::array<std::array<const double*, 3>, 3>& in, const std::array<double*, 3>& out,
                      std::size_t begin, std::size_t end, const Kernel& kernel) {
   constexpr std::size_t W = simd::kWidth;
-  Lanes x[3][3], y[3];
+  Vector3<Lanes> x[3], y;
   std::size_t i = begin;
   for (; i + W <= end; i += W) {
     for (int a = 0; a < 3; ++a)
-      for (int j = 0; j < 3; ++j) x[a][j] = Lanes::load(in[a][j] + i);
+      for (int j = 0; j < 3; ++j) x[a](j) = Lanes::load(in[a][j] + i);
     kernel(x[0], x[1], x[2], y);
-    for (int j = 0; j < 3; ++j) y[j].store(out[j] + i);
+    for (int j = 0; j < 3; ++j) y(j).store(out[j] + i);
   }
   if (i < end) {
     // The last states, padded with zeros (a harmless state) to one full packet.
@@ -146,11 +147,11 @@ void for_each_packet(const std::array<std::array<const double*, 3>, 3>& in, cons
     for (int a = 0; a < 3; ++a)
       for (int j = 0; j < 3; ++j) {
         std::copy(in[a][j] + i, in[a][j] + end, buffer[a][j]);
-        x[a][j] = Lanes::load(buffer[a][j]);
+        x[a](j) = Lanes::load(buffer[a][j]);
       }
     kernel(x[0], x[1], x[2], y);
     for (int j = 0; j < 3; ++j) {
-      y[j].store(result[j]);
+      y(j).store(result[j]);
       std::copy(result[j], result[j] + n, out[j] + i);
     }
   }
@@ -178,17 +179,24 @@ template <typename Range> void run_chunks(std::size_t size, unsigned threads, co
   for (std::thread& t : pool) t.join();
 }
 
-/// Calls \p run(mode, vertical) with a FrictionSignConstant for the friction sign and std::true_type /
-/// std::false_type for vertical gravity (g0 along z0: the kernels skip sin q1, cos q1).
-template <int N, typename Run> void dispatch(const Model<double, N>& model, const BatchOptions& options, Run& run) {
-  const bool smooth = options.friction == FrictionSign::smooth;
-  const bool vertical = model.gravity().x() == 0.0 && model.gravity().y() == 0.0;
+/// Evaluates \p Map over the batch: the kernel chosen once for the friction sign and for vertical gravity (g0 along
+/// z0: the kernels skip sin q1, cos q1), then the states in packets, over threads.
+template <BatchMap Map, int N>
+void evaluate_batch(const Model<double, N>& model, const std::array<std::array<const double*, 3>, 3>& in,
+                    const std::array<double*, 3>& out, std::size_t size, const BatchOptions& options) {
+  const LaneModel<N> lanes(model);
+  auto run = [&](auto mode, auto vertical) {
+    const LaneKernel<Map, N, decltype(mode), decltype(vertical)::value> kernel{lanes};
+    run_chunks(size, options.threads, [&](std::size_t b, std::size_t e) { for_each_packet(in, out, b, e, kernel); });
+  };
   using Smooth = FrictionSignConstant<FrictionSign::smooth>;
   using Exact = FrictionSignConstant<FrictionSign::exact>;
-  if (smooth && vertical) run(Smooth{}, std::true_type{});
-  if (smooth && !vertical) run(Smooth{}, std::false_type{});
-  if (!smooth && vertical) run(Exact{}, std::true_type{});
-  if (!smooth && !vertical) run(Exact{}, std::false_type{});
+  const bool smooth = options.friction == FrictionSign::smooth;
+  if (model.gravity().x() == 0.0 && model.gravity().y() == 0.0) {
+    smooth ? run(Smooth{}, std::true_type{}) : run(Exact{}, std::true_type{});
+  } else {
+    smooth ? run(Smooth{}, std::false_type{}) : run(Exact{}, std::false_type{});
+  }
 }
 
 }  // namespace detail
@@ -206,19 +214,8 @@ template <int N, typename Run> void dispatch(const Model<double, N>& model, cons
 template <int N>
 void inverse_dynamics_batch(const Model<double, N>& model, const StateBatch& states, const TorqueBatch& out,
                             const BatchOptions& options = {}) {
-  const detail::LaneModel<N> k(model);
-  const std::array<std::array<const double*, 3>, 3> in = {states.q, states.qd, states.qdd};
-  auto run = [&](auto mode, auto vertical) {
-    using Mode = decltype(mode);
-    constexpr bool Vertical = decltype(vertical)::value;
-    const auto kernel = [&k](const simd::Lanes(&q)[3], const simd::Lanes(&qd)[3], const simd::Lanes(&qdd)[3],
-                             simd::Lanes(&tau)[3]) {
-      detail::lane_inverse_dynamics<N, Mode, Vertical>(k, q, qd, qdd, tau);
-    };
-    detail::run_chunks(states.size, options.threads,
-                       [&](std::size_t b, std::size_t e) { detail::for_each_packet(in, out.tau, b, e, kernel); });
-  };
-  detail::dispatch(model, options, run);
+  detail::evaluate_batch<detail::BatchMap::inverse_dynamics>(model, {states.q, states.qd, states.qdd}, out.tau,
+                                                             states.size, options);
 }
 
 /// \brief Forward dynamics of many states: for every state i,
@@ -233,19 +230,7 @@ void inverse_dynamics_batch(const Model<double, N>& model, const StateBatch& sta
 template <int N>
 void forward_dynamics_batch(const Model<double, N>& model, const ForceBatch& in, const AccelerationBatch& out,
                             const BatchOptions& options = {}) {
-  const detail::LaneModel<N> k(model);
-  const std::array<std::array<const double*, 3>, 3> arrays = {in.q, in.qd, in.tau};
-  auto run = [&](auto mode, auto vertical) {
-    using Mode = decltype(mode);
-    constexpr bool Vertical = decltype(vertical)::value;
-    const auto kernel = [&k](const simd::Lanes(&q)[3], const simd::Lanes(&qd)[3], const simd::Lanes(&tau)[3],
-                             simd::Lanes(&qdd)[3]) {
-      detail::lane_forward_dynamics<N, Mode, Vertical>(k, q, qd, tau, qdd);
-    };
-    detail::run_chunks(in.size, options.threads,
-                       [&](std::size_t b, std::size_t e) { detail::for_each_packet(arrays, out.qdd, b, e, kernel); });
-  };
-  detail::dispatch(model, options, run);
+  detail::evaluate_batch<detail::BatchMap::forward_dynamics>(model, {in.q, in.qd, in.tau}, out.qdd, in.size, options);
 }
 
 }  // namespace rpr

@@ -68,8 +68,8 @@ struct Lanes {
   }
 };
 
-#define RPR_SIMD_BINARY(name, expr) \
-  inline Lanes name(const Lanes& a, const Lanes& b) { \
+#define RPR_SIMD_BINARY(name, expr)                                                 \
+  inline Lanes name(const Lanes& a, const Lanes& b) {                               \
     return Lanes::map(a, b, [](const Packet& x, const Packet& y) { return expr; }); \
   }
 RPR_SIMD_BINARY(operator+, Eigen::internal::padd(x, y))
@@ -95,7 +95,9 @@ inline Lanes select(const Lanes& mask, const Lanes& a, const Lanes& b) {
   for (int i = 0; i < Lanes::P; ++i) r.v[i] = Eigen::internal::pselect(mask.v[i], a.v[i], b.v[i]);
   return r;
 }
-inline Lanes abs(const Lanes& a) { return Lanes::map(a, [](const Packet& x) { return Eigen::internal::pabs(x); }); }
+inline Lanes abs(const Lanes& a) {
+  return Lanes::map(a, [](const Packet& x) { return Eigen::internal::pabs(x); });
+}
 /// The sign of every lane as a number, +1, -1, or 0 for +-0 (and +-1 with the sign bit of a NaN), without a branch:
 /// 1 with the sign bit of the lane, masked to zero where the lane equals zero.
 inline Lanes signum(const Lanes& a) {

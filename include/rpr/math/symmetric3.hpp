@@ -17,9 +17,7 @@
 namespace rpr {
 
 /// \brief The upper triangle of a symmetric 3x3 matrix: entries (0,0), (0,1), (0,2), (1,1), (1,2), (2,2).
-template <typename S> struct SymmetricEntries {
-  S a, b, c, d, e, f;
-};
+template <typename S> struct SymmetricEntries { S a, b, c, d, e, f; };
 
 /// \brief Solves \f$M x = r\f$ for symmetric M with the zero pattern (\p HasB: b != 0, \p HasE: e != 0).
 ///
@@ -40,9 +38,7 @@ namespace detail {
 
 /// The cofactors A_ij of a symmetric M with the pattern (the adjugate's upper triangle) and det M = a A00 + b A01 +
 /// c A02. For b = e = 0 only the 2x2 block's cofactors are set (A00 = f, A02 = -c, A22 = a, det = a f - c^2).
-template <typename S> struct SymmetricCofactors {
-  S A00, A01, A02, A11, A12, A22, det;
-};
+template <typename S> struct SymmetricCofactors { S A00, A01, A02, A11, A12, A22, det; };
 
 template <bool HasB, bool HasE, typename S>
 EIGEN_ALWAYS_INLINE SymmetricCofactors<S> symmetric3_cofactors(const SymmetricEntries<S>& m) {
@@ -94,11 +90,11 @@ template <bool HasB, bool HasE, typename S> Matrix3<S> inverse_symmetric3(const 
   Matrix3<S> inv;
   if constexpr (!HasB && !HasE) {
     inv << k.A00 * inv_det, S(0), k.A02 * inv_det,  //
-        S(0), S(1) / m.d, S(0),                       //
+        S(0), S(1) / m.d, S(0),                     //
         k.A02 * inv_det, S(0), k.A22 * inv_det;
   } else {
     inv << k.A00 * inv_det, k.A01 * inv_det, k.A02 * inv_det,  //
-        k.A01 * inv_det, k.A11 * inv_det, k.A12 * inv_det,      //
+        k.A01 * inv_det, k.A11 * inv_det, k.A12 * inv_det,     //
         k.A02 * inv_det, k.A12 * inv_det, k.A22 * inv_det;
   }
   return inv;

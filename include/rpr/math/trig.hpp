@@ -59,9 +59,7 @@ EIGEN_ALWAYS_INLINE void reduce_pio2(const Lanes2& x, Lanes2& fn, Lanes2& y0, La
 
 /// Whether the reduced angle \p y0 of \p x (|x| <= kFastTrigLimit) is accurate to ~2^-70 relative: false when
 /// digits cancelled, x being near a non-zero multiple of pi/2.
-EIGEN_ALWAYS_INLINE bool reduction_is_accurate(double x, double y0) {
-  return !(std::abs(y0) < 0x1p-15 * std::abs(x));
-}
+EIGEN_ALWAYS_INLINE bool reduction_is_accurate(double x, double y0) { return !(std::abs(y0) < 0x1p-15 * std::abs(x)); }
 
 /// x = n pi/2 + y: sin x and cos x from sin y and cos y by the quadrant n mod 4, without a branch.
 EIGEN_ALWAYS_INLINE void apply_quadrant(double fn, double sy, double cy, double& s, double& c) {

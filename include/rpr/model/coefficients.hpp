@@ -17,6 +17,16 @@ template <typename Scalar> struct ColumnBody {
   Vector3<Scalar> com{Vector3<Scalar>::Zero()};           ///< c - reference
 };
 
+/// \brief What a scheme folds the coefficients of M from: the bodies in the column frame and the lengths.
+template <typename S> struct FoldInput {
+  const ColumnBody<S>& link1;  ///< link 1 about the base origin, column axes
+  const ColumnBody<S>& link2;  ///< link 2 about the base origin at q2 = 0
+  const Vector3<S>& h;         ///< first moment of link 3 with the payload about the pivot, q3 = 0
+  const Matrix3<S>& J;         ///< its inertia about the pivot, column axes, q3 = 0
+  const S& m3;                 ///< its mass
+  const S& l2;                 ///< the length l2
+};
+
 /// \brief Coefficients of M(q) and G(q) that depend on the parameters only (docs/model.md, eq. (M) and (G)).
 ///
 /// With s = sin q3, c = cos q3, C2 = cos 2q3, S2 = sin 2q3:
@@ -66,13 +76,36 @@ template <typename Scalar> struct FoldedCoefficients {
 /// \brief The folded coefficients one by one, in the order of FoldedCoefficients: what a base parameter of the
 /// regressor is made of (rpr/schemes/, "regressor columns").
 enum class Coefficient : int {
-  m11_0, m11_c, m11_s, m11_c2, m11_s2, m11_q, m11_qq, m11_qc, m11_qs,
-  m12, m13_0, m13_c, m13_s, m22, m23_c, m23_s, m33,
-  first_moment0_x, first_moment0_y, first_moment0_z,
-  h0_x, h0_y, h0_z,
+  m11_0,
+  m11_c,
+  m11_s,
+  m11_c2,
+  m11_s2,
+  m11_q,
+  m11_qq,
+  m11_qc,
+  m11_qs,
+  m12,
+  m13_0,
+  m13_c,
+  m13_s,
+  m22,
+  m23_c,
+  m23_s,
+  m33,
+  first_moment0_x,
+  first_moment0_y,
+  first_moment0_z,
+  h0_x,
+  h0_y,
+  h0_z,
   slide_mass,
-  viscous_1, viscous_2, viscous_3,
-  coulomb_1, coulomb_2, coulomb_3,
+  viscous_1,
+  viscous_2,
+  viscous_3,
+  coulomb_1,
+  coulomb_2,
+  coulomb_3,
 };
 
 /// Number of entries of Coefficient.
@@ -82,37 +115,25 @@ inline constexpr int kCoefficientCount = static_cast<int>(Coefficient::coulomb_3
 /// \param k the coefficients.
 /// \param c which one.
 template <typename Scalar> Scalar coefficient(const FoldedCoefficients<Scalar>& k, Coefficient c) {
-  switch (c) {
-    case Coefficient::m11_0: return k.m11_0;
-    case Coefficient::m11_c: return k.m11_c;
-    case Coefficient::m11_s: return k.m11_s;
-    case Coefficient::m11_c2: return k.m11_c2;
-    case Coefficient::m11_s2: return k.m11_s2;
-    case Coefficient::m11_q: return k.m11_q;
-    case Coefficient::m11_qq: return k.m11_qq;
-    case Coefficient::m11_qc: return k.m11_qc;
-    case Coefficient::m11_qs: return k.m11_qs;
-    case Coefficient::m12: return k.m12;
-    case Coefficient::m13_0: return k.m13_0;
-    case Coefficient::m13_c: return k.m13_c;
-    case Coefficient::m13_s: return k.m13_s;
-    case Coefficient::m22: return k.m22;
-    case Coefficient::m23_c: return k.m23_c;
-    case Coefficient::m23_s: return k.m23_s;
-    case Coefficient::m33: return k.m33;
-    case Coefficient::first_moment0_x: return k.first_moment0(0);
-    case Coefficient::first_moment0_y: return k.first_moment0(1);
-    case Coefficient::first_moment0_z: return k.first_moment0(2);
-    case Coefficient::h0_x: return k.h0(0);
-    case Coefficient::h0_y: return k.h0(1);
-    case Coefficient::h0_z: return k.h0(2);
-    case Coefficient::slide_mass: return k.slide_mass;
-    case Coefficient::viscous_1: return k.viscous(0);
-    case Coefficient::viscous_2: return k.viscous(1);
-    case Coefficient::viscous_3: return k.viscous(2);
-    case Coefficient::coulomb_1: return k.coulomb(0);
-    case Coefficient::coulomb_2: return k.coulomb(1);
-    case Coefficient::coulomb_3: return k.coulomb(2);
+  using K = FoldedCoefficients<Scalar>;
+  // The coefficients of M, in the order of Coefficient; then the 3-vectors, each from its first entry on.
+  static constexpr Scalar K::*kScalars[] = {&K::m11_0,  &K::m11_c,  &K::m11_s,  &K::m11_c2, &K::m11_s2, &K::m11_q,
+                                            &K::m11_qq, &K::m11_qc, &K::m11_qs, &K::m12,    &K::m13_0,  &K::m13_c,
+                                            &K::m13_s,  &K::m22,    &K::m23_c,  &K::m23_s,  &K::m33};
+  struct VectorEntries {
+    Vector3<Scalar> K::*vector;
+    Coefficient first;
+  };
+  static constexpr VectorEntries kVectors[] = {{&K::first_moment0, Coefficient::first_moment0_x},
+                                               {&K::h0, Coefficient::h0_x},
+                                               {&K::viscous, Coefficient::viscous_1},
+                                               {&K::coulomb, Coefficient::coulomb_1}};
+  const int i = static_cast<int>(c);
+  if (c < Coefficient::first_moment0_x) return k.*kScalars[i];
+  if (c == Coefficient::slide_mass) return k.slide_mass;
+  for (const VectorEntries& v : kVectors) {
+    const int offset = i - static_cast<int>(v.first);
+    if (offset >= 0 && offset < 3) return (k.*v.vector)(offset);
   }
   return Scalar(0);
 }

@@ -153,7 +153,8 @@ template <typename Scalar, int N> void Model<Scalar, N>::fold_link3() {
   k.h0 = body3_.first_moment;
   k.first_moment0 = body1_.first_moment + body2_.first_moment + m3 * SchemeT::template pivot0<Scalar>(l1(), l2());
   k.m22 = body2_.mass + m3 + k.rotor(1);
-  SchemeT::fold_mass_matrix(body1_, body2_, body3_, p_.lengths, k);
+  const FoldInput<Scalar> in{body1_, body2_, body3_.first_moment, body3_.inertia, m3, p_.lengths[1]};
+  SchemeT::fold_mass_matrix(in, k);
   k_ = k;
 }
 

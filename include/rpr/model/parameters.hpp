@@ -64,7 +64,7 @@ template <typename Scalar> struct Parameters {
   std::array<RigidBody<Scalar>, 3> links{};                        ///< links[0] is link 1
   RigidBody<Scalar> payload{};                                     ///< held at the gripper; mass 0: none
   std::array<Drive<Scalar>, 3> drives{};                           ///< drives[0] moves joint 1
-  Vector3<Scalar> gravity{Scalar(0), Scalar(0), Scalar(-9.81)};   ///< g0 in the base frame [m/s^2]
+  Vector3<Scalar> gravity{Scalar(0), Scalar(0), Scalar(-9.81)};    ///< g0 in the base frame [m/s^2]
   /// Regularisation velocity v_eps of the smooth friction sign sgn(v) ~ v / sqrt(v^2 + v_eps^2), joint side
   /// [rad/s or m/s]. Used only where the smooth friction is asked for (simulation).
   Scalar friction_regularisation{Scalar(1e-3)};

@@ -71,7 +71,8 @@ template <int N> Parametersd example_parameters() {
   p.links[0] = RigidBodyd{18.0, com[0], detail::box_inertia(18.0, 0.16, 0.16, l1, detail::tilt(0.05, -0.03, 0.2))};
   p.links[1] = RigidBodyd{7.5, com[1], detail::box_inertia(7.5, l2, 0.09, 0.07, detail::tilt(0.1, 0.04, -0.06))};
   p.links[2] = RigidBodyd{2.8, com[2], detail::box_inertia(2.8, 0.06, 0.05, l3, detail::tilt(-0.08, 0.05, 0.3))};
-  p.payload = RigidBodyd{1.2, Vector3d(0.0, 0.01, 0.04), detail::box_inertia(1.2, 0.08, 0.06, 0.1, detail::tilt(0, 0, 0.4))};
+  p.payload =
+      RigidBodyd{1.2, Vector3d(0.0, 0.01, 0.04), detail::box_inertia(1.2, 0.08, 0.06, 0.1, detail::tilt(0, 0, 0.4))};
   // Servo motors behind harmonic gears (joints 1, 3) and a ball screw with 3.14 mm lead (joint 2: 2000 rad/m).
   p.drives[0] = Drived{1.3e-4, 120.0, 2.0e-4, 0.03};
   p.drives[1] = Drived{4.0e-5, 2000.0, 5.0e-5, 0.01};

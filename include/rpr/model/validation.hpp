@@ -11,8 +11,8 @@
 
 #include "rpr/core/errors.hpp"
 #include "rpr/core/format.hpp"
-#include "rpr/model/parameters.hpp"
 #include "rpr/core/scalar.hpp"
+#include "rpr/model/parameters.hpp"
 
 namespace rpr {
 namespace detail {
@@ -36,8 +36,9 @@ template <typename Scalar> void require_finite_vector(const Vector3<Scalar>& v, 
 }
 
 /// \brief An inertia tensor about the centre of mass must be symmetric, positive semi-definite, and its principal
-/// moments must satisfy the triangle inequalities (A + B >= C for every ordering): otherwise no mass distribution has it.
-/// Tolerances are relative to the trace, a few hundred ulps of the scalar type, so that a tensor rounded to float passes.
+/// moments must satisfy the triangle inequalities (A + B >= C for every ordering): otherwise no mass distribution has
+/// it. Tolerances are relative to the trace, a few hundred ulps of the scalar type, so that a tensor rounded to float
+/// passes.
 template <typename Scalar> void validate_inertia(const Matrix3<Scalar>& inertia, const std::string& field) {
   Matrix3d I;
   for (int r = 0; r < 3; ++r)

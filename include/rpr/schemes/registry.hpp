@@ -45,13 +45,15 @@ std::string scheme_numbers();
 /// \param f a generic callable taking `auto n` (n() or decltype(n)::value is the scheme number).
 template <typename F> decltype(auto) visit_scheme(int scheme, F&& f);
 
-/// \brief Calls \p f with Model<Scalar, scheme> built from \p parameters; the result of every branch must have one type.
+/// \brief Calls \p f with Model<Scalar, scheme> built from \p parameters; the result of every branch must have one
+/// type.
 ///
 /// Example: `double e = rpr::with_model(scheme, params, [&](const auto& m) { return rpr::kinetic_energy(m, q, qd); });`
 /// \param scheme 1, 2 or 3 (the paper's Fig. 1-3); anything else throws ParameterError("scheme").
 /// \param parameters the parameter set (validated by the Model constructor).
 /// \param f a generic callable taking `const Model<Scalar, N>&`.
-template <typename Scalar, typename F> decltype(auto) with_model(int scheme, const Parameters<Scalar>& parameters, F&& f);
+template <typename Scalar, typename F>
+decltype(auto) with_model(int scheme, const Parameters<Scalar>& parameters, F&& f);
 
 /// \brief The paper's uniform links of scheme \p scheme (paper_uniform_parameters<N>).
 /// \param scheme 1, 2 or 3.
@@ -96,7 +98,8 @@ template <typename F> decltype(auto) visit_scheme(int scheme, F&& f) {
   return detail::visit_scheme_from<1>(scheme, std::forward<F>(f));
 }
 
-template <typename Scalar, typename F> decltype(auto) with_model(int scheme, const Parameters<Scalar>& parameters, F&& f) {
+template <typename Scalar, typename F>
+decltype(auto) with_model(int scheme, const Parameters<Scalar>& parameters, F&& f) {
   return visit_scheme(scheme, [&](auto n) -> decltype(auto) {
     return std::forward<F>(f)(Model<Scalar, decltype(n)::value>(parameters));
   });

@@ -4,84 +4,52 @@
 /// plane (q3; stretched along the arm at q3 = 0, counter-clockwise seen from above for q3 > 0): a horizontal 2R arm
 /// on a vertical slide.
 ///
-/// Everything that is particular to this scheme is here: its frames in the column frame, the zero pattern of its
-/// mass matrix, how the parameters fold into the coefficients of M, the branches and the reach of its inverse
-/// kinematics, the blocks of its Jacobian, the columns of its regressor, and where its example arm's centres of
-/// mass sit. The algorithms (rpr/algorithm/) read these through rpr::Scheme<2>.
+/// Everything that is particular to this scheme is here: its frames in the column frame (the slide and the arm
+/// are those of rpr/schemes/vertical_slide.hpp), the zero pattern of its mass matrix, how the parameters fold into
+/// the coefficients of M, the branches and the reach of its inverse kinematics, the blocks of its Jacobian and the
+/// columns of its regressor. The algorithms (rpr/algorithm/) read these through rpr::Scheme<2>.
 #pragma once
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 
-#include "rpr/schemes/common.hpp"
+#include "rpr/schemes/vertical_slide.hpp"
 
 namespace rpr {
 
 /// \brief Scheme 2: vertical slide, horizontal elbow (docs/model.md, "Scheme 2").
-template <> struct Scheme<2> {
+///
+/// Zero pattern: M12 = M23 = 0, so q2 decouples from (q1, q3); M11 has the first harmonic of q3 only, M13 a constant.
+template <> struct Scheme<2> : detail::VerticalSlideArm, MassMatrixPattern<kM11FirstHarmonic | kM13Constant> {
   static constexpr int number = 2;
 
-  // ---- Geometry in the column frame C (axes e_t, e_r, z0) --------------------------------------------------------
+  // ---- Frames in the column frame C (axes e_t, e_r, z0) ------------------------------------------------------------
 
-  static constexpr int slide_axis = kZ;   ///< d2 = z0: q2 is the height of the arm
   static constexpr int joint3_axis = kZ;  ///< u = z0: link 3 turns in the horizontal plane
-  /// Which of l1, l2, l3 enter the kinematics: l1 does not (the arm's height is q2 alone).
-  static constexpr std::array<bool, 3> uses_length = {false, true, true};
-
-  /// Pivot (origin of frame 2, on joint 3's axis) at q2 = 0: the end of the horizontal arm l2.
-  template <typename S> static Vector3<S> pivot0(const S& /*l1*/, const S& l2) { return {S(0), l2, S(0)}; }
-  /// Origin of frame 1.
-  template <typename S> static Vector3<S> origin1(const S& /*l1*/) { return Vector3<S>::Zero(); }
   /// Gripper O3 relative to the pivot at q3 = 0: link 3 stretched along the arm.
   template <typename S> static Vector3<S> gripper0(const S& l3) { return {S(0), l3, S(0)}; }
-  /// R_C1: frame 1 in the column frame.
-  template <typename S> static Matrix3<S> R_C1() { return Matrix3<S>::Identity(); }
   /// R_C2: frame 2 in the column frame (A_2 of docs/model.md).
-  template <typename S> static Matrix3<S> R_C2() {
-    Matrix3<S> R;
-    R << 0, -1, 0, 1, 0, 0, 0, 0, 1;
-    return R;
-  }
+  template <typename S> static Matrix3<S> R_C2() { return detail::rotation_rows<S>(0, -1, 0, 1, 0, 0, 0, 0, 1); }
   /// R_C3(0): frame 3 in the column frame at q3 = 0; R_C3(q3) = R_u(q3) R_C3(0).
-  template <typename S> static Matrix3<S> R_C3_zero() {
-    Matrix3<S> R;
-    R << 1, 0, 0, 0, 0, 1, 0, -1, 0;
-    return R;
-  }
+  template <typename S> static Matrix3<S> R_C3_zero() { return detail::rotation_rows<S>(1, 0, 0, 0, 0, 1, 0, -1, 0); }
 
-  // ---- Zero pattern of M(q) (FoldedCoefficients) -----------------------------------------------------------------
-
-  static constexpr bool m11_first_harmonic = true;    ///< M11 has k_c cos q3 + k_s sin q3
-  static constexpr bool m11_second_harmonic = false;  ///< M11 has k_c2 cos 2q3 + k_s2 sin 2q3
-  static constexpr bool m11_depends_on_q2 = false;    ///< M11 has q2 (k_q + k_qq q2 + k_qc c + k_qs s)
-  static constexpr bool has_m12 = false;              ///< M12 = k_12 (else 0)
-  static constexpr bool has_m13_constant = true;      ///< M13 has k_13,0
-  static constexpr bool has_m23 = false;              ///< M23 = k_23,c c + k_23,s s (else 0)
+  // ---- Folding -------------------------------------------------------------------------------------------------
 
   /// \brief The coefficients of M11, M13 and M33 (docs/model.md, scheme 2): pivot p = (0, l2, q2), u = z0, so only
   /// link 3's inertia J_zz about its own axis enters.
   ///
   /// \f[ M_{11} = J_{1zz} + J_{2zz} + m_3 l_2^2 + J_{zz} + r_1 + 2 l_2 (h_y c + h_x s),\quad
   ///     M_{13} = J_{zz} + l_2 (h_y c + h_x s),\quad M_{33} = J_{zz} + r_3 \f]
-  /// \param link1 link 1 about the base origin, column axes.
-  /// \param link2 link 2 about the base origin at q2 = 0.
-  /// \param link3 link 3 with the payload about the pivot at q3 = 0.
-  /// \param l the lengths l1, l2, l3.
+  /// \param in the bodies in the column frame and l2.
   /// \param k receives the coefficients; its rotor terms k.rotor are read.
-  template <typename S>
-  static void fold_mass_matrix(const ColumnBody<S>& link1, const ColumnBody<S>& link2, const ColumnBody<S>& link3,
-                               const std::array<S, 3>& l, FoldedCoefficients<S>& k) {
-    const Vector3<S>& h = link3.first_moment;
-    const Matrix3<S>& J = link3.inertia;
-    const S& l2 = l[1];
-    k.m11_0 = link1.inertia(2, 2) + link2.inertia(2, 2) + link3.mass * l2 * l2 + J(2, 2) + k.rotor(0);
-    k.m11_c = S(2) * l2 * h.y();
-    k.m11_s = S(2) * l2 * h.x();
-    k.m13_0 = J(2, 2);
-    k.m13_c = l2 * h.y();
-    k.m13_s = l2 * h.x();
-    k.m33 = J(2, 2) + k.rotor(2);
+  template <typename S> static void fold_mass_matrix(const FoldInput<S>& in, FoldedCoefficients<S>& k) {
+    const S& Jzz = in.J(2, 2);
+    k.m11_0 = in.link1.inertia(2, 2) + in.link2.inertia(2, 2) + in.m3 * in.l2 * in.l2 + Jzz + k.rotor(0);
+    k.m11_c = S(2) * in.l2 * in.h.y();
+    k.m11_s = S(2) * in.l2 * in.h.x();
+    k.m13_0 = Jzz;
+    k.m13_c = in.l2 * in.h.y();
+    k.m13_s = in.l2 * in.h.x();
+    k.m33 = Jzz + k.rotor(2);
   }
 
   // ---- Inverse kinematics ---------------------------------------------------------------------------------------
@@ -119,7 +87,7 @@ template <> struct Scheme<2> {
                                                    const S& c3) {
     detail::JacobianBlocks<S> b;
     b.L = l2 + l3;
-    b.a = S(1);
+    b.a = S(1);  // the slide alone moves the gripper vertically
     b.ra = kZ, b.ca = 1;
     b.rb[0] = kX, b.rb[1] = kY, b.cb[0] = 0, b.cb[1] = 2;
     b.B << -(l2 + l3 * c3) / b.L, -c3, -l3 * s3 / b.L, -s3;
@@ -133,41 +101,22 @@ template <> struct Scheme<2> {
 
   // ---- Regressor: the base parameters, before the friction columns (docs/identification.md) --------------------
 
-  static constexpr RegressorColumn regressor_columns[9] = {
-      {"M11_0", "J1zz + J2zz + m3 l2^2 + Jzz + r1", IdentifiedBy::motion, {{Coefficient::m11_0, 1}},
-       {{Coefficient::m11_0, 1}}},
-      {"Jzz", "Jzz (link 3 + payload about joint 3's axis)", IdentifiedBy::motion, {{Coefficient::m13_0, 1}},
-       {{Coefficient::m13_0, 1}}},
-      {"M33", "Jzz + r3", IdentifiedBy::motion, {{Coefficient::m33, 1}}, {{Coefficient::m33, 1}}},
-      {"h_x", "first moment of link 3 + payload, e_t (q3 = 0)", IdentifiedBy::motion, {{Coefficient::h0_x, 1}},
-       {{Coefficient::m11_s, 2, 1}, {Coefficient::m13_s, 1, 1}, {Coefficient::h0_x, 1}}},
-      {"h_y", "first moment of link 3 + payload, e_r (q3 = 0)", IdentifiedBy::motion, {{Coefficient::h0_y, 1}},
-       {{Coefficient::m11_c, 2, 1}, {Coefficient::m13_c, 1, 1}, {Coefficient::h0_y, 1}}},
-      {"M22", "m2 + m3 + r2", IdentifiedBy::motion, {{Coefficient::m22, 1}}, {{Coefficient::m22, 1}}},
-      {"m_s", "m2 + m3 (slide mass, seen by gravity only)", IdentifiedBy::vertical_gravity,
-       {{Coefficient::slide_mass, 1}}, {{Coefficient::slide_mass, 1}}},
-      {"S0_x", "S0_x (links 1, 2 and m3 at the pivot, along e_t)", IdentifiedBy::horizontal_gravity,
-       {{Coefficient::first_moment0_x, 1}}, {{Coefficient::first_moment0_x, 1}}},
-      {"S0_y", "S0_y (links 1, 2 and m3 at the pivot, along e_r)", IdentifiedBy::horizontal_gravity,
-       {{Coefficient::first_moment0_y, 1}}, {{Coefficient::first_moment0_y, 1}}},
-  };
-
-  // ---- Where the links' centres of mass sit (frame-i coordinates) ------------------------------------------------
-
-  /// \brief The paper's uniform links (its r_iu): the column's middle, the arm's middle, link 3's middle.
-  /// \param l the lengths l1, l2, l3.
-  template <typename S> static std::array<Vector3<S>, 3> paper_centres_of_mass(const std::array<S, 3>& l) {
-    const S half(0.5);
-    return {Vector3<S>(S(0), S(0), half * l[0]), Vector3<S>(-half * l[1], S(0), S(0)),
-            Vector3<S>(S(0), S(0), -half * l[2])};
-  }
-
-  /// \brief The example arm's centres of mass: near the middle of each link, slightly off its axis.
-  /// \param l the lengths l1, l2, l3.
-  static std::array<Vector3d, 3> example_centres_of_mass(const std::array<double, 3>& l) {
-    return {Vector3d(0.01, -0.015, 0.5 * l[0]), Vector3d(-0.5 * l[1], 0.012, -0.02),
-            Vector3d(0.008, -0.01, -0.45 * l[2])};
-  }
+  static constexpr std::array<RegressorColumn, 9> regressor_columns = {{
+      own_column("M11_0", "J1zz + J2zz + m3 l2^2 + Jzz + r1", Coefficient::m11_0),
+      own_column("Jzz", "Jzz (link 3 + payload about joint 3's axis)", Coefficient::m13_0),
+      own_column("M33", "Jzz + r3", Coefficient::m33),
+      image_column("h_x", "first moment of link 3 + payload, e_t (q3 = 0)", Coefficient::h0_x,
+                   {Coefficient::m11_s, 2, 1}, {Coefficient::m13_s, 1, 1}, {Coefficient::h0_x, 1}),
+      image_column("h_y", "first moment of link 3 + payload, e_r (q3 = 0)", Coefficient::h0_y,
+                   {Coefficient::m11_c, 2, 1}, {Coefficient::m13_c, 1, 1}, {Coefficient::h0_y, 1}),
+      own_column("M22", "m2 + m3 + r2", Coefficient::m22),
+      own_column("m_s", "m2 + m3 (slide mass, seen by gravity only)", Coefficient::slide_mass,
+                 IdentifiedBy::vertical_gravity),
+      own_column("S0_x", "S0_x (links 1, 2 and m3 at the pivot, along e_t)", Coefficient::first_moment0_x,
+                 IdentifiedBy::horizontal_gravity),
+      own_column("S0_y", "S0_y (links 1, 2 and m3 at the pivot, along e_r)", Coefficient::first_moment0_y,
+                 IdentifiedBy::horizontal_gravity),
+  }};
 };
 
 }  // namespace rpr
