@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Independent symbolic derivation (sympy) of the R-P-R dynamics straight from shared/MODEL.md.
+"""Independent symbolic derivation (sympy) of the R-P-R dynamics straight from docs/model.md.
 
 For each scheme 1, 2, 3 the script
-  * builds A_1, A_2, A_3 exactly as MODEL.md prints them and A_0i = A_1 ... A_i;
+  * builds A_1, A_2, A_3 exactly as docs/model.md prints them and A_0i = A_1 ... A_i;
   * places link i's centre of mass at A_0i * c_i (general symbolic c_i) and differentiates it
     (v_ci = d/dt, by the chain rule in q, qd);
   * takes omega_i in frame i from the skew matrix R_0i^T dR_0i/dt;
@@ -14,8 +14,8 @@ It asserts dM/dt - 2C skew-symmetric and M qdd + C qd = d/dt dT/dqd - dT/dq (ide
 
 Options
   --check-omega      compare omega_i with the omega lists printed in the paper and the gripper O3 with
-                     MODEL.md's closed form (also: paper's centre-of-mass vectors r_iu, r_0iu, v_0iu).
-  --paper-case       the paper's uniform links (MODEL.md c_i table, diagonal tensors diag(I_xi, I_yi, I_zi)
+                     docs/model.md's closed form (also: paper's centre-of-mass vectors r_iu, r_0iu, v_0iu).
+  --paper-case       the paper's uniform links (docs/model.md's c_i table, diagonal tensors diag(I_xi, I_yi, I_zi)
                      in frame-i axes, point payload m_p at O3, gravity (0, 0, -g)): print per scheme the
                      corrected equations of motion in the paper's form with simplified a_k, compare with the
                      paper's printed a_k and say which printed coefficient corresponds to which expression.
@@ -73,7 +73,7 @@ def tensor(e):
 
 
 # ----------------------------------------------------------------------------------------------
-# MODEL.md, written out literally
+# docs/model.md, written out literally
 # ----------------------------------------------------------------------------------------------
 def hom(rows):
     return sp.Matrix(rows + [[0, 0, 0, 1]])
@@ -105,7 +105,7 @@ def model_gripper(scheme):
     return sp.Matrix([-(q2 + l3 * c3) * s1, (q2 + l3 * c3) * c1, l1 + l3 * s3])
 
 
-# MODEL.md table: the paper's uniform links as c_i in frame-i coordinates
+# docs/model.md's table: the paper's uniform links as c_i in frame-i coordinates
 PAPER_COM = {
     1: [(0, 0, l1 / 2), (-l2 / 2, 0, 0), (0, 0, -l3 / 2)],
     2: [(0, 0, l1 / 2), (-l2 / 2, 0, 0), (0, 0, -l3 / 2)],
@@ -113,7 +113,7 @@ PAPER_COM = {
 }
 
 # ----------------------------------------------------------------------------------------------
-# the paper's printed formulas (alekseeva-2019.txt), transcribed literally
+# the paper's printed formulas (Alekseeva 2019), transcribed literally
 # ----------------------------------------------------------------------------------------------
 h3 = l3 / 2
 # angular velocities omega_i (frame i)
@@ -151,7 +151,7 @@ PAPER_RIU = {
     2: [(0, 0, l1 / 2), (0, l2 / 2, q2), (h3 * c3, h3 * s3, 0)],
     3: [(0, 0, l1 / 2), (0, 0, q2), (h3 * s3, -h3 * c3, 0)],
 }
-# the paper's scheme-1 A_3 (translation column differs from MODEL.md)
+# the paper's scheme-1 A_3 (translation column differs from docs/model.md)
 PAPER_A3_S1 = hom([[c3, 0, -s3, l3 * s3], [s3, 0, c3, l3 * c3], [0, -1, 0, 0]])
 
 p3w, prw = m3 * g, mp * g  # the paper's weights p_3 and p_r (its p_c, p_e read as p_r)
@@ -414,18 +414,18 @@ def check_omega(schemes):
             pw = sp.Matrix(PAPER_OMEGA[s][i])
             ok = (w - pw).applyfunc(canon) == sp.zeros(3, 1)
             all_ok &= ok
-            print(f"  omega_{i+1} (MODEL.md frames) = {fmt(list(w.applyfunc(sp.trigsimp)))}"
+            print(f"  omega_{i+1} (docs/model.md frames) = {fmt(list(w.applyfunc(sp.trigsimp)))}"
                   f"   paper: {fmt(list(pw))}   {'EQUAL' if ok else 'DIFFERENT'}")
         O3 = S.O[2]
         ok = (O3 - model_gripper(s)).applyfunc(canon) == sp.zeros(3, 1)
         all_ok &= ok
         print(f"  gripper O3 = A_03 [0,0,0,1] = {fmt(list(O3.applyfunc(sp.trigsimp)))}"
-              f"   MODEL.md formula: {'EQUAL' if ok else 'DIFFERENT'}")
+              f"   docs/model.md formula: {'EQUAL' if ok else 'DIFFERENT'}")
         # O3 lies on z3 from O2 at distance l3 (frame 3 at the gripper, z3 along link 3)
         ok = (O3 - S.O[1] - l3 * S.R0[2][:, 2]).applyfunc(canon) == sp.zeros(3, 1)
         all_ok &= ok
         print(f"  O3 = O2 + l3 z3 (z3 along link 3): {'yes' if ok else 'NO'}")
-        # centre-of-mass positions with the MODEL.md c_i table vs the paper's printed r_0iu / r_iu / v_0iu
+        # centre-of-mass positions with docs/model.md's c_i table vs the paper's printed r_0iu / r_iu / v_0iu
         for i in range(3):
             p = S.com_base(i, PAPER_COM[s][i])
             pr = sp.Matrix(PAPER_R0U[s][i])
@@ -483,10 +483,10 @@ def check_omega(schemes):
             # the paper's own A3 for scheme 1 has +l3*sin(q3) in its translation
             A03p = (S.A[0] * S.A[1] * PAPER_A3_S1)
             rot_ok = (A03p[:3, :3] - S.R0[2]).applyfunc(canon) == sp.zeros(3)
-            print(f"  paper's printed scheme-1 A_3: rotation equals MODEL.md: {rot_ok}; its gripper would be "
+            print(f"  paper's printed scheme-1 A_3: rotation equals docs/model.md: {rot_ok}; its gripper would be "
                   f"{fmt(list(A03p[:3, 3].applyfunc(sp.trigsimp)))} (not on z3: "
                   f"{fmt(list((A03p[:3,3]-S.O[1]-l3*S.R0[2][:,2]).applyfunc(sp.trigsimp)))} off)")
-    print(f"\nomega_i of all schemes equal the paper's lists and O3 equals MODEL.md's formula: {all_ok}")
+    print(f"\nomega_i of all schemes equal the paper's lists and O3 equals docs/model.md's formula: {all_ok}")
     return all_ok
 
 
@@ -510,7 +510,7 @@ def paper_case(schemes, verbose=True):
         if not verbose:
             continue
         print("\n" + "=" * 100)
-        print(f"PAPER CASE, scheme {s}: uniform links (MODEL.md c_i), diag(I_xi, I_yi, I_zi) in frame-i axes,")
+        print(f"PAPER CASE, scheme {s}: uniform links (docs/model.md c_i), diag(I_xi, I_yi, I_zi) in frame-i axes,")
         print("point payload m_p at O3, gravity (0, 0, -g). Equations  (M + diag(I_rho n^2)) qdd + C qd + G = n M_D - F")
         print("=" * 100)
         print("M(q) entries:")
@@ -545,7 +545,7 @@ def paper_case(schemes, verbose=True):
         dG = (G - pG).applyfunc(lambda x: nice(x, [g]))
         print(f"  printed G (load moved to left): {fmt(list(pG))}; corrected - printed = {fmt(list(dG))}")
         print(f"  printed drive terms: {['%+d*n%d*(M%dD+M%dC)' % (sg, j+1, j+1, j+1) for j, sg in enumerate(signs)]}"
-              f"; MODEL.md: +n_j*M_jD on the right, friction F_j on the left")
+              f"; docs/model.md: +n_j*M_jD on the right, friction F_j on the left")
     return res
 
 

@@ -2,7 +2,7 @@
 """Generate tests/data/pinocchio_reference.json: reference vectors for rpr computed by Pinocchio.
 
 Pinocchio (an independent rigid-body dynamics library) evaluates, for many random physically valid
-parameter sets and states of all three R-P-R schemes of MODEL.md, the link frames, the gripper
+parameter sets and states of all three R-P-R schemes of docs/model.md, the link frames, the gripper
 Jacobian, M(q), C(q,qd)qd, G(q), inverse dynamics, forward dynamics and the energies.
 
 Usage (from the repository root):
@@ -13,7 +13,7 @@ Usage (from the repository root):
 
 The output is deterministic for a given seed, numpy and Pinocchio version.
 
-How the model is built (see MODEL.md, "Frames"): every A_i of MODEL.md has the form
+How the model is built (see docs/model.md, "Frames"): every A_i of docs/model.md has the form
     A_i(q_i) = Z_i(q_i) * C_i,      C_i = A_i(0) constant,
 where Z_i is the joint motion expressed in frame i-1: a rotation about z_{i-1} (joints 1, 3) or a
 translation along z_{i-1} (joint 2). Hence in Pinocchio
@@ -22,17 +22,17 @@ translation along z_{i-1} (joint 2). Hence in Pinocchio
     link i's inertia (given in frame i) appended to joint i with body placement C_i
     frames "link1", "link2", "link3" at (joint i, C_i); "gripper" = (joint 3, C_3), origin O3.
 The script asserts (and aborts otherwise) that Pinocchio's link placements equal the products of
-MODEL.md's matrices written out literally below, that the gripper equals MODEL.md's closed-form
-gripper O3, and it cross-checks M, G, C qd, the energies and the Jacobian against an independent
-numpy implementation of MODEL.md's definitions.
+docs/model.md's matrices written out literally below, that the gripper equals docs/model.md's
+closed-form gripper O3, and it cross-checks M, G, C qd, the energies and the Jacobian against an
+independent numpy implementation of docs/model.md's definitions.
 
 Pinocchio 4.1 facts relied upon (checked in its sources, src/algorithm/*.hxx, and asserted below):
   * crba, rnea, nonLinearEffects (rnea with qdd = 0), aba all include model.armature
     (rnea adds armature .* qdd itself, so nothing is added by hand here);
   * computeKineticEnergy includes 1/2 sum armature_j qd_j^2 (asserted: T == 1/2 qd^T M qd);
-  * computePotentialEnergy returns V = - sum_i m_i g0 . p_com_i, the same sign as MODEL.md
-    (asserted against a numpy evaluation of MODEL.md's V);
-  * model.friction / model.damping are not used by these algorithms; MODEL.md's friction
+  * computePotentialEnergy returns V = - sum_i m_i g0 . p_com_i, the same sign as docs/model.md
+    (asserted against a numpy evaluation of docs/model.md's V);
+  * model.friction / model.damping are not used by these algorithms; docs/model.md's friction
     F_j = n_j^2 b_j qd_j + |n_j| tau_c_j sgn(qd_j) is evaluated in numpy and added here.
 """
 
@@ -48,16 +48,16 @@ import pinocchio as pin
 SCRIPT = "tools/make_pinocchio_reference.py"
 DEFAULT_SEED = 20190229
 DEFAULT_PER_SCHEME = 40
-TOL_KIN = 1e-12  # frames / gripper against MODEL.md
+TOL_KIN = 1e-12  # frames / gripper against docs/model.md
 TOL_DYN = 1e-9  # relative, exact independent numpy cross-checks
 TOL_FD = 1e-6  # relative, finite-difference (Christoffel) cross-check
 
 
 # ----------------------------------------------------------------------------------------------
-# MODEL.md, written out literally
+# docs/model.md, written out literally
 # ----------------------------------------------------------------------------------------------
 def model_md_A(scheme, i, qi, l1, l2, l3):
-    """A_i of MODEL.md (4x4), i = 1, 2, 3."""
+    """A_i of docs/model.md (4x4), i = 1, 2, 3."""
     c, s = math.cos(qi), math.sin(qi)
     if scheme == 1:
         if i == 1:
@@ -86,7 +86,7 @@ def model_md_A(scheme, i, qi, l1, l2, l3):
 
 
 def model_md_frames(scheme, q, lengths):
-    """[A_01, A_02, A_03] from MODEL.md's matrices."""
+    """[A_01, A_02, A_03] from docs/model.md's matrices."""
     l1, l2, l3 = lengths
     T = np.eye(4)
     out = []
@@ -97,7 +97,7 @@ def model_md_frames(scheme, q, lengths):
 
 
 def model_md_gripper(scheme, q, lengths):
-    """MODEL.md's closed-form gripper O3."""
+    """docs/model.md's closed-form gripper O3."""
     l1, l2, l3 = lengths
     q1, q2, q3 = q
     s1, c1, s3, c3 = math.sin(q1), math.cos(q1), math.sin(q3), math.cos(q3)
@@ -172,7 +172,7 @@ def build_pinocchio_model(md):
 
 
 def friction(md, qd):
-    """MODEL.md: F_j = n_j^2 b_j qd_j + |n_j| tau_c_j sgn(qd_j), sgn exact with sgn(0) = 0."""
+    """docs/model.md: F_j = n_j^2 b_j qd_j + |n_j| tau_c_j sgn(qd_j), sgn exact with sgn(0) = 0."""
     out = np.zeros(3)
     for j, d in enumerate(md["drives"]):
         n = d["gear_ratio"]
@@ -182,7 +182,7 @@ def friction(md, qd):
 
 
 # ----------------------------------------------------------------------------------------------
-# Independent numpy evaluation of MODEL.md's definitions (for the self-checks only)
+# Independent numpy evaluation of docs/model.md's definitions (for the self-checks only)
 # ----------------------------------------------------------------------------------------------
 def numpy_bodies(md):
     """List of (frame index 0..2, mass, com in frame, inertia about com in frame)."""
@@ -245,7 +245,7 @@ def numpy_G_V(md, q):
 
 
 def numpy_Cqd_fd(md, q, qd, h=1e-6):
-    """C(q,qd) qd from the Christoffel symbols of MODEL.md, dM/dq by central differences."""
+    """C(q,qd) qd from the Christoffel symbols of docs/model.md, dM/dq by central differences."""
     dM = []
     for i in range(3):
         e = np.zeros(3)
@@ -273,7 +273,7 @@ def check(name, a, b, tol, case_label):
 # ----------------------------------------------------------------------------------------------
 # Random parameters
 # ----------------------------------------------------------------------------------------------
-PAPER_COM = {  # MODEL.md table, c_i in frame-i coordinates, as functions of (l1, l2, l3)
+PAPER_COM = {  # docs/model.md's table, c_i in frame-i coordinates, as functions of (l1, l2, l3)
     1: lambda l1, l2, l3: [(0, 0, l1 / 2), (-l2 / 2, 0, 0), (0, 0, -l3 / 2)],
     2: lambda l1, l2, l3: [(0, 0, l1 / 2), (-l2 / 2, 0, 0), (0, 0, -l3 / 2)],
     3: lambda l1, l2, l3: [(0, l1 / 2, 0), (0, 0, 0), (0, 0, -l3 / 2)],
@@ -484,10 +484,10 @@ def compute_case(md, q, qd, qdd, tau_in, label):
     qdd_fd = pin.aba(model, data, q, qd, tau_in - F).copy()  # aba includes armature
     T = pin.computeKineticEnergy(model, data, q, qd)  # includes 1/2 sum armature qd^2
     pin.forwardKinematics(model, data, q)
-    V = pin.computePotentialEnergy(model, data)  # V = - sum m g0 . p_com (same sign as MODEL.md)
+    V = pin.computePotentialEnergy(model, data)  # V = - sum m g0 . p_com (same sign as docs/model.md)
     J = pin.computeFrameJacobian(model, data, q, gid, pin.LOCAL_WORLD_ALIGNED).copy()  # [linear; angular]
 
-    # Independent cross-checks against MODEL.md's definitions (numpy)
+    # Independent cross-checks against docs/model.md's definitions (numpy)
     M_np = numpy_M(md, q) + np.diag(arm)
     check("M", M, M_np, TOL_DYN, label)
     G_np, V_np = numpy_G_V(md, q)
