@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against the goals of issue #5;
-the simulation benchmarks (issue #3) and the free motion side by side with MuJoCo against the goal of issue #8.
+"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against their speed goals;
+the simulation benchmarks (tracking with friction) and the free motion side by side with MuJoCo against its goal.
 
     ./build/bench/rpr_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \\
         --benchmark_format=json --benchmark_out=bench.json --benchmark_out_format=json
@@ -85,7 +85,7 @@ def fmt_us(ns):
 
 
 def simulation_tables(t, extra):
-    """Issue #3: CVODE at two tolerances and RK4 at the same final-state error, the tracking case."""
+    """Tracking with friction: CVODE at two tolerances and RK4 at the same final-state error."""
     rows = []
     for n in SCHEMES:
         for rtol in ("1e-6", "1e-10"):
@@ -96,7 +96,7 @@ def simulation_tables(t, extra):
                     rows.append((n, method, rtol, a, b))
     if not rows:
         return
-    print("Tracking case, 10 s (issue #3): CVODE at rtol = atol = r, RK4 at the largest step dividing 10 s that reaches"
+    print("Tracking with friction, 10 s: CVODE at rtol = atol = r, RK4 at the largest step dividing 10 s that reaches"
           " the same final-state error. Times per simulation in ms (CPU; wall in brackets).\n")
     print("| scheme | CVODE method | r | final-state error | steps | rhs | time [ms] | RK4 error | RK4 steps | "
           "RK4 rhs | RK4 time [ms] | RK4 / CVODE |")
@@ -114,7 +114,7 @@ FREE_GOAL = 10.0
 
 
 def free_motion_tables(t, extra):
-    """Issue #8: MuJoCo's RK4 against rpr's fastest way to the same final-state error, free motion."""
+    """Free motion: MuJoCo's RK4 against rpr's fastest way to the same final-state error."""
     rows = []
     for n in SCHEMES:
         for err in ("1e-6", "1e-10"):
@@ -122,7 +122,7 @@ def free_motion_tables(t, extra):
     if not any(r[3] in t for r in rows):
         return
     have_mujoco = any(r[2] in t for r in rows)
-    print("Free motion, 2 s (issue #8): the CPU time of one whole simulation to a final-state error <= e, in us.\n")
+    print("Free motion, 2 s: the CPU time of one whole simulation to a final-state error <= e, in us.\n")
     if have_mujoco:
         print("| scheme | e | MuJoCo RK4 steps | MuJoCo error | MuJoCo [us] | rpr's fastest | rpr error | rpr [us] | "
               "MuJoCo / rpr | goal | met |")
