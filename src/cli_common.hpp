@@ -27,8 +27,9 @@ struct ModelChoice {
   void add_to(CLI::App& cmd) {
     file_option = cmd.add_option("--model", file, "Model file (JSON, docs/tool.md \"Model file\")");
     scheme_option = cmd.add_option("--scheme", scheme,
-                                   "Use the built-in default model of scheme 1, 2 or 3 instead of a model file")
-                        ->check(CLI::Range(1, 3));
+                                   "Use the built-in default model of scheme " + rpr::scheme_numbers() +
+                                       " instead of a model file")
+                        ->check(CLI::Range(1, rpr::kSchemeCount));
     file_option->excludes(scheme_option);
   }
   bool given() const { return file_option->count() > 0 || scheme_option->count() > 0; }

@@ -204,8 +204,8 @@ inline ModelDescription model_from_json(const nlohmann::json& j) {
   check_object(j, "", {"scheme", "lengths", "gravity", "links", "payload", "drives", "friction_regularisation"});
   ModelDescription m;
   const json& scheme = required(j, "", "scheme");
-  if (!scheme.is_number_integer() || scheme.get<long long>() < 1 || scheme.get<long long>() > 3)
-    fail("scheme", "must be 1, 2 or 3 (got " + describe(scheme) + ")");
+  if (!scheme.is_number_integer() || scheme.get<long long>() < 1 || scheme.get<long long>() > rpr::kSchemeCount)
+    fail("scheme", "must be " + rpr::scheme_numbers() + " (got " + describe(scheme) + ")");
   m.scheme = scheme.get<int>();
   rpr::Parametersd& p = m.parameters;
   p.lengths = numbers<3>(required(j, "", "lengths"), "lengths");

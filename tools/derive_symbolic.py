@@ -838,9 +838,9 @@ def emit_json(schemes, pres, path):
     out = {
         "generator": f"{SCRIPT} (sympy {sp.__version__})",
         "description": (
-            "The paper's uniform case (Alekseeva 2019) under MODEL.md, derived symbolically by "
-            f"{SCRIPT} from MODEL.md's A_i with general c_i, I_i, payload and g0, then specialised: "
-            "c_i from MODEL.md's table, link tensors diag(Ix_i, Iy_i, Iz_i) in frame-i axes, point payload m_p at O3 "
+            "The paper's uniform case (Alekseeva 2019) under docs/model.md, derived symbolically by "
+            f"{SCRIPT} from docs/model.md's A_i with general c_i, I_i, payload and g0, then specialised: "
+            "c_i from docs/model.md's table, link tensors diag(Ix_i, Iy_i, Iz_i) in frame-i axes, point payload m_p at O3 "
             "(com 0, inertia 0), gravity (0, 0, -g). Per state: M_q = M(q) (links + payload, no rotor); "
             "M = M(q) + diag(I_rho n^2) (3x3 row-major, as in pinocchio_reference.json); Cqd = C(q,qd) qd (Christoffel); "
             "G = dV/dq; F = n^2 b qd + |n| tau_c sgn(qd) (sgn 0 = 0); tau = M qdd + Cqd + G + F (joint side, "

@@ -423,7 +423,7 @@ def case_flags(k):
 def describe(flags):
     parts = []
     if flags.get("nominal"):
-        parts.append("paper-like uniform links (MODEL.md c_i, diagonal inertia)")
+        parts.append("paper-like uniform links (docs/model.md c_i, diagonal inertia)")
     if flags.get("payload") == "massless":
         parts.append("massless payload")
     if flags.get("payload") == "point":
@@ -589,7 +589,7 @@ def main():
         "generator": "%s (pinocchio %s, numpy %s)" % (SCRIPT, pin.__version__, np.__version__),
         "seed": args.seed,
         "description": (
-            "Reference values computed by Pinocchio for the models of MODEL.md. Per case: model (project "
+            "Reference values computed by Pinocchio for the models of docs/model.md. Per case: model (project "
             "model-file layout), q, qd, qdd, tau_in; M = M(q) + diag(I_rho n^2) (3x3, row-major); G = G(q); "
             "Cqd = C(q,qd) qd; tau = (M + diag(I_rho n^2)) qdd + C qd + G + F(qd) with exact sgn; "
             "qdd_fd = forward dynamics for joint-side tau_in (friction F(qd) included, exact sgn); "

@@ -17,8 +17,9 @@ namespace rpr {
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd);
+template <typename Scalar, int N, typename Q, typename Qd>
+Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                const Eigen::MatrixBase<Qd>& qd);
 
 /// \brief The Coriolis and centrifugal generalized forces.
 ///
@@ -26,8 +27,9 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Sca
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd);
+template <typename Scalar, int N, typename Q, typename Qd>
+Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                const Eigen::MatrixBase<Qd>& qd);
 
 namespace detail {
 
@@ -51,8 +53,11 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> coriolis_vector(const MassMatrixEntries<Scal
 
 }  // namespace detail
 
-template <typename Scalar, int N>
-Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
   const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), s, c);
@@ -70,8 +75,11 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Vector3<Sca
   return Scalar(0.5) * C;
 }
 
-template <typename Scalar, int N>
-Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
   return detail::coriolis_vector<N>(detail::mass_matrix_entries(model, q(1), s, c), qd);

@@ -47,8 +47,9 @@ template <typename Scalar> struct MassMatrixSecondPartials {
 /// - q_2(k_{qc} c + k_{qs} s)\f$ in the notation of FoldedCoefficients.
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model,
+                                                             const Eigen::MatrixBase<Q>& q);
 
 /// \brief Jacobian of the gravity vector, the Hessian of the potential energy (symmetric).
 ///
@@ -61,7 +62,8 @@ MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar,
 /// is zero but for its q1 entry.
 /// \param model the manipulator.
 /// \param q joint positions.
-template <class S, int N> Matrix3<S> gravity_torque_jacobian(const Model<S, N>& model, const Vector3<S>& q);
+template <class S, int N, typename Q>
+Matrix3<S> gravity_torque_jacobian(const Model<S, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief The inverse of the mass matrix (rotors included), in closed form using its zero pattern.
 ///
@@ -69,7 +71,8 @@ template <class S, int N> Matrix3<S> gravity_torque_jacobian(const Model<S, N>& 
 /// (scheme 2: q2 decouples and the (q1, q3) block is a 2x2 inverse; scheme 1: M12 = 0; scheme 3: full).
 /// \param model the manipulator.
 /// \param q joint positions.
-template <class S, int N> Matrix3<S> inverse_mass_matrix(const Model<S, N>& model, const Vector3<S>& q);
+template <class S, int N, typename Q>
+Matrix3<S> inverse_mass_matrix(const Model<S, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Partial derivatives of inverse dynamics in q, qd and qdd, in closed form.
 ///
@@ -90,9 +93,10 @@ template <class S, int N> Matrix3<S> inverse_mass_matrix(const Model<S, N>& mode
 /// \param qdd joint accelerations.
 /// \param mode the friction sign (exact by default).
 /// \return d_dq = d tau/d q, d_dqd = d tau/d qd, d_dthird = d tau/d qdd = M.
-template <typename Scalar, int N>
-DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                                         const Eigen::MatrixBase<Qd>& qd,
+                                                         const Eigen::MatrixBase<Qdd>& qdd,
                                                          FrictionSign mode = FrictionSign::exact);
 
 /// \brief Partial derivatives of forward dynamics in q, qd and tau, in closed form.
@@ -112,9 +116,10 @@ DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>&
 /// \param tau joint-side generalized forces.
 /// \param mode the friction sign (exact by default).
 /// \return d_dq = d qdd/d q, d_dqd = d qdd/d qd, d_dthird = d qdd/d tau = M^-1.
-template <typename Scalar, int N>
-DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
+template <typename Scalar, int N, typename Q, typename Qd, typename Tau>
+DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                                         const Eigen::MatrixBase<Qd>& qd,
+                                                         const Eigen::MatrixBase<Tau>& tau,
                                                          FrictionSign mode = FrictionSign::exact);
 
 namespace detail {
@@ -214,30 +219,38 @@ void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<S
 
 }  // namespace detail
 
-template <typename Scalar, int N>
-MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model,
+                                                             const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   using std::cos;
   using std::sin;
   return detail::mass_matrix_second_partials(model, q(1), Scalar(sin(q(2))), Scalar(cos(q(2))));
 }
 
-template <typename Scalar, int N>
-Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Matrix3<Scalar> gravity_torque_jacobian(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   return detail::gravity_torque_jacobian(model, q(1), JointTrig<Scalar>(q));
 }
 
-template <typename Scalar, int N>
-Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
   const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), s, c);
   return inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(e));
 }
 
-template <typename Scalar, int N>
-DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
-                                                         FrictionSign mode) {
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>& model,
+                                                         const Eigen::MatrixBase<Q>& q_arg,
+                                                         const Eigen::MatrixBase<Qd>& qd_arg,
+                                                         const Eigen::MatrixBase<Qdd>& qdd_arg, FrictionSign mode) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
+  const auto& qdd = detail::vector3_arg<Scalar>(qdd_arg);
   const JointTrig<Scalar> t(q);
   const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
   DynamicsDerivatives<Scalar> out;
@@ -246,10 +259,14 @@ DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>&
   return out;
 }
 
-template <typename Scalar, int N>
-DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
-                                                         FrictionSign mode) {
+template <typename Scalar, int N, typename Q, typename Qd, typename Tau>
+DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model,
+                                                         const Eigen::MatrixBase<Q>& q_arg,
+                                                         const Eigen::MatrixBase<Qd>& qd_arg,
+                                                         const Eigen::MatrixBase<Tau>& tau_arg, FrictionSign mode) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
+  const auto& tau = detail::vector3_arg<Scalar>(tau_arg);
   const JointTrig<Scalar> t(q);
   const auto column_gravity = [&] { return detail::base_to_column(t.s1, t.c1, model.gravity()); };
   const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q(1), t.s3, t.c3, column_gravity, qd, mode);

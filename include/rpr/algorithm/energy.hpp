@@ -12,8 +12,11 @@ namespace rpr {
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Scalar kinetic_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Scalar kinetic_energy(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                      const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   return Scalar(0.5) * qd.dot(mass_matrix(model, q) * qd);
 }
 
@@ -22,7 +25,9 @@ Scalar kinetic_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q, c
 /// \f[ V = -\sum_b m_b\, g_0 \cdot r_{c,b}(q) \f]
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N> Scalar potential_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Scalar potential_energy(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   const JointTrig<Scalar> t(q);
   const Vector3<Scalar> g = detail::base_to_column(t.s1, t.c1, model.gravity());
   return -g.dot(detail::first_moment(model, q(1), t.s3, t.c3));
@@ -32,8 +37,11 @@ template <typename Scalar, int N> Scalar potential_energy(const Model<Scalar, N>
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Scalar total_energy(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Scalar total_energy(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                    const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   return kinetic_energy(model, q, qd) + potential_energy(model, q);
 }
 

@@ -17,9 +17,10 @@ namespace rpr {
 /// \param qd joint velocities.
 /// \param tau joint-side generalized forces (tau_j = n_j M_jD).
 /// \param mode the friction sign: exact by default; FrictionSign::smooth for integration.
-template <typename Scalar, int N>
-Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                 const Vector3<Scalar>& tau, FrictionSign mode = FrictionSign::exact);
+template <typename Scalar, int N, typename Q, typename Qd, typename Tau>
+Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                 const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Tau>& tau,
+                                 FrictionSign mode = FrictionSign::exact);
 
 /// \brief Solves M x = b for a matrix with the zero pattern of scheme \p N's mass matrix (symmetric).
 ///
@@ -29,9 +30,13 @@ Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Vector3<Sc
 /// \param b the right-hand side.
 template <int N, typename Scalar> Vector3<Scalar> solve_mass_matrix(const Matrix3<Scalar>& M, const Vector3<Scalar>& b);
 
-template <typename Scalar, int N>
-Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                 const Vector3<Scalar>& tau, FrictionSign mode) {
+template <typename Scalar, int N, typename Q, typename Qd, typename Tau>
+Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                 const Eigen::MatrixBase<Qd>& qd_arg, const Eigen::MatrixBase<Tau>& tau_arg,
+                                 FrictionSign mode) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
+  const auto& tau = detail::vector3_arg<Scalar>(tau_arg);
   const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q, qd, mode);
   return detail::solve_mass_matrix<N>(r.mass, Vector3<Scalar>(tau - r.bias));
 }

@@ -32,8 +32,8 @@ template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mo
 /// \param model the manipulator.
 /// \param qd joint velocities.
 /// \param mode the sign function (exact by default).
-template <typename Scalar, int N>
-Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& qd,
+template <typename Scalar, int N, typename Qd>
+Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Eigen::MatrixBase<Qd>& qd,
                                 FrictionSign mode = FrictionSign::exact);
 
 namespace detail {
@@ -73,8 +73,9 @@ template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mo
   return detail::friction_sign(v, mode, v_eps);
 }
 
-template <typename Scalar, int N>
-Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& qd, FrictionSign mode) {
+template <typename Scalar, int N, typename Qd>
+Vector3<Scalar> friction_torque(const Model<Scalar, N>& model, const Eigen::MatrixBase<Qd>& qd_arg, FrictionSign mode) {
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   return detail::friction_torque(model, qd, mode);
 }
 

@@ -15,8 +15,8 @@ namespace rpr {
 /// (The paper's Q'_jB + Q''_jB with the sign of a load, i.e. G = -(Q'_B + Q''_B).)
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 namespace detail {
 
@@ -70,8 +70,9 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model
 
 }  // namespace detail
 
-template <typename Scalar, int N>
-Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   return detail::gravity_torque(model, q(1), JointTrig<Scalar>(q));
 }
 

@@ -19,25 +19,26 @@ namespace rpr {
 /// \param qd joint velocities.
 /// \param qdd joint accelerations.
 /// \param mode the friction sign (exact by default, sgn 0 = 0).
-template <typename Scalar, int N>
-Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                 const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact);
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                 const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
+                                 FrictionSign mode = FrictionSign::exact);
 
 /// \brief Motor torques from joint-side generalized forces.
 ///
 /// \f[ M_{jD} = \tau_j / n_j \f]
 /// \param model the manipulator.
 /// \param tau joint-side generalized forces.
-template <typename Scalar, int N>
-Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& tau);
+template <typename Scalar, int N, typename Tau>
+Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Eigen::MatrixBase<Tau>& tau);
 
 /// \brief Joint-side generalized forces from motor torques.
 ///
 /// \f[ \tau_j = n_j M_{jD} \f]
 /// \param model the manipulator.
 /// \param motor motor torques M_D [N m].
-template <typename Scalar, int N>
-Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& motor);
+template <typename Scalar, int N, typename Motor>
+Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Eigen::MatrixBase<Motor>& motor);
 
 namespace detail {
 
@@ -74,21 +75,27 @@ EIGEN_ALWAYS_INLINE MassAndBias<Scalar> mass_and_bias(const Model<Scalar, N>& mo
 
 }  // namespace detail
 
-template <typename Scalar, int N>
-Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                 const Vector3<Scalar>& qdd, FrictionSign mode) {
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                 const Eigen::MatrixBase<Qd>& qd_arg, const Eigen::MatrixBase<Qdd>& qdd_arg,
+                                 FrictionSign mode) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
+  const auto& qdd = detail::vector3_arg<Scalar>(qdd_arg);
   const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q, qd, mode);
   return detail::mass_matrix_times<N>(r.mass, qdd) + r.bias;
 }
 
-template <typename Scalar, int N>
-Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& tau) {
+template <typename Scalar, int N, typename Tau>
+Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Eigen::MatrixBase<Tau>& tau_arg) {
+  const auto& tau = detail::vector3_arg<Scalar>(tau_arg);
   const auto& d = model.parameters().drives;
   return {tau(0) / d[0].gear_ratio, tau(1) / d[1].gear_ratio, tau(2) / d[2].gear_ratio};
 }
 
-template <typename Scalar, int N>
-Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Vector3<Scalar>& motor) {
+template <typename Scalar, int N, typename Motor>
+Vector3<Scalar> joint_torques(const Model<Scalar, N>& model, const Eigen::MatrixBase<Motor>& motor_arg) {
+  const auto& motor = detail::vector3_arg<Scalar>(motor_arg);
   const auto& d = model.parameters().drives;
   return {motor(0) * d[0].gear_ratio, motor(1) * d[1].gear_ratio, motor(2) * d[2].gear_ratio};
 }

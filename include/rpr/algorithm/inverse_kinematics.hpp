@@ -119,8 +119,8 @@ class IkError : public Error {
 /// used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
 ///        the limits of joint 1 if it is outside.
 /// \return the solutions and the status (ok, singular_axis, out_of_reach, outside_joint_limits).
-template <typename Scalar, int N>
-IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
+template <typename Scalar, int N, typename Target>
+IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Target>& target,
                                        const JointLimits* limits = nullptr, const Scalar& q1_on_axis = Scalar(0));
 
 /// \brief The inverse-kinematics solution closest to \p q_near; throws IkError saying why if there is none.
@@ -136,9 +136,9 @@ IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Vect
 /// \param weights the weights w_j of the distance (q2 is in metres, q1 and q3 in radians).
 /// \throws IkError (an rpr::Error) when the target is out of reach, naming the reach interval it misses, or when
 ///         every solution violates a joint limit, naming for each solution the joint and its limits.
-template <typename Scalar, int N>
-Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
-                                           const Vector3<Scalar>& q_near, const JointLimits* limits = nullptr,
+template <typename Scalar, int N, typename Target, typename QNear>
+Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const Eigen::MatrixBase<Target>& target,
+                                           const Eigen::MatrixBase<QNear>& q_near, const JointLimits* limits = nullptr,
                                            const Vector3d& weights = Vector3d::Ones());
 
 /// \brief Conditioning of the 3x3 position Jacobian (top rows of gripper_jacobian), in closed form.
@@ -149,9 +149,9 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
 /// with a and B the 1x1 and 2x2 blocks of the normalised column-frame Jacobian (docs/derivatives_and_ik.md).
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
+template <typename Scalar, int N, typename Q>
 PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<Scalar, N>& model,
-                                                                    const Vector3<Scalar>& q);
+                                                                    const Eigen::MatrixBase<Q>& q);
 
 /// \brief Joint velocities for a gripper velocity: the exact solution of \f$J_p\dot q = v\f$ away from singularities,
 /// damped least squares near them.
@@ -171,9 +171,10 @@ PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<
 /// \param lambda_max the damping at the singularity, \f$\lambda_{max} > 0\f$ (dimensionless, as \f$J_n\f$).
 /// \param threshold \f$\varepsilon > 0\f$: below this \f$\sigma_{min}\f$ the configuration counts as singular.
 /// \throws ParameterError if lambda_max or threshold is not > 0.
-template <typename Scalar, int N>
-VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                     const Vector3<Scalar>& v, const Scalar& lambda_max = Scalar(0.05),
+template <typename Scalar, int N, typename Q, typename V>
+VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                                     const Eigen::MatrixBase<V>& v,
+                                                     const Scalar& lambda_max = Scalar(0.05),
                                                      const Scalar& threshold = Scalar(0.05));
 
 /// \brief The workspace of the gripper point without joint limits: the cylindrical coordinate the links bound and its
@@ -324,19 +325,22 @@ template <typename Scalar, int N> Reach reach(const Model<Scalar, N>& model) {
   return Scheme<N>::reach(value_of(model.l1()), value_of(model.l2()), value_of(model.l3()));
 }
 
-template <typename Scalar, int N>
-IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
+template <typename Scalar, int N, typename Target>
+IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Target>& target_arg,
                                        const JointLimits* limits, const Scalar& q1_on_axis) {
+  const auto& target = detail::vector3_arg<Scalar>(target_arg);
   if (limits != nullptr) detail::check_limits(*limits);
   IkSolutions<Scalar> sol = detail::ik_geometric(model, target, detail::free_q1(q1_on_axis, limits));
   detail::apply_limits(sol, limits, static_cast<const Vector3d*>(nullptr));
   return sol;
 }
 
-template <typename Scalar, int N>
-Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const Vector3<Scalar>& target,
-                                           const Vector3<Scalar>& q_near, const JointLimits* limits,
+template <typename Scalar, int N, typename Target, typename QNear>
+Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const Eigen::MatrixBase<Target>& target_arg,
+                                           const Eigen::MatrixBase<QNear>& q_near_arg, const JointLimits* limits,
                                            const Vector3d& weights) {
+  const auto& target = detail::vector3_arg<Scalar>(target_arg);
+  const auto& q_near = detail::vector3_arg<Scalar>(q_near_arg);
   if (limits != nullptr) detail::check_limits(*limits);
   const IkSolutions<Scalar> geometric = detail::ik_geometric(model, target, detail::free_q1(q_near(0), limits));
   IkSolutions<Scalar> sol = geometric;
@@ -378,9 +382,10 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
   return sol.q[best];
 }
 
-template <typename Scalar, int N>
+template <typename Scalar, int N, typename Q>
 PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<Scalar, N>& model,
-                                                                    const Vector3<Scalar>& q) {
+                                                                    const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   using std::abs;
   using std::cos;
   using std::sin;
@@ -395,10 +400,12 @@ PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<
   return out;
 }
 
-template <typename Scalar, int N>
-VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                                     const Vector3<Scalar>& v, const Scalar& lambda_max,
+template <typename Scalar, int N, typename Q, typename V>
+VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                                     const Eigen::MatrixBase<V>& v_arg, const Scalar& lambda_max,
                                                      const Scalar& threshold) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& v = detail::vector3_arg<Scalar>(v_arg);
   using std::abs;
   detail::require_positive(value_of(lambda_max), "lambda_max");
   detail::require_positive(value_of(threshold), "threshold");

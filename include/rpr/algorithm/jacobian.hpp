@@ -14,8 +14,9 @@ namespace rpr {
 /// (Pinocchio's LOCAL_WORLD_ALIGNED convention.)
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-Matrix63<Scalar> gripper_jacobian(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Matrix63<Scalar> gripper_jacobian(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   using T = Scheme<N>;
   const JointTrig<Scalar> t(q);
   const Vector3<Scalar> rho = detail::gripper_arm(model, t.s3, t.c3);
@@ -36,8 +37,11 @@ Matrix63<Scalar> gripper_jacobian(const Model<Scalar, N>& model, const Vector3<S
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Vector6<Scalar> gripper_velocity(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Vector6<Scalar> gripper_velocity(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                 const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   return gripper_jacobian(model, q) * qd;
 }
 
@@ -50,9 +54,11 @@ Vector6<Scalar> gripper_velocity(const Model<Scalar, N>& model, const Vector3<Sc
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Vector6<Scalar> gripper_jacobian_dot_times_qd(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                              const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Vector6<Scalar> gripper_jacobian_dot_times_qd(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                              const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   using T = Scheme<N>;
   constexpr int U = T::joint3_axis;
   const JointTrig<Scalar> t(q);

@@ -24,21 +24,22 @@ template <typename Scalar> struct LinkKinematics {
 /// \f[ A_{0i} = A_1 \cdots A_i = \begin{bmatrix} R_z(q_1) R_{Ci}(q) & R_z(q_1)\, o_{Ci}(q) \\ 0 & 1 \end{bmatrix} \f]
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Gripper pose A_03: frame 3, origin at the gripper point O3, z3 along link 3.
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N> Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Gripper point O3 in the base frame (docs/model.md's "gripper O3" of each scheme).
 ///
 /// \f[ O_3 = R_z(q_1)\left(p_0 + q_2 d_2 + \mathrm{Rot}_u(q_3)\, o_3^0\right) \f]
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Centre-of-mass motion and link angular velocities/accelerations.
 ///
@@ -52,9 +53,9 @@ Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Sc
 /// \param q joint positions.
 /// \param qd joint velocities.
 /// \param qdd joint accelerations.
-template <typename Scalar, int N>
-LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                       const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd);
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                       const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd);
 
 namespace detail {
 
@@ -85,8 +86,9 @@ template <int N, typename Scalar> Matrix3<Scalar> rotation_C3(const Scalar& s3, 
 
 }  // namespace detail
 
-template <typename Scalar, int N>
-std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   using T = Scheme<N>;
   const JointTrig<Scalar> t(q);
   const Vector3<Scalar> p = detail::pivot(model, q(1));
@@ -99,24 +101,29 @@ std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const 
           detail::homogeneous(detail::column_to_base(t.s1, t.c1, R3), detail::column_to_base(t.s1, t.c1, o3))};
 }
 
-template <typename Scalar, int N>
-Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   const JointTrig<Scalar> t(q);
   const Vector3<Scalar> o3 = detail::pivot(model, q(1)) + detail::gripper_arm(model, t.s3, t.c3);
   return detail::homogeneous(detail::column_to_base(t.s1, t.c1, detail::rotation_C3<N>(t.s3, t.c3)),
                              detail::column_to_base(t.s1, t.c1, o3));
 }
 
-template <typename Scalar, int N>
-Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   const JointTrig<Scalar> t(q);
   return detail::column_to_base(t.s1, t.c1,
                                 Vector3<Scalar>(detail::pivot(model, q(1)) + detail::gripper_arm(model, t.s3, t.c3)));
 }
 
-template <typename Scalar, int N>
-LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                       const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd) {
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                       const Eigen::MatrixBase<Qd>& qd_arg, const Eigen::MatrixBase<Qdd>& qdd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
+  const auto& qdd = detail::vector3_arg<Scalar>(qdd_arg);
   using T = Scheme<N>;
   constexpr int U = T::joint3_axis;
   // std::sin and std::cos, one angle at a time, rather than the two-lane path of JointTrig(q): with that, GCC 12's

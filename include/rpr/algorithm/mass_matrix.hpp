@@ -26,7 +26,8 @@ template <typename Scalar> struct MassMatrixPartials {
 /// \param model the manipulator.
 /// \param q joint positions (q1 [rad], q2 [m], q3 [rad]).
 /// \return the symmetric positive-definite 3x3 matrix M(q).
-template <typename Scalar, int N> Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Partial derivatives of M(q) with respect to q2 and q3.
 ///
@@ -34,8 +35,8 @@ template <typename Scalar, int N> Matrix3<Scalar> mass_matrix(const Model<Scalar
 ///     \left(\frac{\partial M}{\partial q_1} = 0\right) \f]
 /// \param model the manipulator.
 /// \param q joint positions.
-template <typename Scalar, int N>
-MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q);
+template <typename Scalar, int N, typename Q>
+MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Time derivative of the mass matrix along a motion.
 ///
@@ -43,9 +44,9 @@ MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, c
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
-template <typename Scalar, int N>
-Matrix3<Scalar> mass_matrix_time_derivative(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                            const Vector3<Scalar>& qd);
+template <typename Scalar, int N, typename Q, typename Qd>
+Matrix3<Scalar> mass_matrix_time_derivative(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                            const Eigen::MatrixBase<Qd>& qd);
 
 namespace detail {
 
@@ -143,22 +144,27 @@ template <typename Scalar> MassMatrixPartials<Scalar> to_partials(const MassMatr
 
 }  // namespace detail
 
-template <typename Scalar, int N> Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
   return detail::to_matrix(detail::mass_matrix_entries(model, q(1), s, c));
 }
 
-template <typename Scalar, int N>
-MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Vector3<Scalar>& q) {
+template <typename Scalar, int N, typename Q>
+MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
   Scalar s, c;
   detail::sin_cos(q(2), s, c);
   return detail::to_partials(detail::mass_matrix_entries(model, q(1), s, c));
 }
 
-template <typename Scalar, int N>
-Matrix3<Scalar> mass_matrix_time_derivative(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
-                                            const Vector3<Scalar>& qd) {
+template <typename Scalar, int N, typename Q, typename Qd>
+Matrix3<Scalar> mass_matrix_time_derivative(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                            const Eigen::MatrixBase<Qd>& qd_arg) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   const MassMatrixPartials<Scalar> d = mass_matrix_partials(model, q);
   return d.dq2 * qd(1) + d.dq3 * qd(2);
 }

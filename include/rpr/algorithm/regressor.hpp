@@ -77,9 +77,10 @@ template <typename Scalar, int N> BaseParameterVector<Scalar, N> base_parameters
 /// \param qdd joint accelerations.
 /// \param mode the friction sign, as in inverse_dynamics (exact by default, sgn 0 = 0).
 /// \return the 3 x kBaseParameterCount<N> matrix Y.
-template <typename Scalar, int N>
-RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                     const Vector3<Scalar>& qdd, FrictionSign mode = FrictionSign::exact);
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q,
+                                     const Eigen::MatrixBase<Qd>& qd, const Eigen::MatrixBase<Qdd>& qdd,
+                                     FrictionSign mode = FrictionSign::exact);
 
 /// \brief Which base parameters the joint torques can determine under the model's gravity.
 ///
@@ -245,9 +246,13 @@ template <typename Scalar, int N> BaseParameterVector<Scalar, N> base_parameters
   return theta;
 }
 
-template <typename Scalar, int N>
-RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                     const Vector3<Scalar>& qdd, FrictionSign mode) {
+template <typename Scalar, int N, typename Q, typename Qd, typename Qdd>
+RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg,
+                                     const Eigen::MatrixBase<Qd>& qd_arg, const Eigen::MatrixBase<Qdd>& qdd_arg,
+                                     FrictionSign mode) {
+  const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
+  const auto& qdd = detail::vector3_arg<Scalar>(qdd_arg);
   const JointTrig<Scalar> t(q);
   detail::RegressorState<Scalar> x;
   const Scalar &q2 = q(1), &s = t.s3, &c = t.c3, c2 = c * c - s * s, s2 = Scalar(2) * s * c, one(1), zero(0);

@@ -53,6 +53,33 @@ struct BatchOptions {
   unsigned threads = 1;  ///< > 1: split the batch into that many chunks, one std::thread each (the caller runs one)
 };
 
+/// \brief Inverse dynamics of many states: for every state i,
+/// \f[ \tau_i = M(q_i)\ddot q_i + C(q_i,\dot q_i)\dot q_i + G(q_i)
+///     + F(\dot q_i), \f]
+/// the same as rpr::inverse_dynamics(model, q_i, qd_i, qdd_i, options.friction) to rounding, rpr::simd::kWidth states
+/// per instruction. Inputs and outputs are structure of arrays; the output arrays may be input arrays (in place) but
+/// must not overlap them otherwise.
+/// \param model the manipulator.
+/// \param states q, qd, qdd of states.size states.
+/// \param out receives tau (three arrays of states.size doubles).
+/// \param options friction sign (exact by default) and number of threads (1 by default: no allocation).
+template <int N>
+void inverse_dynamics_batch(const Model<double, N>& model, const StateBatch& states, const TorqueBatch& out,
+                            const BatchOptions& options = {});
+
+/// \brief Forward dynamics of many states: for every state i,
+/// \f[ \ddot q_i = M(q_i)^{-1}
+///     \left(\tau_i - C(q_i,\dot q_i)\dot q_i - G(q_i) - F(\dot q_i)\right), \f]
+/// the same as rpr::forward_dynamics(model, q_i, qd_i, tau_i, options.friction) to rounding. Structure of arrays in
+/// and out; the output may be input arrays (in place) but must not overlap them otherwise.
+/// \param model the manipulator.
+/// \param in q, qd, tau of in.size states.
+/// \param out receives qdd (three arrays of in.size doubles).
+/// \param options friction sign (exact by default; FrictionSign::smooth for integration) and number of threads.
+template <int N>
+void forward_dynamics_batch(const Model<double, N>& model, const ForceBatch& in, const AccelerationBatch& out,
+                            const BatchOptions& options = {});
+
 namespace detail {
 
 using simd::Lanes;
@@ -201,35 +228,16 @@ void evaluate_batch(const Model<double, N>& model, const std::array<std::array<c
 
 }  // namespace detail
 
-/// \brief Inverse dynamics of many states: for every state i,
-/// \f[ \tau_i = M(q_i)\ddot q_i + C(q_i,\dot q_i)\dot q_i + G(q_i)
-///     + F(\dot q_i), \f]
-/// the same as rpr::inverse_dynamics(model, q_i, qd_i, qdd_i, options.friction) to rounding, rpr::simd::kWidth states
-/// per instruction. Inputs and outputs are structure of arrays; the output arrays may be input arrays (in place) but
-/// must not overlap them otherwise.
-/// \param model the manipulator.
-/// \param states q, qd, qdd of states.size states.
-/// \param out receives tau (three arrays of states.size doubles).
-/// \param options friction sign (exact by default) and number of threads (1 by default: no allocation).
 template <int N>
 void inverse_dynamics_batch(const Model<double, N>& model, const StateBatch& states, const TorqueBatch& out,
-                            const BatchOptions& options = {}) {
+                            const BatchOptions& options) {
   detail::evaluate_batch<detail::BatchMap::inverse_dynamics>(model, {states.q, states.qd, states.qdd}, out.tau,
                                                              states.size, options);
 }
 
-/// \brief Forward dynamics of many states: for every state i,
-/// \f[ \ddot q_i = M(q_i)^{-1}
-///     \left(\tau_i - C(q_i,\dot q_i)\dot q_i - G(q_i) - F(\dot q_i)\right), \f]
-/// the same as rpr::forward_dynamics(model, q_i, qd_i, tau_i, options.friction) to rounding. Structure of arrays in
-/// and out; the output may be input arrays (in place) but must not overlap them otherwise.
-/// \param model the manipulator.
-/// \param in q, qd, tau of in.size states.
-/// \param out receives qdd (three arrays of in.size doubles).
-/// \param options friction sign (exact by default; FrictionSign::smooth for integration) and number of threads.
 template <int N>
 void forward_dynamics_batch(const Model<double, N>& model, const ForceBatch& in, const AccelerationBatch& out,
-                            const BatchOptions& options = {}) {
+                            const BatchOptions& options) {
   detail::evaluate_batch<detail::BatchMap::forward_dynamics>(model, {in.q, in.qd, in.tau}, out.qdd, in.size, options);
 }
 

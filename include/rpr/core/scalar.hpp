@@ -11,6 +11,15 @@ template <typename DerivativeType> class AutoDiffScalar;
 }  // namespace Eigen
 
 namespace rpr {
+
+/// \brief The plain double value of a scalar (the value part of an autodiff scalar).
+/// Used where a decision is taken on the number itself: validation, the sign of a velocity.
+/// \param x the scalar.
+template <typename Scalar> double value_of(const Scalar& x);
+
+/// \brief Machine epsilon of the floating-point type under \p Scalar.
+template <typename Scalar> double epsilon_of();
+
 namespace detail {
 
 template <typename T, typename Enable = void> struct ScalarValue {
@@ -27,11 +36,8 @@ template <typename Derivative> struct ScalarValue<Eigen::AutoDiffScalar<Derivati
 
 }  // namespace detail
 
-/// \brief The plain double value of a scalar (the value part of an autodiff scalar).
-/// Used where a decision is taken on the number itself: validation, the sign of a velocity.
 template <typename Scalar> double value_of(const Scalar& x) { return detail::ScalarValue<Scalar>::get(x); }
 
-/// \brief Machine epsilon of the floating-point type under \p Scalar.
 template <typename Scalar> double epsilon_of() { return detail::ScalarValue<Scalar>::epsilon(); }
 
 }  // namespace rpr

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace rpr {
 
@@ -20,5 +21,24 @@ using Matrix63d = Matrix63<double>;
 
 /// Number of joints of every scheme: revolute q1, prismatic q2, revolute q3.
 inline constexpr int kNumJoints = 3;
+
+namespace detail {
+
+/// \brief A 3-vector argument given as any Eigen expression (a Vector3, a block, Vector3d::Zero(), a + b ...), as
+/// the algorithms keep it: the argument itself when it is a Vector3<Scalar> already (no copy), else the vector it
+/// evaluates to, once. Its scalar must be the model's and its size 3.
+/// \param v the argument.
+template <typename Scalar, typename Derived>
+std::conditional_t<std::is_same<Derived, Vector3<Scalar>>::value, const Vector3<Scalar>&, Vector3<Scalar>> vector3_arg(
+    const Eigen::MatrixBase<Derived>& v) {
+  static_assert(std::is_same<typename Derived::Scalar, Scalar>::value,
+                "rpr: a vector argument must have the model's scalar type (use .cast<Scalar>())");
+  static_assert(Derived::SizeAtCompileTime == 3 || Derived::SizeAtCompileTime == Eigen::Dynamic,
+                "rpr: a vector argument must have 3 entries (q1, q2, q3)");
+  eigen_assert(v.size() == 3 && "rpr: a vector argument must have 3 entries (q1, q2, q3)");
+  return v.derived();
+}
+
+}  // namespace detail
 
 }  // namespace rpr

@@ -25,7 +25,8 @@ template <typename S, int A> Vector3<S> unit() {
 
 /// \brief The matrix with rows (a, b, c), (d, e, f), (g, h, i): a constant rotation of a scheme's frames, whose
 /// entries are 0 and +-1.
-template <typename S> Matrix3<S> rotation_rows(int a, int b, int c, int d, int e, int f, int g, int h, int i) {
+template <typename S>
+EIGEN_ALWAYS_INLINE Matrix3<S> rotation_rows(int a, int b, int c, int d, int e, int f, int g, int h, int i) {
   Matrix3<S> R;
   R << S(a), S(b), S(c), S(d), S(e), S(f), S(g), S(h), S(i);
   return R;

@@ -1,7 +1,7 @@
 /// \file parameters.hpp
 /// \brief Physical parameters of an R-P-R manipulator: lengths, links, payload, drives and gravity.
 ///
-/// Conventions are those of shared/MODEL.md (see docs/model.md): link i's parameters are given in its own
+/// Conventions are those of docs/model.md: link i's parameters are given in its own
 /// frame i, the payload in the gripper frame 3, gravity in the base frame.
 #pragma once
 

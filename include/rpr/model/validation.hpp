@@ -15,6 +15,13 @@
 #include "rpr/model/parameters.hpp"
 
 namespace rpr {
+/// \brief Throws ParameterError naming the first invalid field of \p p.
+///
+/// Rules: finite numbers; lengths and link masses > 0; payload mass >= 0; inertia tensors symmetric, positive
+/// semi-definite, triangle inequalities; gear ratios != 0; rotor inertia and friction >= 0; friction regularisation
+/// velocity > 0.
+template <typename Scalar> void validate(const Parameters<Scalar>& p);
+
 namespace detail {
 
 inline void require_finite(double x, const std::string& field) {
@@ -71,11 +78,6 @@ void validate_body(const RigidBody<Scalar>& body, const std::string& field, bool
 
 }  // namespace detail
 
-/// \brief Throws ParameterError naming the first invalid field of \p p.
-///
-/// Rules: finite numbers; lengths and link masses > 0; payload mass >= 0; inertia tensors symmetric, positive
-/// semi-definite, triangle inequalities; gear ratios != 0; rotor inertia and friction >= 0; friction regularisation
-/// velocity > 0.
 template <typename Scalar> void validate(const Parameters<Scalar>& p) {
   using detail::require_finite;
   for (int i = 0; i < 3; ++i) detail::require_positive(value_of(p.lengths[i]), "lengths[" + std::to_string(i) + "]");
