@@ -16,7 +16,7 @@ constexpr sunindextype kLength = 6;
 
 /// A plain serial vector (SUNDIALS' own kernels) and helpers.
 struct Vectors {
-  rpr::sundials::Context ctx = rpr::sundials::make_context();
+  rpr::detail::sun::Context ctx = rpr::detail::sun::make_context();
   std::mt19937_64 rng{20261213};
 
   N_Vector serial() { return N_VNew_Serial(kLength, ctx.get()); }
@@ -38,7 +38,7 @@ void copy(N_Vector from, N_Vector to) { std::memcpy(NV_DATA_S(to), NV_DATA_S(fro
 }  // namespace
 
 TEST_CASE("nvector kernels: linear sums equal N_VLinearSum_Serial to the bit, every case and alias", "[nvector]") {
-  namespace k = rpr::detail::nvk;
+  namespace k = rpr::detail::sun::nvk;
   Vectors v;
   N_Vector x = v.serial(), y = v.serial(), z1 = v.serial(), z2 = v.serial(), x2 = v.serial(), y2 = v.serial();
   const double coefficients[] = {1.0, -1.0, 0.5, -0.5, 2.0, 0.0, 1e-7};
@@ -67,7 +67,7 @@ TEST_CASE("nvector kernels: linear sums equal N_VLinearSum_Serial to the bit, ev
 }
 
 TEST_CASE("nvector kernels: element-wise operations and reductions equal the serial ones", "[nvector]") {
-  namespace k = rpr::detail::nvk;
+  namespace k = rpr::detail::sun::nvk;
   Vectors v;
   N_Vector x = v.serial(), y = v.serial(), a = v.serial(), b = v.serial();
   for (int trial = 0; trial < 20; ++trial) {
@@ -119,7 +119,7 @@ TEST_CASE("nvector kernels: element-wise operations and reductions equal the ser
 }
 
 TEST_CASE("nvector kernels: fused linear combination and scale-add-multi equal the serial ones", "[nvector]") {
-  namespace k = rpr::detail::nvk;
+  namespace k = rpr::detail::sun::nvk;
   Vectors v;
   std::vector<N_Vector> X, X2, Y, Y2, Z, Z2;
   for (int j = 0; j < 5; ++j) {
@@ -165,15 +165,15 @@ TEST_CASE("nvector kernels: fused linear combination and scale-add-multi equal t
 }
 
 TEST_CASE("nvector kernels: rpr's vectors and their clones use them", "[nvector]") {
-  rpr::sundials::Context ctx = rpr::sundials::make_context();
-  rpr::sundials::Vector v = rpr::sundials::make_vector(kLength, ctx.get());
+  rpr::detail::sun::Context ctx = rpr::detail::sun::make_context();
+  rpr::detail::sun::Vector v = rpr::detail::sun::make_vector(kLength, ctx.get());
   CHECK(N_VGetVectorID(v.get()) == SUNDIALS_NVEC_SERIAL);  // still a serial vector for SUNLinSol_Dense
-  CHECK(v.get()->ops->nvlinearsum == &rpr::detail::nvk::linear_sum);
-  CHECK(v.get()->ops->nvwrmsnorm == &rpr::detail::nvk::wrms_norm);
-  CHECK(v.get()->ops->nvlinearcombination == &rpr::detail::nvk::linear_combination);
+  CHECK(v.get()->ops->nvlinearsum == &rpr::detail::sun::nvk::linear_sum);
+  CHECK(v.get()->ops->nvwrmsnorm == &rpr::detail::sun::nvk::wrms_norm);
+  CHECK(v.get()->ops->nvlinearcombination == &rpr::detail::sun::nvk::linear_combination);
   N_Vector c = N_VClone(v.get());
   REQUIRE(c != nullptr);
-  CHECK(c->ops->nvlinearsum == &rpr::detail::nvk::linear_sum);
-  CHECK(c->ops->nvscaleaddmulti == &rpr::detail::nvk::scale_add_multi);
+  CHECK(c->ops->nvlinearsum == &rpr::detail::sun::nvk::linear_sum);
+  CHECK(c->ops->nvscaleaddmulti == &rpr::detail::sun::nvk::scale_add_multi);
   N_VDestroy(c);
 }

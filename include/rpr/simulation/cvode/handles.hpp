@@ -1,4 +1,4 @@
-/// \file sundials_handles.hpp
+/// \file handles.hpp
 /// \brief RAII owners of the SUNDIALS objects the Simulator uses: context, serial vectors, dense matrix, dense linear
 /// solver, fixed-point nonlinear solver and the CVODE memory (std::unique_ptr with the matching free function).
 ///
@@ -21,7 +21,9 @@
 #include "rpr/simulation/cvode/nvector_kernels.hpp"
 
 namespace rpr {
-namespace sundials {
+namespace detail {
+/// SUNDIALS-facing helpers of the CVODE simulator (named apart from SUNDIALS' own C++ namespace `sundials`).
+namespace sun {
 
 struct ContextDeleter {
   void operator()(SUNContext c) const noexcept { SUNContext_Free(&c); }
@@ -86,9 +88,9 @@ inline Vector make_vector(sunindextype n, SUNContext ctx) {
   Vector v(N_VNew_Serial(n, ctx));
   if (!v) throw Error("SUNDIALS: N_VNew_Serial failed");
   // Fused operations (one call for CVODE's linear combinations instead of a loop of linear sums), and rpr's own
-  // kernels for the operations of every step (rpr/nvector_kernels.hpp).
+  // kernels for the operations of every step (nvector_kernels.hpp).
   N_VEnableFusedOps_Serial(v.get(), SUNTRUE);
-  detail::use_rpr_vector_kernels(v.get());
+  use_rpr_vector_kernels(v.get());
   N_VConst(0.0, v.get());
   return v;
 }
@@ -130,5 +132,6 @@ inline CvodeMemory make_cvode(int lmm, SUNContext ctx) {
   return m;
 }
 
-}  // namespace sundials
+}  // namespace sun
+}  // namespace detail
 }  // namespace rpr

@@ -21,6 +21,7 @@
 
 namespace rpr {
 namespace detail {
+namespace sun {
 namespace nvk {
 
 using Real = sunrealtype;
@@ -281,5 +282,6 @@ inline void use_rpr_vector_kernels(N_Vector v) {
   o->nvscaleaddmulti = nvk::scale_add_multi;
 }
 
+}  // namespace sun
 }  // namespace detail
 }  // namespace rpr

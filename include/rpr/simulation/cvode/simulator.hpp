@@ -306,12 +306,12 @@ template <class ModelT> class Simulator {
     Vector6 good_x = Vector6::Zero();
 
     // ---- SUNDIALS, in order of construction (destroyed in reverse: CVODE memory first, context last) -------------
-    sundials::Context ctx;
-    sundials::Vector y, abstol, dky;
-    sundials::Matrix A;
-    sundials::LinearSolver ls;
-    sundials::NonlinearSolver nls;
-    sundials::CvodeMemory mem;
+    detail::sun::Context ctx;
+    detail::sun::Vector y, abstol, dky;
+    detail::sun::Matrix A;
+    detail::sun::LinearSolver ls;
+    detail::sun::NonlinearSolver nls;
+    detail::sun::CvodeMemory mem;
     int lmm = 0;               // CV_BDF or CV_ADAMS once built
     int cvode_nroots = 0;      // root functions registered with CVodeRootInit
     bool segment_live = false; // CVODE's counters belong to the current segment and are not yet in base
@@ -348,24 +348,24 @@ template <class ModelT> class Simulator {
       lmm = 0;
       cvode_nroots = 0;
       if (!ctx) {
-        ctx = sundials::make_context();
-        y = sundials::make_vector(6, ctx.get());
-        abstol = sundials::make_vector(6, ctx.get());
-        dky = sundials::make_vector(6, ctx.get());
+        ctx = detail::sun::make_context();
+        y = detail::sun::make_vector(6, ctx.get());
+        abstol = detail::sun::make_vector(6, ctx.get());
+        dky = detail::sun::make_vector(6, ctx.get());
       }
-      mem = sundials::make_cvode(method, ctx.get());
+      mem = detail::sun::make_cvode(method, ctx.get());
       void* m = mem.get();
       N_VConst(0.0, y.get());
-      sundials::check(CVodeInit(m, &Impl::rhs_callback, 0.0, y.get()), "CVodeInit");
-      sundials::check(CVodeSetUserData(m, this), "CVodeSetUserData");
-      sundials::check(CVodeSetErrHandlerFn(m, &Impl::error_callback, this), "CVodeSetErrHandlerFn");
+      detail::sun::check(CVodeInit(m, &Impl::rhs_callback, 0.0, y.get()), "CVodeInit");
+      detail::sun::check(CVodeSetUserData(m, this), "CVodeSetUserData");
+      detail::sun::check(CVodeSetErrHandlerFn(m, &Impl::error_callback, this), "CVodeSetErrHandlerFn");
       if (method == CV_BDF) {
-        A = sundials::make_dense_matrix(6, ctx.get());
-        ls = sundials::make_dense_linear_solver(y.get(), A.get(), ctx.get());
-        sundials::check(CVodeSetLinearSolver(m, ls.get(), A.get()), "CVodeSetLinearSolver");
+        A = detail::sun::make_dense_matrix(6, ctx.get());
+        ls = detail::sun::make_dense_linear_solver(y.get(), A.get(), ctx.get());
+        detail::sun::check(CVodeSetLinearSolver(m, ls.get(), A.get()), "CVodeSetLinearSolver");
       } else {
-        nls = sundials::make_fixed_point_solver(y.get(), ctx.get());
-        sundials::check(CVodeSetNonlinearSolver(m, nls.get()), "CVodeSetNonlinearSolver");
+        nls = detail::sun::make_fixed_point_solver(y.get(), ctx.get());
+        detail::sun::check(CVodeSetNonlinearSolver(m, nls.get()), "CVodeSetNonlinearSolver");
       }
       lmm = method;
     }
@@ -374,18 +374,18 @@ template <class ModelT> class Simulator {
       void* m = mem.get();
       double* a = N_VGetArrayPointer(abstol.get());
       for (int i = 0; i < 6; ++i) a[i] = opt.atol(i);
-      sundials::check(CVodeSVtolerances(m, opt.rtol, abstol.get()), "CVodeSVtolerances");
-      sundials::check(CVodeSetMaxNumSteps(m, opt.max_steps), "CVodeSetMaxNumSteps");
-      sundials::check(CVodeSetInitStep(m, opt.initial_step), "CVodeSetInitStep");
-      sundials::check(CVodeSetMaxStep(m, opt.max_step), "CVodeSetMaxStep");
+      detail::sun::check(CVodeSVtolerances(m, opt.rtol, abstol.get()), "CVodeSVtolerances");
+      detail::sun::check(CVodeSetMaxNumSteps(m, opt.max_steps), "CVodeSetMaxNumSteps");
+      detail::sun::check(CVodeSetInitStep(m, opt.initial_step), "CVodeSetInitStep");
+      detail::sun::check(CVodeSetMaxStep(m, opt.max_step), "CVodeSetMaxStep");
       if (nroots != cvode_nroots) {
-        sundials::check(CVodeRootInit(m, nroots, nroots > 0 ? &Impl::root_callback : nullptr), "CVodeRootInit");
+        detail::sun::check(CVodeRootInit(m, nroots, nroots > 0 ? &Impl::root_callback : nullptr), "CVodeRootInit");
         cvode_nroots = nroots;
       }
       if (nroots > 0) {
         rootdir.fill(-1);  // only a decreasing g: reaching a stop, or the stop's push dropping to zero
-        sundials::check(CVodeSetRootDirection(m, rootdir.data()), "CVodeSetRootDirection");
-        sundials::check(CVodeSetNoInactiveRootWarn(m), "CVodeSetNoInactiveRootWarn");
+        detail::sun::check(CVodeSetRootDirection(m, rootdir.data()), "CVodeSetRootDirection");
+        detail::sun::check(CVodeSetNoInactiveRootWarn(m), "CVodeSetNoInactiveRootWarn");
       }
     }
 
@@ -577,10 +577,10 @@ template <class ModelT> class Simulator {
     void reinit(double t, const Vector6& x, double t_stop) {
       void* m = mem.get();
       std::copy(x.data(), x.data() + 6, N_VGetArrayPointer(y.get()));
-      sundials::check(CVodeReInit(m, t, y.get()), "CVodeReInit");
-      sundials::check(CVodeSetStopTime(m, t_stop), "CVodeSetStopTime");
+      detail::sun::check(CVodeReInit(m, t, y.get()), "CVodeReInit");
+      detail::sun::check(CVodeSetStopTime(m, t_stop), "CVodeSetStopTime");
       if (lmm == CV_BDF)
-        sundials::check(CVodeSetJacFn(m, use_analytic_jacobian() ? &Impl::jacobian_callback : nullptr),
+        detail::sun::check(CVodeSetJacFn(m, use_analytic_jacobian() ? &Impl::jacobian_callback : nullptr),
                         "CVodeSetJacFn");
       segment_live = false;
     }
@@ -641,7 +641,7 @@ template <class ModelT> class Simulator {
         RootMask hit{};
         bool any = false;
         if (flag == CV_ROOT_RETURN) {
-          sundials::check(CVodeGetRootInfo(m, rootsfound.data()), "CVodeGetRootInfo");
+          detail::sun::check(CVodeGetRootInfo(m, rootsfound.data()), "CVodeGetRootInfo");
           for (int i = 0; i < nroots; ++i) any |= (hit[i] = rootsfound[i] != 0);
         } else {
           good_t = t;
@@ -666,7 +666,7 @@ template <class ModelT> class Simulator {
         long nst = 0;
         CVodeGetNumSteps(m, &nst);
         if (base.steps + nst >= opt.max_steps)
-          fail(Cause::too_much_work, sundials::flag_name(CV_TOO_MUCH_WORK),
+          fail(Cause::too_much_work, detail::sun::flag_name(CV_TOO_MUCH_WORK),
                "max_steps = " + std::to_string(opt.max_steps) + " steps taken before reaching the end time " +
                    detail::format_number(t_last),
                out);
@@ -925,7 +925,7 @@ template <class ModelT> class Simulator {
     }
 
     [[noreturn]] void fail_cvode(int flag, SimulationResult& out) {
-      const std::string name = sundials::flag_name(flag);
+      const std::string name = detail::sun::flag_name(flag);
       if (failed) fail(failure_cause, name, failure_reason, out);
       std::string reason = solver_message.empty() ? "CVODE failed" : solver_message;
       if (rhs_not_finite)
