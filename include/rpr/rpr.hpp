@@ -1,5 +1,7 @@
 /// \file rpr.hpp
-/// \brief Umbrella header: closed-form kinematics and dynamics of the three R-P-R manipulator schemes.
+/// \brief Umbrella header: closed-form kinematics and dynamics of the three R-P-R manipulator schemes, the
+/// computed-torque controller, and forward-dynamics simulation on the fixed-step integrators with end stops
+/// (rpr::FixedStepSimulator). No SUNDIALS: the CVODE simulator is rpr/simulation.hpp's.
 #pragma once
 
 #include "rpr/core/version.hpp"
@@ -26,3 +28,8 @@
 #include "rpr/algorithm/regressor.hpp"
 #include "rpr/math/lanes.hpp"
 #include "rpr/batch/batch.hpp"
+#include "rpr/simulation/options.hpp"
+#include "rpr/simulation/result.hpp"
+#include "rpr/simulation/end_stops.hpp"
+#include "rpr/simulation/fixed_step.hpp"
+#include "rpr/simulation/fixed_step_simulator.hpp"

@@ -2,7 +2,7 @@
 /// \brief The physics of rigid joint end stops: joints held against a stop, the force the stop exerts, and the impact
 /// law of a joint hitting its stop (docs/simulation.md, "End stops").
 ///
-/// Used by the Simulator (rpr/simulation.hpp); plain functions of the model, nothing here needs SUNDIALS.
+/// Used by rpr::FixedStepSimulator and rpr::Simulator; plain functions of the model, nothing here needs SUNDIALS.
 #pragma once
 
 #include <array>
@@ -20,26 +20,6 @@ enum class StopSide : int {
 
 /// Per joint: the stop it rests against, if any.
 using HeldJoints = std::array<StopSide, 3>;
-
-namespace detail {
-
-inline bool any_held(const HeldJoints& held) {
-  return held[0] != StopSide::none || held[1] != StopSide::none || held[2] != StopSide::none;
-}
-
-/// M with the rows and columns of the held joints replaced by those of the identity: solving M' x = b' with b'_j = 0
-/// for held j gives x_j = 0 there and the free joints' block solved. Keeps the zero pattern of scheme N.
-inline Matrix3d held_mass_matrix(Matrix3d M, const HeldJoints& held) {
-  for (int j = 0; j < 3; ++j)
-    if (held[j] != StopSide::none) {
-      M.row(j).setZero();
-      M.col(j).setZero();
-      M(j, j) = 1.0;
-    }
-  return M;
-}
-
-}  // namespace detail
 
 /// \brief Joint accelerations with some joints held at rest against their stops, and the generalized forces the
 /// stops exert.
@@ -60,26 +40,7 @@ inline Matrix3d held_mass_matrix(Matrix3d M, const HeldJoints& held) {
 template <int N>
 Vector3d held_forward_dynamics(const Model<double, N>& model, const Vector3d& q, const Vector3d& qd,
                                const Vector3d& tau, FrictionSign mode, const HeldJoints& held,
-                               Vector3d* reaction = nullptr) {
-  if (!detail::any_held(held)) {
-    if (reaction != nullptr) reaction->setZero();
-    return forward_dynamics(model, q, qd, tau, mode);
-  }
-  const Matrix3d M = mass_matrix(model, q);
-  const Vector3d b = tau - inverse_dynamics(model, q, qd, Vector3d::Zero().eval(), mode);  // tau - C qd - G - F
-  Vector3d b_free = b;
-  for (int j = 0; j < 3; ++j)
-    if (held[j] != StopSide::none) b_free(j) = 0.0;
-  Vector3d qdd = solve_mass_matrix<N>(detail::held_mass_matrix(M, held), b_free);
-  for (int j = 0; j < 3; ++j)
-    if (held[j] != StopSide::none) qdd(j) = 0.0;
-  if (reaction != nullptr) {
-    *reaction = M * qdd - b;
-    for (int j = 0; j < 3; ++j)
-      if (held[j] == StopSide::none) (*reaction)(j) = 0.0;
-  }
-  return qdd;
-}
+                               Vector3d* reaction = nullptr);
 
 /// \brief The velocities just after joint \p joint hits its stop: an impulse along that joint alone reverses its
 /// velocity with restitution \p e, the held joints stay at rest.
@@ -101,7 +62,58 @@ Vector3d held_forward_dynamics(const Model<double, N>& model, const Vector3d& q,
 /// \return the joint velocities just after the impact.
 template <int N>
 Vector3d impact_velocity(const Model<double, N>& model, const Vector3d& q, const Vector3d& qd, int joint, double e,
-                         const HeldJoints& held = HeldJoints{}, double* impulse = nullptr) {
+                         const HeldJoints& held = HeldJoints{}, double* impulse = nullptr);
+
+// ---- implementation ---------------------------------------------------------------------------------------------
+
+namespace detail {
+
+/// Whether any joint rests against a stop.
+inline bool any_held(const HeldJoints& held) {
+  return held[0] != StopSide::none || held[1] != StopSide::none || held[2] != StopSide::none;
+}
+
+/// M with the rows and columns of the held joints replaced by those of the identity: solving M' x = b' with b'_j = 0
+/// for held j gives x_j = 0 there and the free joints' block solved. Keeps the zero pattern of scheme N.
+inline Matrix3d held_mass_matrix(Matrix3d M, const HeldJoints& held) {
+  for (int j = 0; j < 3; ++j)
+    if (held[j] != StopSide::none) {
+      M.row(j).setZero();
+      M.col(j).setZero();
+      M(j, j) = 1.0;
+    }
+  return M;
+}
+
+}  // namespace detail
+
+template <int N>
+Vector3d held_forward_dynamics(const Model<double, N>& model, const Vector3d& q, const Vector3d& qd,
+                               const Vector3d& tau, FrictionSign mode, const HeldJoints& held,
+                               Vector3d* reaction) {
+  if (!detail::any_held(held)) {
+    if (reaction != nullptr) reaction->setZero();
+    return forward_dynamics(model, q, qd, tau, mode);
+  }
+  const Matrix3d M = mass_matrix(model, q);
+  const Vector3d b = tau - inverse_dynamics(model, q, qd, Vector3d::Zero().eval(), mode);  // tau - C qd - G - F
+  Vector3d b_free = b;
+  for (int j = 0; j < 3; ++j)
+    if (held[j] != StopSide::none) b_free(j) = 0.0;
+  Vector3d qdd = solve_mass_matrix<N>(detail::held_mass_matrix(M, held), b_free);
+  for (int j = 0; j < 3; ++j)
+    if (held[j] != StopSide::none) qdd(j) = 0.0;
+  if (reaction != nullptr) {
+    *reaction = M * qdd - b;
+    for (int j = 0; j < 3; ++j)
+      if (held[j] == StopSide::none) (*reaction)(j) = 0.0;
+  }
+  return qdd;
+}
+
+template <int N>
+Vector3d impact_velocity(const Model<double, N>& model, const Vector3d& q, const Vector3d& qd, int joint, double e,
+                         const HeldJoints& held, double* impulse) {
   const Matrix3d Mh = detail::held_mass_matrix(mass_matrix(model, q), held);
   const Vector3d w = solve_mass_matrix<N>(Mh, Vector3d::Unit(joint).eval());  // W e_j, zero on the held joints
   const double lambda = -(1.0 + e) * qd(joint) / w(joint);

@@ -1,4 +1,4 @@
-/// \file simulation_options.hpp
+/// \file options.hpp
 /// \brief What a forward-dynamics simulation is asked to do: the integrator, its tolerances and steps, the friction
 /// model, and the joint end stops (docs/simulation.md).
 ///
@@ -16,7 +16,8 @@
 
 namespace rpr {
 
-/// \brief The time integrator of a Simulator.
+/// \brief The time integrator of a simulation: rpr::Simulator runs all four, rpr::FixedStepSimulator (no SUNDIALS)
+/// the fixed-step ones, rk4 and semi_implicit_euler.
 enum class Integrator {
   cvode_bdf,            ///< CVODE, variable-order BDF (orders 1-5), Newton iteration with a dense linear solver
   cvode_adams,          ///< CVODE, variable-order Adams-Moulton (orders 1-12), fixed-point (functional) iteration
@@ -37,7 +38,7 @@ struct JointLimit {
   double upper = +std::numeric_limits<double>::infinity();
 };
 
-/// \brief Everything a Simulator can be told; the defaults are a good start (docs/simulation.md, "Options").
+/// \brief Everything a simulator can be told; the defaults are a good start (docs/simulation.md, "Options").
 struct SimulationOptions {
   Integrator integrator = Integrator::cvode_bdf;
   /// Relative tolerance of the CVODE local error test (> 0).
@@ -67,9 +68,6 @@ struct SimulationOptions {
   /// Coefficient of restitution e of an end-stop impact under LimitAction::bounce, in [0, 1]:
   /// the joint's velocity leaves the stop at -e times its velocity of approach.
   double restitution = 0.0;
-
-  // ---- additions to the interface ----------------------------------------------------------------------
-
   /// LimitAction::bounce: a joint that leaves an impact slower than this (always when restitution = 0) comes to rest
   /// against its stop and stays there while the stop pushes (docs/simulation.md, "End stops") [rad/s or m/s] (>= 0).
   double rest_velocity = 1e-4;
@@ -80,6 +78,7 @@ struct SimulationOptions {
 
 namespace detail {
 
+/// The name of an integrator as the options and the tool spell it, e.g. "cvode_bdf".
 inline std::string integrator_name(Integrator i) {
   switch (i) {
     case Integrator::cvode_bdf: return "cvode_bdf";
@@ -90,6 +89,7 @@ inline std::string integrator_name(Integrator i) {
   return "unknown";
 }
 
+/// Whether the integrator is one of CVODE's (needs rpr::Simulator and SUNDIALS).
 inline bool is_cvode(Integrator i) { return i == Integrator::cvode_bdf || i == Integrator::cvode_adams; }
 
 }  // namespace detail

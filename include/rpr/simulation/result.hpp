@@ -1,4 +1,4 @@
-/// \file simulation_result.hpp
+/// \file result.hpp
 /// \brief What a forward-dynamics simulation gives back: the motor-torque input type, the samples, the solver
 /// statistics, the end-stop events, and the error that ends a failed run (docs/simulation.md).
 ///
@@ -54,7 +54,7 @@ struct Sample {
 struct SimulationStats {
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0, nonlinear_iterations = 0,
        nonlinear_convergence_failures = 0, root_evaluations = 0;
-  /// Restarts of the integrator after end-stop events (CVodeReInit for CVODE). (Addition to the interface.)
+  /// Restarts of the integrator after end-stop events (CVodeReInit for CVODE).
   long restarts = 0;
 };
 
@@ -66,7 +66,7 @@ struct LimitEvent {
   Vector3d q, qd;   ///< the state at the hit, velocities before the impact
 };
 
-/// \brief The outcome of Simulator::run.
+/// \brief The outcome of a simulation run (Simulator::run, FixedStepSimulator::run).
 struct SimulationResult {
   /// The requested output times, in order; after an end-stop LimitAction::stop one more sample at the hit.
   std::vector<Sample> samples;
@@ -85,7 +85,7 @@ struct SimulationResult {
 /// failure are in partial(). Copying is cheap and does not throw (shared, immutable details).
 class SimulationError : public Error {
  public:
-  /// \brief Why the run ended. (Addition to the interface.)
+  /// \brief Why the run ended.
   enum class Cause {
     solver,                     ///< CVODE returned a failure flag (flag_name() says which)
     too_much_work,              ///< SimulationOptions::max_steps steps without reaching the end

@@ -1,0 +1,163 @@
+/// \file basic_simulator.hpp
+/// \brief The interface rpr::FixedStepSimulator and rpr::Simulator share: run from an initial state under a
+/// motor-torque function, options, model, step callback, copies and moves (docs/simulation.md).
+///
+/// Nothing here needs SUNDIALS; the integration itself is the engine's (fixed_step_simulator.hpp,
+/// cvode/simulator.hpp).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rpr/core/errors.hpp"
+#include "rpr/core/types.hpp"
+#include "rpr/simulation/core.hpp"
+#include "rpr/simulation/options.hpp"
+#include "rpr/simulation/result.hpp"
+
+namespace rpr {
+
+/// \brief A forward-dynamics simulator of the manipulator \p Engine::model_type on the integrator engine \p Engine:
+/// the interface of rpr::FixedStepSimulator and rpr::Simulator, which are the types to use.
+///
+/// It owns its engine (the model, the options and, for CVODE, the SUNDIALS objects), created once by the constructor
+/// or set_options(); nothing is allocated per step or per right-hand-side evaluation. Movable; copying builds a new,
+/// independent simulator with the same model, options and step callback. Not thread-safe: one run at a time per
+/// object.
+/// \tparam Engine detail::FixedStepEngine<ModelT> or detail::CvodeEngine<ModelT>.
+template <class Engine> class BasicSimulator {
+ public:
+  /// The simulated manipulator's type, rpr::Model<double, N>.
+  using model_type = typename Engine::model_type;
+  /// Called at every accepted internal step with (t, q, qd).
+  using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;
+
+  /// \brief A simulator of \p model (copied) with \p options.
+  /// \param model the manipulator.
+  /// \param options the integrator and its settings; validated (ParameterError names the option, e.g.
+  ///        "rtol: must be > 0 (got 0)"). The default: SimulationOptions{} (FixedStepSimulator: with rk4).
+  explicit BasicSimulator(const model_type& model, SimulationOptions options = Engine::default_options())
+      : impl_(std::make_unique<Engine>(model, options)) {}
+
+  /// \brief A new simulator with the model, options and step callback of \p other (its own engine).
+  /// \param other the simulator to copy.
+  BasicSimulator(const BasicSimulator& other)
+      : impl_(std::make_unique<Engine>(other.impl().model, other.impl().opt)) {
+    impl_->step_cb = other.impl().step_cb;
+  }
+  /// \brief Replaces this simulator by a copy of \p other.
+  /// \param other the simulator to copy.
+  BasicSimulator& operator=(const BasicSimulator& other) {
+    if (this != &other) {
+      BasicSimulator copy(other);
+      impl_ = std::move(copy.impl_);
+    }
+    return *this;
+  }
+  /// \brief Takes over the engine of \p other, which is left empty (any use but assignment throws Error).
+  BasicSimulator(BasicSimulator&&) noexcept = default;
+  /// \brief Frees this simulator's engine and takes over that of \p other, which is left empty.
+  BasicSimulator& operator=(BasicSimulator&&) noexcept = default;
+  /// \brief Frees the engine (for CVODE: its memory first, the SUNDIALS context last).
+  ~BasicSimulator() = default;
+
+  /// \brief Simulates from t0 to t_end and samples at t0, t0 + dt_out, ... (< t_end) and at t_end itself
+  /// (CVODE: by CVodeGetDky interpolation; the fixed-step integrators land on every sample time).
+  /// \param t0 start time [s].
+  /// \param t_end end time [s] (> t0).
+  /// \param q0 initial joint positions (inside the limits, or on one).
+  /// \param qd0 initial joint velocities.
+  /// \param dt_out sample interval [s] (> 0).
+  /// \param motor motor torques M_D(t, q, qd) [N m].
+  /// \return the samples, the final state, statistics and end-stop events.
+  /// \throws ParameterError for a bad argument (before anything runs), SimulationError when the run fails.
+  SimulationResult run(double t0, double t_end, const Vector3d& q0, const Vector3d& qd0, double dt_out,
+                       const MotorTorqueFunction& motor) {
+    SimulationResult result;
+    run(t0, t_end, q0, qd0, dt_out, motor, result);
+    return result;
+  }
+
+  /// \brief Simulates and samples at the given increasing times; the first one is the start time.
+  /// \param times the sample times [s], at least two, strictly increasing.
+  /// \param q0 initial joint positions at times[0].
+  /// \param qd0 initial joint velocities at times[0].
+  /// \param motor motor torques M_D(t, q, qd) [N m].
+  /// \return the samples, the final state, statistics and end-stop events.
+  /// \throws ParameterError for a bad argument, SimulationError when the run fails.
+  SimulationResult run(const std::vector<double>& times, const Vector3d& q0, const Vector3d& qd0,
+                       const MotorTorqueFunction& motor) {
+    SimulationResult result;
+    run(times, q0, qd0, motor, result);
+    return result;
+  }
+
+  /// \brief As run(t0, t_end, q0, qd0, dt_out, motor), into \p result, reusing its storage: a repeated run of the
+  /// same length allocates nothing (for loops and benchmarks).
+  /// \param t0 start time [s].
+  /// \param t_end end time [s] (> t0).
+  /// \param q0 initial joint positions.
+  /// \param qd0 initial joint velocities.
+  /// \param dt_out sample interval [s] (> 0).
+  /// \param motor motor torques M_D(t, q, qd) [N m].
+  /// \param result overwritten with the outcome (on a SimulationError: the partial result).
+  void run(double t0, double t_end, const Vector3d& q0, const Vector3d& qd0, double dt_out,
+           const MotorTorqueFunction& motor, SimulationResult& result) {
+    impl().run(detail::output_grid(t0, t_end, dt_out), q0, qd0, motor, result);
+  }
+
+  /// \brief As run(times, q0, qd0, motor), into \p result, reusing its storage.
+  /// \param times the sample times [s], at least two, strictly increasing.
+  /// \param q0 initial joint positions at times[0].
+  /// \param qd0 initial joint velocities at times[0].
+  /// \param motor motor torques M_D(t, q, qd) [N m].
+  /// \param result overwritten with the outcome (on a SimulationError: the partial result).
+  void run(const std::vector<double>& times, const Vector3d& q0, const Vector3d& qd0,
+           const MotorTorqueFunction& motor, SimulationResult& result) {
+    impl().run(detail::output_list(times), q0, qd0, motor, result);
+  }
+
+  /// \brief A function called after every accepted internal step (not at end-stop events) with (t, q, qd);
+  /// an empty function removes it. If it throws, the run ends with a SimulationError (Cause::step_callback_threw).
+  /// \param cb the callback.
+  void set_step_callback(StepCallback cb) { impl().step_cb = std::move(cb); }
+
+  /// \brief The options in use.
+  const SimulationOptions& options() const { return impl().opt; }
+
+  /// \brief Validates and applies new options; on a ParameterError the old ones stay. (Simulator: the CVODE memory
+  /// is rebuilt only when the method changes between BDF and Adams, or is first needed; otherwise the existing one
+  /// is reconfigured. FixedStepSimulator: a CVODE integrator is rejected, naming "integrator".)
+  /// \param options the new options.
+  void set_options(const SimulationOptions& options) { impl().set_options(options); }
+
+  /// \brief The simulated manipulator.
+  const model_type& model() const { return impl().model; }
+
+  /// \brief Replaces the simulated manipulator (e.g. after a grasp changed the payload); nothing is reallocated.
+  /// \param model the new model.
+  void set_model(const model_type& model) { impl().model = model; }
+
+  /// \brief Whether the engine uses the analytic Jacobian of the right-hand side (forward_dynamics_derivatives) where
+  /// SimulationOptions::analytic_jacobian asks for it: true for Simulator (CVODE BDF); false for FixedStepSimulator,
+  /// whose explicit integrators need no Jacobian.
+  static constexpr bool analytic_jacobian_available() { return Engine::uses_analytic_jacobian; }
+
+ private:
+  Engine& impl() {
+    if (!impl_) throw Error(std::string(Engine::simulator_name) + ": used after being moved from");
+    return *impl_;
+  }
+  const Engine& impl() const {
+    if (!impl_) throw Error(std::string(Engine::simulator_name) + ": used after being moved from");
+    return *impl_;
+  }
+
+  std::unique_ptr<Engine> impl_;
+};
+
+}  // namespace rpr
