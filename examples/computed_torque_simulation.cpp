@@ -1,8 +1,9 @@
 // Computed-torque tracking of a point-to-point motion, simulated with CVODE (rpr/simulation.hpp).
 //
-// The reference is a quintic polynomial in each joint (rest to rest). The controller runs inverse dynamics on its
-// own model of the arm, which underestimates the payload (1.0 kg instead of 1.2 kg), plus PD feedback; the simulated
-// plant is the true arm with friction. Printed: the tracking error, the peak motor torques and the solver's work.
+// The reference is a quintic polynomial in each joint (rest to rest). The controller (rpr::ComputedTorque) runs
+// inverse dynamics on its own model of the arm, which underestimates the payload (1.0 kg instead of 1.2 kg), plus PD
+// feedback; the simulated plant is the true arm with friction. Printed: the tracking error, the peak motor torques and
+// the solver's work.
 //
 // Written once for every scheme (a template on the model type); the scheme is picked by the first argument (1, 2, 3).
 #include <rpr/rpr.hpp>
@@ -39,16 +40,16 @@ template <typename ModelT> int run(const ModelT& plant) {
   const double ratio = 1.0 / believed.payload.mass;
   believed.payload.mass *= ratio;
   believed.payload.inertia *= ratio;
-  const ModelT controller(believed);
+  // Gains kp = w^2, kd = 2 w (w = 30 rad/s); the smooth friction sign in the controller too: an exact sgn would
+  // switch at every zero crossing of the velocity.
+  const rpr::ComputedTorque<ModelT> controller(ModelT(believed), rpr::Vector3d::Constant(900.0),
+                                               rpr::Vector3d::Constant(60.0), rpr::FrictionSign::smooth);
 
   const Quintic reference{rpr::Vector3d(0.0, 0.2, 0.0), rpr::Vector3d(1.2, 0.45, -0.8), 1.5};
-  const rpr::Vector3d kp = rpr::Vector3d::Constant(900.0), kd = rpr::Vector3d::Constant(60.0);  // w = 30 rad/s
   const rpr::MotorTorqueFunction motor = [&](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
     rpr::Vector3d q_r, qd_r, qdd_r;
     reference.at(t, q_r, qd_r, qdd_r);
-    const rpr::Vector3d qdd_cmd = qdd_r + kd.cwiseProduct(qd_r - qd) + kp.cwiseProduct(q_r - q);
-    // Smooth friction sign in the controller too: an exact sgn would switch at every zero crossing of the velocity.
-    return rpr::motor_torques(controller, rpr::inverse_dynamics(controller, q, qd, qdd_cmd, rpr::FrictionSign::smooth));
+    return controller.motor_torques(q, qd, q_r, qd_r, qdd_r);
   };
 
   rpr::SimulationOptions options;  // BDF, rtol 1e-8, smooth friction in the plant

@@ -145,13 +145,12 @@ int run(const SimulateOptions& o) {
                              interpolate_linear(table.t, table.motor[2], t));
       };
     } else if (reference) {
-      const rpr::FrictionSign friction = options.friction;
       const Reference* ref = reference.get();
-      motor = [&model, ref, kp, kd, friction](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
+      const rpr::ComputedTorque<ModelT> controller(model, kp, kd, options.friction);
+      motor = [controller, ref](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
         rpr::Vector3d r, rd, rdd;
         (*ref)(t, r, rd, rdd);
-        const rpr::Vector3d qdd_cmd = rdd + kp.cwiseProduct(r - q) + kd.cwiseProduct(rd - qd);
-        return rpr::Vector3d(rpr::motor_torques(model, rpr::inverse_dynamics(model, q, qd, qdd_cmd, friction)));
+        return controller.motor_torques(q, qd, r, rd, rdd);
       };
     }
     rpr::Simulator<ModelT> sim(model, options);

@@ -10,6 +10,7 @@ add_executable(rpr_tests
   test_kinematics.cpp
   test_paper_case.cpp
   test_batch.cpp
+  test_control.cpp
   test_pinocchio.cpp
   test_regressor.cpp
   test_trig.cpp
@@ -18,13 +19,14 @@ target_link_libraries(rpr_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch
 target_compile_definitions(rpr_tests PRIVATE RPR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(rpr_tests)
 
-# The simulation layer: its own executable (it counts operator new), only with SUNDIALS.
+# The simulation layer on CVODE: its own executable (it counts operator new), only with SUNDIALS. (The fixed-step
+# simulator of rpr::rpr is tested in rpr_tests as well, without SUNDIALS.)
 if(TARGET rpr::simulation)
   add_executable(rpr_simulation_tests test_main.cpp test_simulation.cpp test_nvector_kernels.cpp allocation_counter.cpp)
   target_link_libraries(rpr_simulation_tests PRIVATE rpr::simulation rpr_project_flags Catch2::Catch2)
   catch_discover_tests(rpr_simulation_tests)
 else()
-  message(STATUS "rpr: no SUNDIALS: the simulation tests are skipped")
+  message(STATUS "rpr: no SUNDIALS: the CVODE simulation tests (rpr_simulation_tests) are skipped")
 endif()
 
 # The command-line tool (tests/tool).

@@ -1,5 +1,6 @@
 // The simulation layer (rpr/simulation.hpp): physical invariants of simulated motions, agreement between the
-// integrators, end-stop events and impacts, restarts without allocation, and the handling of bad input and failures.
+// integrators, end-stop events and impacts, restarts without allocation (the computed-torque controller's too), and the
+// handling of bad input and failures.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -267,6 +268,20 @@ TEST_CASE("the fixed-step methods are of orders 4 (RK4) and 1 (semi-implicit Eul
   const auto failing = [](double, const rpr::Vector6d&, rpr::Vector6d&) { return 7; };
   CHECK(rpr::rk4_step(failing, 0.0, x, 0.1, next) == 7);
   CHECK(rpr::semi_implicit_euler_step(failing, 0.0, x, 0.1, next) == 7);
+}
+
+TEST_CASE("the computed-torque controller allocates nothing", "[control]") {
+  const rpr::Model3d model(rpr::example_parameters(3));
+  const rpr::ComputedTorque<rpr::Model3d> controller(model, Vector3d(400.0, 900.0, 100.0), Vector3d(40.0, 60.0, 20.0),
+                                                     rpr::FrictionSign::smooth);
+  Vector3d sum = Vector3d::Zero();
+  const long before = rpr_test_allocations();
+  for (int k = 0; k < 100; ++k) {
+    const Vector3d q = kQ0 + 1e-3 * k * kQd0;
+    sum += controller.motor_torques(q, kQd0, kQ0, kQd0, Vector3d(0.1, 0.2, 0.3));
+  }
+  CHECK(rpr_test_allocations() - before == 0);
+  CHECK(sum.allFinite());
 }
 
 // ---- end stops ---------------------------------------------------------------------------------------------------

@@ -28,6 +28,7 @@
 #include "rpr/algorithm/regressor.hpp"
 #include "rpr/math/lanes.hpp"
 #include "rpr/batch/batch.hpp"
+#include "rpr/control/computed_torque.hpp"
 #include "rpr/simulation/options.hpp"
 #include "rpr/simulation/result.hpp"
 #include "rpr/simulation/end_stops.hpp"

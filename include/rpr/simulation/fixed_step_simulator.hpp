@@ -156,7 +156,8 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
       if (end_stop_values(c, t, x, g1) != 0) fail_fixed_step(c, out);
     }
     g0 = g1;
-    if (k < times.size() && c.base.steps >= c.opt.max_steps) c.fail_too_much_work("RPR_TOO_MUCH_WORK", times.back(), out);
+    if (k < times.size() && c.base.steps >= c.opt.max_steps)
+      c.fail_too_much_work("RPR_TOO_MUCH_WORK", times.back(), out);
   }
   c.finish(times.back(), x, out);
 }

@@ -292,7 +292,8 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
     const std::string name = sun::flag_name(flag);
     if (failed) this->fail(failure_cause, name, failure_reason, out);
     std::string reason = solver_message.empty() ? "CVODE failed" : solver_message;
-    if (rhs_not_finite) reason += " (the right-hand side was not finite at t = " + format_number(rhs_not_finite_t) + ")";
+    if (rhs_not_finite)
+      reason += " (the right-hand side was not finite at t = " + format_number(rhs_not_finite_t) + ")";
     this->fail(Cause::solver, name, reason, out);
   }
 };
