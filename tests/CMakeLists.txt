@@ -11,6 +11,7 @@ add_executable(rpr_tests
   test_paper_case.cpp
   test_batch.cpp
   test_control.cpp
+  test_fixed_step_simulator.cpp
   test_pinocchio.cpp
   test_regressor.cpp
   test_trig.cpp

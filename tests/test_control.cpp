@@ -49,7 +49,8 @@ TEST_CASE("computed torque commands qdd_ref + kp (q_ref - q) + kd (qd_ref - qd),
   CHECK(rel_error(rpr::forward_dynamics(model, s.q, s.qd, tau), qdd_cmd) < 1e-10);
   const Vector3d motor = controller.motor_torques(s.q, s.qd, r.q, r.qd, r.qdd);
   for (int j = 0; j < 3; ++j)
-    CHECK(motor(j) * model.parameters().drives[static_cast<std::size_t>(j)].gear_ratio == Approx(tau(j)).epsilon(1e-15));
+    CHECK(motor(j) * model.parameters().drives[static_cast<std::size_t>(j)].gear_ratio ==
+          Approx(tau(j)).epsilon(1e-15));
 }
 
 namespace {

@@ -1,9 +1,10 @@
 // The simulation layer (rpr/simulation.hpp): physical invariants of simulated motions, agreement between the
-// integrators, end-stop events and impacts, restarts without allocation (the computed-torque controller's too), and the
+// integrators, FixedStepSimulator against Simulator, end-stop events and impacts, restarts without allocation, and the
 // handling of bad input and failures.
 #include <catch2/catch.hpp>
 
 #include <Eigen/Eigenvalues>
+#include <optional>
 #include <stdexcept>
 
 #include "rpr/simulation.hpp"
@@ -268,6 +269,96 @@ TEST_CASE("the fixed-step methods are of orders 4 (RK4) and 1 (semi-implicit Eul
   const auto failing = [](double, const rpr::Vector6d&, rpr::Vector6d&) { return 7; };
   CHECK(rpr::rk4_step(failing, 0.0, x, 0.1, next) == 7);
   CHECK(rpr::semi_implicit_euler_step(failing, 0.0, x, 0.1, next) == 7);
+}
+
+namespace {
+
+/// Every sample, event, counter and the final state of two runs are the same to the bit.
+void check_same_results(const rpr::SimulationResult& a, const rpr::SimulationResult& b) {
+  REQUIRE(a.samples.size() == b.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    INFO("sample " << k);
+    CHECK(a.samples[k].t == b.samples[k].t);
+    CHECK(a.samples[k].q == b.samples[k].q);
+    CHECK(a.samples[k].qd == b.samples[k].qd);
+    CHECK(a.samples[k].motor_torque == b.samples[k].motor_torque);
+  }
+  REQUIRE(a.limit_events.size() == b.limit_events.size());
+  for (std::size_t k = 0; k < a.limit_events.size(); ++k) {
+    INFO("event " << k);
+    CHECK(a.limit_events[k].joint == b.limit_events[k].joint);
+    CHECK(a.limit_events[k].upper == b.limit_events[k].upper);
+    CHECK(a.limit_events[k].t == b.limit_events[k].t);
+    CHECK(a.limit_events[k].q == b.limit_events[k].q);
+    CHECK(a.limit_events[k].qd == b.limit_events[k].qd);
+  }
+  CHECK(a.t == b.t);
+  CHECK(a.q == b.q);
+  CHECK(a.qd == b.qd);
+  CHECK(a.stopped_at_limit == b.stopped_at_limit);
+  CHECK(a.stats.steps == b.stats.steps);
+  CHECK(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
+  CHECK(a.stats.root_evaluations == b.stats.root_evaluations);
+  CHECK(a.stats.restarts == b.stats.restarts);
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("FixedStepSimulator gives Simulator's results to the bit for rk4 and semi-implicit Euler",
+                   "[simulation][fixed-step]", rpr_test::D1, rpr_test::D2, rpr_test::D3) {
+  constexpr int N = TestType::scheme;
+  using ModelT = rpr::Model<double, N>;
+  const ModelT model(rpr::example_parameters(N));
+  // Feedback towards a point beyond the limits: the joints hit their stops, bounce, and (restitution 0) come to rest.
+  const rpr::MotorTorqueFunction motor = [](double t, const Vector3d& q, const Vector3d& qd) -> Vector3d {
+    const Vector3d target(0.9, 0.8, -0.7), kp(0.05, 0.02, 0.02), kd(0.005, 0.002, 0.002);
+    return Vector3d(kp.cwiseProduct(target - q) - kd.cwiseProduct(qd) + Vector3d(0.0, 0.0, 0.01 * std::sin(3 * t)));
+  };
+  for (const auto integrator : {rpr::Integrator::rk4, rpr::Integrator::semi_implicit_euler})
+    for (const auto action : {rpr::LimitAction::stop, rpr::LimitAction::bounce})
+      for (const double e : {0.0, 0.5}) {
+        rpr::SimulationOptions o;
+        o.integrator = integrator;
+        o.fixed_step = 7e-4;  // not a divisor of the sample interval
+        o.limits[0].upper = 0.6;
+        o.limits[1] = rpr::JointLimit{-0.2, 0.6};
+        o.limits[2] = rpr::JointLimit{-0.4, 0.9};
+        o.on_limit = action;
+        o.restitution = e;
+        Sim<N> cvode_side(model, o);
+        rpr::FixedStepSimulator<ModelT> fixed(model, o);
+        std::vector<double> steps_a, steps_b;
+        cvode_side.set_step_callback([&](double t, const Vector3d&, const Vector3d&) { steps_a.push_back(t); });
+        fixed.set_step_callback([&](double t, const Vector3d&, const Vector3d&) { steps_b.push_back(t); });
+        const rpr::SimulationResult a = cvode_side.run(0.0, 2.0, kQ0, kQd0, 0.02, motor);
+        const rpr::SimulationResult b = fixed.run(0.0, 2.0, kQ0, kQd0, 0.02, motor);
+        INFO("scheme " << N << " " << rpr::detail::integrator_name(integrator) << " on_limit "
+                       << (action == rpr::LimitAction::stop ? "stop" : "bounce") << " e " << e << ": "
+                       << a.limit_events.size() << " events");
+        CHECK(!a.limit_events.empty());
+        check_same_results(a, b);
+        CHECK(steps_a == steps_b);
+        const std::vector<double> times{0.0, 0.0123, 0.05, 0.0500001, 0.3};
+        check_same_results(cvode_side.run(times, kQ0, kQd0, motor), fixed.run(times, kQ0, kQd0, motor));
+      }
+  // A failing run: the same error, with the same partial result.
+  rpr::SimulationOptions o;
+  o.integrator = rpr::Integrator::rk4;
+  o.max_steps = 10;
+  const auto failure = [&](auto&& sim) {
+    std::optional<rpr::SimulationError> error;
+    try {
+      sim.run(0.0, 1.0, kQ0, kQd0, 1e-3, rpr::zero_torque());
+    } catch (const rpr::SimulationError& e) {
+      error.emplace(e);
+    }
+    REQUIRE(error);
+    return *error;
+  };
+  const rpr::SimulationError ea = failure(Sim<N>(model, o)), eb = failure(rpr::FixedStepSimulator<ModelT>(model, o));
+  CHECK(std::string(ea.what()) == eb.what());
+  CHECK(ea.flag_name() == "RPR_TOO_MUCH_WORK");
+  check_same_results(ea.partial(), eb.partial());
 }
 
 TEST_CASE("the computed-torque controller allocates nothing", "[control]") {

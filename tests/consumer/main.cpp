@@ -1,5 +1,6 @@
-// Built against an installed rpr by .ci/run: computes one inverse-dynamics call and checks its round trip; with
-// rpr::simulation installed, also simulates a short free fall of scheme 2's slide.
+// Built against an installed rpr by .ci/run: computes one inverse-dynamics call and checks its round trip, and
+// simulates a short free fall of scheme 2's slide onto its stop with the fixed-step simulator of rpr::rpr; with
+// rpr::simulation installed, also with CVODE, which must find the same hit.
 #include <rpr/rpr.hpp>
 #ifdef RPR_CONSUMER_SIMULATION
 #include <rpr/simulation.hpp>
@@ -17,13 +18,21 @@ int main() {
   std::printf("rpr %s: tau = (%.6g, %.6g, %.6g), round-trip error %.3g\n", RPR_VERSION_STRING, tau(0), tau(1), tau(2),
               err);
   if (!(err < 1e-9)) return 1;
+  rpr::SimulationOptions fixed;
+  fixed.integrator = rpr::Integrator::rk4;
+  fixed.limits[1].lower = 0.0;
+  rpr::FixedStepSimulator<rpr::Model2d> fixed_sim(model, fixed);
+  const rpr::SimulationResult f = fixed_sim.run(0.0, 5.0, q, qd, 0.1, rpr::zero_torque());
+  std::printf("rpr::FixedStepSimulator: the slide reached its stop at t = %.6f s after %ld steps\n", f.t,
+              f.stats.steps);
+  if (!f.stopped_at_limit || !(f.t > 0 && f.t < 5)) return 1;
 #ifdef RPR_CONSUMER_SIMULATION
   rpr::SimulationOptions options;
   options.limits[1].lower = 0.0;
   rpr::Simulator<rpr::Model2d> sim(model, options);
   const rpr::SimulationResult r = sim.run(0.0, 5.0, q, qd, 0.1, rpr::zero_torque());
   std::printf("rpr::simulation: the slide reached its stop at t = %.6f s after %ld steps\n", r.t, r.stats.steps);
-  if (!r.stopped_at_limit || !(r.t > 0 && r.t < 5)) return 1;
+  if (!r.stopped_at_limit || !(std::abs(r.t - f.t) < 1e-6)) return 1;
 #endif
   return 0;
 }

@@ -1,0 +1,131 @@
+// The fixed-step simulator of rpr::rpr (rpr::FixedStepSimulator through rpr/rpr.hpp alone, no SUNDIALS): energy
+// conservation of a free motion, end-stop hits and elastic bounces of scheme 2's falling slide at their analytic
+// times, and the options it takes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "rpr/rpr.hpp"
+#include "test_support.hpp"
+
+#if defined(SUNDIALS_VERSION_MAJOR) || defined(CV_BDF)
+#error "rpr/rpr.hpp must not include SUNDIALS headers"
+#endif
+
+using rpr::Vector3d;
+
+namespace {
+
+rpr::Parametersd frictionless(int scheme) {
+  rpr::Parametersd p = rpr::example_parameters(scheme);
+  for (auto& d : p.drives) d.viscous = d.coulomb = 0;
+  return p;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("fixed-step simulator: without torque and friction RK4 conserves the total energy",
+                   "[fixed-step-simulator][energy]", rpr_test::D1, rpr_test::D2, rpr_test::D3) {
+  constexpr int N = TestType::scheme;
+  const rpr::Model<double, N> model(frictionless(N));
+  const Vector3d q0(0.3, 0.1, 0.5), qd0(0.8, 0.2, -1.0);
+  const double E0 = rpr::total_energy(model, q0, qd0);
+  const double scale = rpr::kinetic_energy(model, q0, qd0) + std::abs(rpr::potential_energy(model, q0));
+  rpr::SimulationOptions o;
+  o.integrator = rpr::Integrator::rk4;
+  o.fixed_step = 1e-3;
+  rpr::FixedStepSimulator<rpr::Model<double, N>> sim(model, o);
+  const rpr::SimulationResult r = sim.run(0.0, 2.0, q0, qd0, 0.05, rpr::zero_torque());
+  REQUIRE(r.samples.size() == 41);
+  const double T0 = rpr::kinetic_energy(model, q0, qd0);
+  double worst = 0, exchanged = 0;
+  for (const rpr::Sample& s : r.samples) {
+    worst = std::max(worst, std::abs(rpr::total_energy(model, s.q, s.qd) - E0));
+    exchanged = std::max(exchanged, std::abs(rpr::kinetic_energy(model, s.q, s.qd) - T0));
+  }
+  INFO("scheme " << N << ": |E - E0| <= " << worst << ", scale " << scale << ", kinetic energy exchanged "
+                 << exchanged);
+  CHECK(worst / scale < 1e-9);
+  CHECK(exchanged > 1e-2 * scale);  // the arm did move: kinetic and potential energy traded
+  CHECK(r.t == 2.0);
+  CHECK(r.stats.steps == 2000);
+  CHECK(r.stats.rhs_evaluations == 4 * r.stats.steps);
+}
+
+TEST_CASE("fixed-step simulator: scheme 2's slide falls onto its stop and bounces at the analytic times",
+          "[fixed-step-simulator][end-stop]") {
+  // The slide of scheme 2 is vertical: with no friction and no torque it falls with a = g m / (m + I_rho2 n2^2)
+  // whatever the other joints do. From q2 = q20, qd2 = v0 it reaches the lower stop after
+  // t1 = (v0 + v1) / a at the speed v1 = sqrt(v0^2 + 2 a (q20 - lower)); an elastic bounce sends it up at v1 and
+  // back onto the stop 2 v1 / a later. RK4 integrates this quadratic motion exactly up to rounding.
+  const rpr::Parametersd p = frictionless(2);
+  const rpr::Model2d model(p);
+  const double m = p.links[1].mass + p.links[2].mass + p.payload.mass;
+  const double n2 = p.drives[1].gear_ratio;
+  const double a = 9.81 * m / (m + p.drives[1].rotor_inertia * n2 * n2);
+  const double lower = -0.3, q20 = 0.1, v0 = 0.2;
+  const double v1 = std::sqrt(v0 * v0 + 2 * a * (q20 - lower)), t1 = (v0 + v1) / a, t2 = t1 + 2 * v1 / a;
+  const Vector3d q0(0.2, q20, -0.3), qd0(1.0, v0, 0.7);
+
+  rpr::SimulationOptions o;
+  o.integrator = rpr::Integrator::rk4;
+  o.fixed_step = 1e-3;
+  o.limits[1] = rpr::JointLimit{lower, 1.0};
+  o.on_limit = rpr::LimitAction::stop;
+  rpr::FixedStepSimulator<rpr::Model2d> sim(model, o);
+  const rpr::SimulationResult stop = sim.run(0.0, 5.0, q0, qd0, 0.1, rpr::zero_torque());
+  INFO("hit at " << stop.t << ", analytic " << t1);
+  REQUIRE(stop.stopped_at_limit);
+  REQUIRE(stop.limit_events.size() == 1);
+  CHECK(stop.limit_events[0].joint == 1);
+  CHECK(!stop.limit_events[0].upper);
+  CHECK(std::abs(stop.t - t1) < 1e-8);
+  CHECK(stop.limit_events[0].qd(1) == Approx(-v1).epsilon(1e-9));
+  CHECK(stop.q(1) == lower);
+
+  o.on_limit = rpr::LimitAction::bounce;
+  o.restitution = 1.0;
+  sim.set_options(o);
+  const rpr::SimulationResult bounce = sim.run(0.0, t2 + 0.05, q0, qd0, 0.01, rpr::zero_torque());
+  INFO("hits at " << bounce.limit_events[0].t << ", " << bounce.limit_events[1].t << "; analytic " << t1 << ", "
+                  << t2);
+  REQUIRE(bounce.limit_events.size() == 2);
+  CHECK(!bounce.stopped_at_limit);
+  CHECK(bounce.stats.restarts == 2);
+  CHECK(std::abs(bounce.limit_events[0].t - t1) < 1e-8);
+  CHECK(std::abs(bounce.limit_events[1].t - t2) < 1e-8);
+  CHECK(bounce.limit_events[1].qd(1) == Approx(-v1).epsilon(1e-9));  // the elastic bounce kept the speed
+  // Between the hits the slide flies up to lower + v1^2 / (2 a) and back.
+  double apex = lower;
+  for (const rpr::Sample& s : bounce.samples)
+    if (s.t > t1 && s.t < t2) apex = std::max(apex, s.q(1));
+  CHECK(apex == Approx(lower + v1 * v1 / (2 * a)).margin(a * 0.01 * 0.01));
+}
+
+TEST_CASE("fixed-step simulator: rk4 by default, CVODE integrators rejected naming the integrator",
+          "[fixed-step-simulator][validation]") {
+  const rpr::Model1d model(rpr::example_parameters(1));
+  rpr::FixedStepSimulator<rpr::Model1d> sim(model);
+  CHECK(sim.options().integrator == rpr::Integrator::rk4);
+  CHECK(!rpr::FixedStepSimulator<rpr::Model1d>::analytic_jacobian_available());
+  for (const auto integrator : {rpr::Integrator::cvode_bdf, rpr::Integrator::cvode_adams}) {
+    rpr::SimulationOptions o;
+    o.integrator = integrator;
+    try {
+      rpr::FixedStepSimulator<rpr::Model1d> bad(model, o);
+      FAIL("no exception");
+    } catch (const rpr::ParameterError& e) {
+      CHECK(e.field() == "integrator");
+      CHECK(std::string(e.what()).find(rpr::detail::integrator_name(integrator)) != std::string::npos);
+      CHECK(std::string(e.what()).find("rpr::Simulator") != std::string::npos);
+    }
+    CHECK_THROWS_AS(sim.set_options(o), rpr::ParameterError);
+    CHECK(sim.options().integrator == rpr::Integrator::rk4);  // the old options stay
+  }
+  rpr::SimulationOptions euler;
+  euler.integrator = rpr::Integrator::semi_implicit_euler;
+  sim.set_options(euler);
+  CHECK(sim.options().integrator == rpr::Integrator::semi_implicit_euler);
+  CHECK(sim.run(0.0, 0.01, Vector3d::Zero(), Vector3d::Zero(), 0.01, rpr::zero_torque()).samples.size() == 2);
+}
