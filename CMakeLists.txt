@@ -36,10 +36,13 @@ target_include_directories(rpr INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(rpr INTERFACE Eigen3::Eigen Threads::Threads)
 
-# ---- the simulation layer on SUNDIALS CVODE (optional: skipped without SUNDIALS 6) --------------------------------
+# ---- the CVODE simulator on SUNDIALS (optional: skipped without SUNDIALS 6) ----------------------------------------
+# rpr::rpr already has the fixed-step simulator (rpr::FixedStepSimulator, rk4 and semi-implicit Euler, end stops);
+# rpr::simulation adds rpr::Simulator with CVODE BDF and Adams (include/rpr/simulation/cvode).
 find_package(SUNDIALS CONFIG QUIET)
 if(SUNDIALS_FOUND AND SUNDIALS_VERSION VERSION_GREATER_EQUAL 6 AND SUNDIALS_VERSION VERSION_LESS 7)
-  message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found: building rpr::simulation, its tests and example")
+  message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found: building rpr::simulation (the CVODE simulator), its tests "
+                 "and example")
   add_library(rpr_simulation INTERFACE)
   add_library(rpr::simulation ALIAS rpr_simulation)
   set_target_properties(rpr_simulation PROPERTIES EXPORT_NAME simulation)
@@ -48,11 +51,11 @@ if(SUNDIALS_FOUND AND SUNDIALS_VERSION VERSION_GREATER_EQUAL 6 AND SUNDIALS_VERS
   set(RPR_HAVE_SIMULATION ON)
 else()
   if(SUNDIALS_FOUND)
-    message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found, but rpr::simulation needs SUNDIALS 6.x: it is skipped, "
-                   "with its tests and example")
+    message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found, but rpr::simulation (the CVODE simulator) needs "
+                   "SUNDIALS 6.x: it is skipped, with its tests and example; rpr::rpr keeps the fixed-step simulator")
   else()
-    message(STATUS "rpr: SUNDIALS not found (find_package(SUNDIALS CONFIG)): rpr::simulation, its tests and example "
-                   "are skipped")
+    message(STATUS "rpr: SUNDIALS not found (find_package(SUNDIALS CONFIG)): rpr::simulation (the CVODE simulator), "
+                   "its tests and example are skipped; rpr::rpr keeps the fixed-step simulator")
   endif()
   set(RPR_HAVE_SIMULATION OFF)
 endif()
