@@ -108,7 +108,6 @@ TEST_CASE("fixed-step simulator: rk4 by default, CVODE integrators rejected nami
   const rpr::Model1d model(rpr::example_parameters(1));
   rpr::FixedStepSimulator<rpr::Model1d> sim(model);
   CHECK(sim.options().integrator == rpr::Integrator::rk4);
-  CHECK(!rpr::FixedStepSimulator<rpr::Model1d>::analytic_jacobian_available());
   for (const auto integrator : {rpr::Integrator::cvode_bdf, rpr::Integrator::cvode_adams}) {
     rpr::SimulationOptions o;
     o.integrator = integrator;

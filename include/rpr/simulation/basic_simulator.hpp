@@ -21,6 +21,11 @@
 
 namespace rpr {
 
+namespace detail {
+template <class ModelT> class FixedStepEngine;  // fixed_step_simulator.hpp
+template <class ModelT> class CvodeEngine;      // cvode/simulator.hpp
+}  // namespace detail
+
 /// \brief A forward-dynamics simulator of the manipulator \p Engine::model_type on the integrator engine \p Engine:
 /// the interface of rpr::FixedStepSimulator and rpr::Simulator, which are the types to use.
 ///
@@ -141,11 +146,6 @@ template <class Engine> class BasicSimulator {
   /// \brief Replaces the simulated manipulator (e.g. after a grasp changed the payload); nothing is reallocated.
   /// \param model the new model.
   void set_model(const model_type& model) { impl().model = model; }
-
-  /// \brief Whether the engine uses the analytic Jacobian of the right-hand side (forward_dynamics_derivatives) where
-  /// SimulationOptions::analytic_jacobian asks for it: true for Simulator (CVODE BDF); false for FixedStepSimulator,
-  /// whose explicit integrators need no Jacobian.
-  static constexpr bool analytic_jacobian_available() { return Engine::uses_analytic_jacobian; }
 
  private:
   Engine& impl() {

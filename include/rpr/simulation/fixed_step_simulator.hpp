@@ -19,10 +19,6 @@
 
 namespace rpr {
 
-namespace detail {
-template <class ModelT> class FixedStepEngine;
-}  // namespace detail
-
 /// \brief Integrates the forward dynamics of a manipulator of type \p ModelT (rpr::Model<double, N>, N = 1, 2, 3)
 /// from an initial state under a motor-torque function, with joint end stops, on Integrator::rk4 or
 /// Integrator::semi_implicit_euler; needs no SUNDIALS (CMake target rpr::rpr).
@@ -166,7 +162,6 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
 template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
  public:
   static constexpr const char* simulator_name = "rpr::FixedStepSimulator";
-  static constexpr bool uses_analytic_jacobian = false;
 
   /// SimulationOptions{} with the integrator rk4.
   static SimulationOptions default_options() {

@@ -27,10 +27,6 @@
 
 namespace rpr {
 
-namespace detail {
-template <class ModelT> class CvodeEngine;
-}  // namespace detail
-
 /// \brief Integrates the forward dynamics of a manipulator of type \p ModelT (rpr::Model<double, N>, N = 1, 2, 3)
 /// from an initial state under a motor-torque function, with joint end stops, on any Integrator: CVODE BDF or Adams,
 /// or the fixed-step rk4 and semi_implicit_euler (with the results of FixedStepSimulator).
@@ -43,10 +39,14 @@ template <class ModelT> class CvodeEngine;
 /// One Simulator owns its SUNDIALS objects (context, vectors, dense matrix and linear solver or fixed-point solver,
 /// CVODE memory), created once by the constructor or set_options(); every run() restarts them with CVodeReInit, and
 /// nothing is allocated per step or per right-hand-side evaluation. The interface is BasicSimulator's: run(),
-/// options(), set_options(), model(), set_model(), set_step_callback(), analytic_jacobian_available().
+/// options(), set_options(), model(), set_model(), set_step_callback().
 template <class ModelT> class Simulator : public BasicSimulator<detail::CvodeEngine<ModelT>> {
  public:
   using BasicSimulator<detail::CvodeEngine<ModelT>>::BasicSimulator;
+
+  /// \brief Whether CVODE BDF gets the analytic Jacobian of the right-hand side (forward_dynamics_derivatives plus
+  /// difference quotients of the control) where SimulationOptions::analytic_jacobian asks for it: always.
+  static constexpr bool analytic_jacobian_available() { return true; }
 };
 
 namespace detail {
@@ -73,7 +73,6 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
   using Core::rhs_not_finite_t;
 
   static constexpr const char* simulator_name = "rpr::Simulator";
-  static constexpr bool uses_analytic_jacobian = true;
 
   /// SimulationOptions{}: CVODE BDF.
   static SimulationOptions default_options() { return SimulationOptions{}; }
