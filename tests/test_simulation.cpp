@@ -612,7 +612,7 @@ TEMPLATE_TEST_CASE("the analytic state Jacobian, control by difference quotients
   std::mt19937 rng(3 + N);
   for (int k = 0; k < 5; ++k) {
     const State s = random_state(rng);
-    // The partials of forward dynamics at fixed tau by autodiff (what derivatives.hpp will provide).
+    // The partials of forward dynamics at fixed tau by autodiff, independently of forward_dynamics_derivatives.
     const Vector3d tau = tau_of(0.0, s.q, s.qd);
     Eigen::Matrix<AD, 3, 1> qa, qda;
     for (int i = 0; i < 3; ++i) {

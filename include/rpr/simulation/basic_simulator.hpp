@@ -39,7 +39,7 @@ template <class Engine> class BasicSimulator {
   /// The simulated manipulator's type, rpr::Model<double, N>.
   using model_type = typename Engine::model_type;
   /// Called at every accepted internal step with (t, q, qd).
-  using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;
+  using StepCallback = typename Engine::StepCallback;
 
   /// \brief A simulator of \p model (copied) with \p options.
   /// \param model the manipulator.

@@ -157,7 +157,7 @@ template <class ModelT> class SimulationCore {
   using Vector6 = Vector6d;
   using RootValues = std::array<double, 6>;  ///< g of each end-stop slot
   using RootMask = std::array<bool, 6>;      ///< a flag per end-stop slot
-  using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;
+  using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;  ///< (t, q, qd)
 
   explicit SimulationCore(const ModelT& m) : model(m) {}
   SimulationCore(const SimulationCore&) = delete;

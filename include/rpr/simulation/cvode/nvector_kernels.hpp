@@ -6,7 +6,7 @@
 /// operations (linear sums, weighted RMS norms, the error weights) for one or two right-hand sides of ~60 ns. Where
 /// the SUNDIALS library was built without optimisation (Debian 12's libsundials 6.4.1+dfsg1-3 is: its loops keep their
 /// counters in memory), those calls are most of the step's time. The vectors stay SUNDIALS serial vectors (same
-/// content, same ID, so SUNLinSol_Dense and N_VGetArrayPointer work as before); only the function pointers of the
+/// content, same ID, so SUNLinSol_Dense and N_VGetArrayPointer work unchanged); only the function pointers of the
 /// operations below are replaced, and every clone CVODE makes copies them.
 ///
 /// Each kernel computes exactly what the serial implementation of SUNDIALS 6 computes, with the same special cases
@@ -22,6 +22,12 @@
 namespace rpr {
 namespace detail {
 namespace sun {
+
+/// \brief Puts the kernels below into the operation table of the serial vector \p v (and so of its clones).
+/// \param v a vector made by N_VNew_Serial.
+inline void use_rpr_vector_kernels(N_Vector v);
+
+/// The kernels, one per N_Vector operation they replace.
 namespace nvk {
 
 using Real = sunrealtype;
@@ -255,8 +261,6 @@ inline int scale_add_multi(int nvec, Real* a, N_Vector x, N_Vector* Y, N_Vector*
 
 }  // namespace nvk
 
-/// \brief Puts the kernels above into the operation table of the serial vector \p v (and so of its clones).
-/// \param v a vector made by N_VNew_Serial.
 inline void use_rpr_vector_kernels(N_Vector v) {
   N_Vector_Ops o = v->ops;
   o->nvlinearsum = nvk::linear_sum;
