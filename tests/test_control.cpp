@@ -2,7 +2,6 @@
 // reference; driving a plant of its own model (simulated by rpr::FixedStepSimulator) the tracking error of each joint
 // follows e'' + kd e' + kp e = 0; with a wrong model it does not; bad gains are rejected by name.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 

@@ -2,7 +2,6 @@
 // conservation of a free motion, end-stop hits and elastic bounces of scheme 2's falling slide at their analytic
 // times, and the options it takes.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <string>
 
@@ -88,8 +87,7 @@ TEST_CASE("fixed-step simulator: scheme 2's slide falls onto its stop and bounce
   o.restitution = 1.0;
   sim.set_options(o);
   const rpr::SimulationResult bounce = sim.run(0.0, t2 + 0.05, q0, qd0, 0.01, rpr::zero_torque());
-  INFO("hits at " << bounce.limit_events[0].t << ", " << bounce.limit_events[1].t << "; analytic " << t1 << ", "
-                  << t2);
+  INFO("hits at " << bounce.limit_events[0].t << ", " << bounce.limit_events[1].t << "; analytic " << t1 << ", " << t2);
   REQUIRE(bounce.limit_events.size() == 2);
   CHECK(!bounce.stopped_at_limit);
   CHECK(bounce.stats.restarts == 2);

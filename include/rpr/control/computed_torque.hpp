@@ -48,8 +48,8 @@ template <class ModelT> class ComputedTorque {
   /// \param q_ref reference joint positions.
   /// \param qd_ref reference joint velocities.
   /// \param qdd_ref reference joint accelerations.
-  Vector3s commanded_acceleration(const Vector3s& q, const Vector3s& qd, const Vector3s& q_ref,
-                                  const Vector3s& qd_ref, const Vector3s& qdd_ref) const;
+  Vector3s commanded_acceleration(const Vector3s& q, const Vector3s& qd, const Vector3s& q_ref, const Vector3s& qd_ref,
+                                  const Vector3s& qdd_ref) const;
 
   /// \brief The joint-side generalized forces \f$\tau\f$ = inverse_dynamics(model, q, qd, qdd_cmd, friction)
   /// (torques [N m] for joints 1 and 3, force [N] for joint 2).

@@ -50,8 +50,7 @@ template <class Engine> class BasicSimulator {
 
   /// \brief A new simulator with the model, options and step callback of \p other (its own engine).
   /// \param other the simulator to copy.
-  BasicSimulator(const BasicSimulator& other)
-      : impl_(std::make_unique<Engine>(other.impl().model, other.impl().opt)) {
+  BasicSimulator(const BasicSimulator& other) : impl_(std::make_unique<Engine>(other.impl().model, other.impl().opt)) {
     impl_->step_cb = other.impl().step_cb;
   }
   /// \brief Replaces this simulator by a copy of \p other.
@@ -121,8 +120,8 @@ template <class Engine> class BasicSimulator {
   /// \param qd0 initial joint velocities at times[0].
   /// \param motor motor torques M_D(t, q, qd) [N m].
   /// \param result overwritten with the outcome (on a SimulationError: the partial result).
-  void run(const std::vector<double>& times, const Vector3d& q0, const Vector3d& qd0,
-           const MotorTorqueFunction& motor, SimulationResult& result) {
+  void run(const std::vector<double>& times, const Vector3d& q0, const Vector3d& qd0, const MotorTorqueFunction& motor,
+           SimulationResult& result) {
     impl().run(detail::output_list(times), q0, qd0, motor, result);
   }
 

@@ -77,8 +77,8 @@ inline OutputTimes output_grid(double t0, double t_end, double dt_out) {
 /// \param times at least two finite, strictly increasing times [s]; the first one is the start time.
 inline OutputTimes output_list(const std::vector<double>& times) {
   if (times.size() < 2)
-    throw ParameterError("times", "needs at least two entries, the start and an end time (got " +
-                                      std::to_string(times.size()) + ")");
+    throw ParameterError(
+        "times", "needs at least two entries, the start and an end time (got " + std::to_string(times.size()) + ")");
   for (std::size_t k = 0; k < times.size(); ++k) {
     require_finite(times[k], "times[" + std::to_string(k) + "]");
     if (k > 0 && !(times[k] > times[k - 1]))
@@ -91,9 +91,10 @@ inline OutputTimes output_list(const std::vector<double>& times) {
 
 /// \brief The 6x6 Jacobian of \f$\dot x = (\dot q, \ddot q)\f$ from the partials of the accelerations:
 /// \f[ \frac{\partial \dot x}{\partial x} = \begin{bmatrix} 0 & I \\ A & B \end{bmatrix},\quad
-///     A = \frac{\partial \ddot q}{\partial q} + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial q},
-///     \quad B = \frac{\partial \ddot q}{\partial \dot q} + \frac{\partial \ddot q}{\partial \tau}
-///     \frac{\partial \tau}{\partial \dot q} \f]
+///     A = \frac{\partial \ddot q}{\partial q}
+///       + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial q},\quad
+///     B = \frac{\partial \ddot q}{\partial \dot q}
+///       + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial \dot q} \f]
 /// \param qdd_q \f$\partial\ddot q/\partial q\f$ at fixed tau (forward_dynamics_derivatives' d_dq).
 /// \param qdd_qd \f$\partial\ddot q/\partial\dot q\f$ at fixed tau (d_dqd).
 /// \param qdd_tau \f$\partial\ddot q/\partial\tau = M^{-1}\f$ (DynamicsDerivatives::d_dthird).
@@ -155,9 +156,12 @@ template <class ModelT> class SimulationCore {
   static constexpr int N = ModelT::scheme;
   using Cause = SimulationError::Cause;
   using Vector6 = Vector6d;
-  using RootValues = std::array<double, 6>;  ///< g of each end-stop slot
-  using RootMask = std::array<bool, 6>;      ///< a flag per end-stop slot
-  using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;  ///< (t, q, qd)
+  /// g of each end-stop slot.
+  using RootValues = std::array<double, 6>;
+  /// A flag per end-stop slot.
+  using RootMask = std::array<bool, 6>;
+  /// Called with (t, q, qd) after every accepted step.
+  using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;
 
   explicit SimulationCore(const ModelT& m) : model(m) {}
   SimulationCore(const SimulationCore&) = delete;
@@ -275,8 +279,8 @@ template <class ModelT> class SimulationCore {
       return false;
     }
     if (!m.allFinite()) {
-      record_failure(Cause::motor_callback_non_finite, "the motor torque callback returned a non-finite value",
-                     nullptr, t, &m);
+      record_failure(Cause::motor_callback_non_finite, "the motor torque callback returned a non-finite value", nullptr,
+                     t, &m);
       return false;
     }
     return true;
@@ -513,12 +517,18 @@ template <class ModelT> class SimulationCore {
   /// The rpr flag name of a failure outside CVODE, e.g. "RPR_TOO_MUCH_WORK".
   static const char* rpr_flag(Cause c) {
     switch (c) {
-      case Cause::motor_callback_threw: return "RPR_MOTOR_CALLBACK_THREW";
-      case Cause::motor_callback_non_finite: return "RPR_MOTOR_CALLBACK_NON_FINITE";
-      case Cause::step_callback_threw: return "RPR_STEP_CALLBACK_THREW";
-      case Cause::non_finite_state: return "RPR_NON_FINITE_STATE";
-      case Cause::too_much_work: return "RPR_TOO_MUCH_WORK";
-      case Cause::solver: break;
+      case Cause::motor_callback_threw:
+        return "RPR_MOTOR_CALLBACK_THREW";
+      case Cause::motor_callback_non_finite:
+        return "RPR_MOTOR_CALLBACK_NON_FINITE";
+      case Cause::step_callback_threw:
+        return "RPR_STEP_CALLBACK_THREW";
+      case Cause::non_finite_state:
+        return "RPR_NON_FINITE_STATE";
+      case Cause::too_much_work:
+        return "RPR_TOO_MUCH_WORK";
+      case Cause::solver:
+        break;
     }
     return "RPR_SOLVER_FAILURE";
   }

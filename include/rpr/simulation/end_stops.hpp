@@ -89,8 +89,7 @@ inline Matrix3d held_mass_matrix(Matrix3d M, const HeldJoints& held) {
 
 template <int N>
 Vector3d held_forward_dynamics(const Model<double, N>& model, const Vector3d& q, const Vector3d& qd,
-                               const Vector3d& tau, FrictionSign mode, const HeldJoints& held,
-                               Vector3d* reaction) {
+                               const Vector3d& tau, FrictionSign mode, const HeldJoints& held, Vector3d* reaction) {
   if (!detail::any_held(held)) {
     if (reaction != nullptr) reaction->setZero();
     return forward_dynamics(model, q, qd, tau, mode);

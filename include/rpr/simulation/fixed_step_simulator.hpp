@@ -48,8 +48,8 @@ int fixed_step(SimulationCore<ModelT>& c, double t, const Vector6d& x, double h,
   const auto f = [&c](double tt, const Vector6d& xx, Vector6d& xd) {
     return c.derivative(tt, xx.data(), xd.data(), nullptr);
   };
-  const int s = c.opt.integrator == Integrator::rk4 ? rk4_step(f, t, x, h, out)
-                                                    : semi_implicit_euler_step(f, t, x, h, out);
+  const int s =
+      c.opt.integrator == Integrator::rk4 ? rk4_step(f, t, x, h, out) : semi_implicit_euler_step(f, t, x, h, out);
   if (s == 0 && !out.allFinite()) return c.not_finite(t + h);
   return s;
 }

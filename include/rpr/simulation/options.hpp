@@ -10,8 +10,8 @@
 #include <limits>
 #include <string>
 
-#include "rpr/core/errors.hpp"
 #include "rpr/algorithm/friction.hpp"
+#include "rpr/core/errors.hpp"
 #include "rpr/model/validation.hpp"
 
 namespace rpr {
@@ -81,10 +81,14 @@ namespace detail {
 /// The name of an integrator as the options and the tool spell it, e.g. "cvode_bdf".
 inline std::string integrator_name(Integrator i) {
   switch (i) {
-    case Integrator::cvode_bdf: return "cvode_bdf";
-    case Integrator::cvode_adams: return "cvode_adams";
-    case Integrator::rk4: return "rk4";
-    case Integrator::semi_implicit_euler: return "semi_implicit_euler";
+    case Integrator::cvode_bdf:
+      return "cvode_bdf";
+    case Integrator::cvode_adams:
+      return "cvode_adams";
+    case Integrator::rk4:
+      return "rk4";
+    case Integrator::semi_implicit_euler:
+      return "semi_implicit_euler";
   }
   return "unknown";
 }
@@ -106,8 +110,10 @@ inline void validate(const SimulationOptions& o) {
     case Integrator::cvode_bdf:
     case Integrator::cvode_adams:
     case Integrator::rk4:
-    case Integrator::semi_implicit_euler: break;
-    default: throw ParameterError("integrator", "is not one of the Integrator values");
+    case Integrator::semi_implicit_euler:
+      break;
+    default:
+      throw ParameterError("integrator", "is not one of the Integrator values");
   }
   detail::require_positive(o.rtol, "rtol");
   for (int i = 0; i < 6; ++i) detail::require_positive(o.atol(i), "atol[" + std::to_string(i) + "]");
@@ -120,21 +126,25 @@ inline void validate(const SimulationOptions& o) {
   detail::require_positive(o.fixed_step, "fixed_step");
   switch (o.friction) {
     case FrictionSign::exact:
-    case FrictionSign::smooth: break;
-    default: throw ParameterError("friction", "is not one of the FrictionSign values");
+    case FrictionSign::smooth:
+      break;
+    default:
+      throw ParameterError("friction", "is not one of the FrictionSign values");
   }
   for (int j = 0; j < 3; ++j) {
     const JointLimit& l = o.limits[j];
     const std::string f = "limits[" + std::to_string(j) + "]";
     if (std::isnan(l.lower) || std::isnan(l.upper)) throw ParameterError(f, "a bound is NaN");
     if (!(l.lower < l.upper))
-      throw ParameterError(f, "lower must be < upper (got " + format_number(l.lower) + ", " +
-                                  format_number(l.upper) + ")");
+      throw ParameterError(
+          f, "lower must be < upper (got " + format_number(l.lower) + ", " + format_number(l.upper) + ")");
   }
   switch (o.on_limit) {
     case LimitAction::stop:
-    case LimitAction::bounce: break;
-    default: throw ParameterError("on_limit", "is not one of the LimitAction values");
+    case LimitAction::bounce:
+      break;
+    default:
+      throw ParameterError("on_limit", "is not one of the LimitAction values");
   }
   detail::require_finite(o.restitution, "restitution");
   if (!(o.restitution >= 0 && o.restitution <= 1))

@@ -40,9 +40,9 @@ inline MotorTorqueFunction constant_torque(const Vector3d& motor) {
 
 /// \brief The state at one output time, and the motor torque applied there.
 struct Sample {
-  double t;              ///< time [s]
-  Vector3d q, qd;        ///< joint positions and velocities
-  Vector3d motor_torque; ///< M_D(t, q, qd) [N m], motor side
+  double t;               ///< time [s]
+  Vector3d q, qd;         ///< joint positions and velocities
+  Vector3d motor_torque;  ///< M_D(t, q, qd) [N m], motor side
 };
 
 /// \brief Work done by one run, summed over the restarts that end-stop events cause.
@@ -60,17 +60,17 @@ struct SimulationStats {
 
 /// \brief A joint reaching one of its limits.
 struct LimitEvent {
-  int joint;        ///< 0, 1, 2 for joints 1, 2, 3
-  bool upper;       ///< the upper limit (else the lower one)
-  double t;         ///< time of the hit [s]
-  Vector3d q, qd;   ///< the state at the hit, velocities before the impact
+  int joint;       ///< 0, 1, 2 for joints 1, 2, 3
+  bool upper;      ///< the upper limit (else the lower one)
+  double t;        ///< time of the hit [s]
+  Vector3d q, qd;  ///< the state at the hit, velocities before the impact
 };
 
 /// \brief The outcome of a simulation run (Simulator::run, FixedStepSimulator::run).
 struct SimulationResult {
   /// The requested output times, in order; after an end-stop LimitAction::stop one more sample at the hit.
   std::vector<Sample> samples;
-  double t = 0;          ///< time reached: the end time, or the hit under LimitAction::stop
+  double t = 0;  ///< time reached: the end time, or the hit under LimitAction::stop
   Vector3d q{Vector3d::Zero()}, qd{Vector3d::Zero()};  ///< state at t
   SimulationStats stats;
   /// Every end-stop hit, in time order (impacts under LimitAction::bounce, the one hit under stop).

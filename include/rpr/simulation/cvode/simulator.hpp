@@ -57,9 +57,6 @@ namespace detail {
 template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
  public:
   using Core = SimulationCore<ModelT>;
-  using typename Core::Cause;
-  using typename Core::RootMask;
-  using typename Core::Vector6;
   using Core::base;
   using Core::failed;
   using Core::failure_cause;
@@ -71,6 +68,9 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
   using Core::opt;
   using Core::rhs_not_finite;
   using Core::rhs_not_finite_t;
+  using typename Core::Cause;
+  using typename Core::RootMask;
+  using typename Core::Vector6;
 
   static constexpr const char* simulator_name = "rpr::Simulator";
 
@@ -209,8 +209,8 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
   }
 
   /// SUNDenseMatrix: column-major, leading dimension 6, as analytic_jacobian() writes it.
-  static int jacobian_callback(sunrealtype t, N_Vector yv, N_Vector /*fy*/, SUNMatrix Jm, void* user,
-                               N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
+  static int jacobian_callback(sunrealtype t, N_Vector yv, N_Vector /*fy*/, SUNMatrix Jm, void* user, N_Vector /*tmp1*/,
+                               N_Vector /*tmp2*/, N_Vector /*tmp3*/) noexcept {
     return static_cast<CvodeEngine*>(user)->analytic_jacobian(t, N_VGetArrayPointer(yv), SUNDenseMatrix_Data(Jm));
   }
 
