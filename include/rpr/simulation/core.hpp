@@ -516,20 +516,15 @@ template <class ModelT> class SimulationCore {
 
   /// The rpr flag name of a failure outside CVODE, e.g. "RPR_TOO_MUCH_WORK".
   static const char* rpr_flag(Cause c) {
-    switch (c) {
-      case Cause::motor_callback_threw:
-        return "RPR_MOTOR_CALLBACK_THREW";
-      case Cause::motor_callback_non_finite:
-        return "RPR_MOTOR_CALLBACK_NON_FINITE";
-      case Cause::step_callback_threw:
-        return "RPR_STEP_CALLBACK_THREW";
-      case Cause::non_finite_state:
-        return "RPR_NON_FINITE_STATE";
-      case Cause::too_much_work:
-        return "RPR_TOO_MUCH_WORK";
-      case Cause::solver:
-        break;
-    }
+    static constexpr std::pair<Cause, const char*> names[] = {
+        {Cause::too_much_work, "RPR_TOO_MUCH_WORK"},
+        {Cause::motor_callback_threw, "RPR_MOTOR_CALLBACK_THREW"},
+        {Cause::motor_callback_non_finite, "RPR_MOTOR_CALLBACK_NON_FINITE"},
+        {Cause::step_callback_threw, "RPR_STEP_CALLBACK_THREW"},
+        {Cause::non_finite_state, "RPR_NON_FINITE_STATE"},
+    };
+    for (const auto& n : names)
+      if (n.first == c) return n.second;
     return "RPR_SOLVER_FAILURE";
   }
 
