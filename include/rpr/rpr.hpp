@@ -16,6 +16,14 @@
 #include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/algorithm/regressor.hpp"
 #include "rpr/batch/batch.hpp"
+
+#include "rpr/control/computed_torque.hpp"
+
+#include "rpr/simulation/end_stops.hpp"
+#include "rpr/simulation/fixed_step.hpp"
+#include "rpr/simulation/fixed_step_simulator.hpp"
+#include "rpr/simulation/options.hpp"
+#include "rpr/simulation/result.hpp"
 #include "rpr/core/errors.hpp"
 #include "rpr/core/format.hpp"
 #include "rpr/core/scalar.hpp"

@@ -1,4 +1,4 @@
-/// \file simulation_options.hpp
+/// \file options.hpp
 /// \brief What a forward-dynamics simulation is asked to do: the integrator, its tolerances and steps, the friction
 /// model, and the joint end stops (docs/simulation.md).
 ///
@@ -10,13 +10,14 @@
 #include <limits>
 #include <string>
 
-#include "rpr/core/errors.hpp"
 #include "rpr/algorithm/friction.hpp"
+#include "rpr/core/errors.hpp"
 #include "rpr/model/validation.hpp"
 
 namespace rpr {
 
-/// \brief The time integrator of a Simulator.
+/// \brief The time integrator of a simulation: rpr::Simulator runs all four, rpr::FixedStepSimulator (no SUNDIALS)
+/// the fixed-step ones, rk4 and semi_implicit_euler.
 enum class Integrator {
   cvode_bdf,            ///< CVODE, variable-order BDF (orders 1-5), Newton iteration with a dense linear solver
   cvode_adams,          ///< CVODE, variable-order Adams-Moulton (orders 1-12), fixed-point (functional) iteration
@@ -37,7 +38,7 @@ struct JointLimit {
   double upper = +std::numeric_limits<double>::infinity();
 };
 
-/// \brief Everything a Simulator can be told; the defaults are a good start (docs/simulation.md, "Options").
+/// \brief Everything a simulator can be told; the defaults are a good start (docs/simulation.md, "Options").
 struct SimulationOptions {
   Integrator integrator = Integrator::cvode_bdf;
   /// Relative tolerance of the CVODE local error test (> 0).
@@ -67,9 +68,6 @@ struct SimulationOptions {
   /// Coefficient of restitution e of an end-stop impact under LimitAction::bounce, in [0, 1]:
   /// the joint's velocity leaves the stop at -e times its velocity of approach.
   double restitution = 0.0;
-
-  // ---- additions to the interface ----------------------------------------------------------------------
-
   /// LimitAction::bounce: a joint that leaves an impact slower than this (always when restitution = 0) comes to rest
   /// against its stop and stays there while the stop pushes (docs/simulation.md, "End stops") [rad/s or m/s] (>= 0).
   double rest_velocity = 1e-4;
@@ -80,16 +78,22 @@ struct SimulationOptions {
 
 namespace detail {
 
+/// The name of an integrator as the options and the tool spell it, e.g. "cvode_bdf".
 inline std::string integrator_name(Integrator i) {
   switch (i) {
-    case Integrator::cvode_bdf: return "cvode_bdf";
-    case Integrator::cvode_adams: return "cvode_adams";
-    case Integrator::rk4: return "rk4";
-    case Integrator::semi_implicit_euler: return "semi_implicit_euler";
+    case Integrator::cvode_bdf:
+      return "cvode_bdf";
+    case Integrator::cvode_adams:
+      return "cvode_adams";
+    case Integrator::rk4:
+      return "rk4";
+    case Integrator::semi_implicit_euler:
+      return "semi_implicit_euler";
   }
   return "unknown";
 }
 
+/// Whether the integrator is one of CVODE's (needs rpr::Simulator and SUNDIALS).
 inline bool is_cvode(Integrator i) { return i == Integrator::cvode_bdf || i == Integrator::cvode_adams; }
 
 }  // namespace detail
@@ -106,8 +110,10 @@ inline void validate(const SimulationOptions& o) {
     case Integrator::cvode_bdf:
     case Integrator::cvode_adams:
     case Integrator::rk4:
-    case Integrator::semi_implicit_euler: break;
-    default: throw ParameterError("integrator", "is not one of the Integrator values");
+    case Integrator::semi_implicit_euler:
+      break;
+    default:
+      throw ParameterError("integrator", "is not one of the Integrator values");
   }
   detail::require_positive(o.rtol, "rtol");
   for (int i = 0; i < 6; ++i) detail::require_positive(o.atol(i), "atol[" + std::to_string(i) + "]");
@@ -120,21 +126,25 @@ inline void validate(const SimulationOptions& o) {
   detail::require_positive(o.fixed_step, "fixed_step");
   switch (o.friction) {
     case FrictionSign::exact:
-    case FrictionSign::smooth: break;
-    default: throw ParameterError("friction", "is not one of the FrictionSign values");
+    case FrictionSign::smooth:
+      break;
+    default:
+      throw ParameterError("friction", "is not one of the FrictionSign values");
   }
   for (int j = 0; j < 3; ++j) {
     const JointLimit& l = o.limits[j];
     const std::string f = "limits[" + std::to_string(j) + "]";
     if (std::isnan(l.lower) || std::isnan(l.upper)) throw ParameterError(f, "a bound is NaN");
     if (!(l.lower < l.upper))
-      throw ParameterError(f, "lower must be < upper (got " + format_number(l.lower) + ", " +
-                                  format_number(l.upper) + ")");
+      throw ParameterError(
+          f, "lower must be < upper (got " + format_number(l.lower) + ", " + format_number(l.upper) + ")");
   }
   switch (o.on_limit) {
     case LimitAction::stop:
-    case LimitAction::bounce: break;
-    default: throw ParameterError("on_limit", "is not one of the LimitAction values");
+    case LimitAction::bounce:
+      break;
+    default:
+      throw ParameterError("on_limit", "is not one of the LimitAction values");
   }
   detail::require_finite(o.restitution, "restitution");
   if (!(o.restitution >= 0 && o.restitution <= 1))
