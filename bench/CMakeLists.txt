@@ -1,10 +1,15 @@
 # rpr_bench: Google Benchmark executable (docs/benchmarks.md). Not a test: ctest does not run it.
-add_executable(rpr_bench rpr_bench.cpp)
-target_link_libraries(rpr_bench PRIVATE rpr::rpr rpr_project_flags benchmark::benchmark)
+# -DRPR_NATIVE=ON compiles it with -march=native (rpr_native_flags).
+add_executable(rpr_bench rpr_bench.cpp batch_bench.cpp)
+target_link_libraries(rpr_bench PRIVATE rpr::rpr rpr_project_flags rpr_native_flags benchmark::benchmark)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _rpr_build_type)
+set(_rpr_bench_flags "${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_rpr_build_type}}")
+if(RPR_NATIVE)
+  string(APPEND _rpr_bench_flags " -march=native")
+endif()
 target_compile_definitions(rpr_bench PRIVATE
   RPR_BENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
-  RPR_BENCH_BUILD_FLAGS="${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_rpr_build_type}}")
+  RPR_BENCH_BUILD_FLAGS="${_rpr_bench_flags}")
 
 if(RPR_BENCH_PINOCCHIO)
   # Header-only use of Pinocchio (e.g. the PyPI wheel `pin`: -DCMAKE_PREFIX_PATH=$(python3 -m cmeel cmake)).
@@ -17,7 +22,7 @@ if(RPR_BENCH_PINOCCHIO)
   target_compile_definitions(rpr_bench PRIVATE RPR_BENCH_PINOCCHIO)
 endif()
 
-# The simulation benchmarks (issues #3 and #8) need rpr::simulation, i.e. SUNDIALS 6.
+# The simulation benchmarks (tracking and free motion) need rpr::simulation, i.e. SUNDIALS 6.
 if(TARGET rpr::simulation)
   target_sources(rpr_bench PRIVATE simulation_bench.cpp)
   target_link_libraries(rpr_bench PRIVATE rpr::simulation)

@@ -1,5 +1,6 @@
-// The MuJoCo half of rpr_bench (built with -DRPR_BENCH_MUJOCO=ON): MuJoCo's RK4 on the free-motion case of issue #8,
-// against the reference final states of bench/simulation_bench.cpp. Only bench/mujoco_bench.cpp includes mujoco.h.
+// The MuJoCo half of rpr_bench (built with -DRPR_BENCH_MUJOCO=ON): MuJoCo's RK4 on the free-motion case
+// (bench/simulation_cases.hpp), against the reference final states of bench/simulation_bench.cpp. Only
+// bench/mujoco_bench.cpp includes mujoco.h.
 #pragma once
 
 #include <functional>

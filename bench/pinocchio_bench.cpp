@@ -38,38 +38,38 @@ std::array<double, 10> pack(const rpr::RigidBodyd& b) {
   return {b.mass, b.com.x(), b.com.y(), b.com.z(), e[0], e[1], e[2], e[3], e[4], e[5]};
 }
 
-void rnea_loop(benchmark::State& st, const PinocchioCase& c) {
-  pinocchio::Data data(c.model);  // once, outside the timed loop
+/// The timed loop shared by the Pinocchio benchmarks: f(data, state) on a new state every iteration, with one
+/// pinocchio::Data allocated once, outside the timed loop.
+template <typename F> void cycle(benchmark::State& st, const PinocchioCase& c, F f) {
+  pinocchio::Data data(c.model);
   std::size_t i = 0;
   for (auto _ : st) {
-    const State& s = c.states[i];
-    Eigen::Vector3d tau = pinocchio::rnea(c.model, data, s.q, s.qd, s.qdd) + c.friction(s.qd);
-    benchmark::DoNotOptimize(tau);
+    f(data, c.states[i]);
     i = (i + 1) & (kStates - 1);
   }
+}
+
+void rnea_loop(benchmark::State& st, const PinocchioCase& c) {
+  cycle(st, c, [&c](pinocchio::Data& data, const State& s) {
+    Eigen::Vector3d tau = pinocchio::rnea(c.model, data, s.q, s.qd, s.qdd) + c.friction(s.qd);
+    benchmark::DoNotOptimize(tau);
+  });
 }
 
 void aba_loop(benchmark::State& st, const PinocchioCase& c) {
-  pinocchio::Data data(c.model);
-  std::size_t i = 0;
-  for (auto _ : st) {
-    const State& s = c.states[i];
+  cycle(st, c, [&c](pinocchio::Data& data, const State& s) {
     const Eigen::Vector3d u = s.tau - c.friction(s.qd);
     Eigen::Vector3d qdd = pinocchio::aba(c.model, data, s.q, s.qd, u);
     benchmark::DoNotOptimize(qdd);
-    i = (i + 1) & (kStates - 1);
-  }
+  });
 }
 
 void crba_loop(benchmark::State& st, const PinocchioCase& c) {
-  pinocchio::Data data(c.model);
-  std::size_t i = 0;
-  for (auto _ : st) {
-    pinocchio::crba(c.model, data, c.states[i].q);
+  cycle(st, c, [&c](pinocchio::Data& data, const State& s) {
+    pinocchio::crba(c.model, data, s.q);
     benchmark::DoNotOptimize(data.M);
     benchmark::ClobberMemory();
-    i = (i + 1) & (kStates - 1);
-  }
+  });
 }
 
 }  // namespace

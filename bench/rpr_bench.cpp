@@ -13,11 +13,14 @@
 //   rpr/inverse_dynamics_trajectory/schemeN  inverse dynamics along a 100 000-sample trajectory, keeping the peak
 //                                            and the sum of squares of every joint force (drive sizing); items = states
 //   pinocchio/{rnea,aba,crba}/schemeN        see bench/pinocchio_bench.cpp
+//   rpr/batch_{inverse,forward}_dynamics/..., rpr/scalar_loop_{inverse,forward}_dynamics/...
+//                                            batches of 10 000 states against the per-state loop; items = states;
+//                                            see bench/batch_bench.cpp
 //   rpr/simulation/..., rpr/free_motion/..., mujoco/rk4_free_motion/...
 //                                            simulations (with SUNDIALS; MuJoCo with -DRPR_BENCH_MUJOCO=ON), see
 //                                            bench/simulation_bench.cpp
-// Every loop cycles through a table of random states (bench/bench_states.hpp: RPR_BENCH_STATES, 1024 by default);
-// results go to DoNotOptimize.
+// Every per-call loop cycles through a table of random states (bench/bench_states.hpp: RPR_BENCH_STATES, 1024 by
+// default); results go to DoNotOptimize.
 // docs/benchmarks.md has the figures and how to reproduce them; tools/bench_ratios.py makes the ratio table.
 #include <benchmark/benchmark.h>
 
@@ -31,6 +34,7 @@
 
 #include <rpr/rpr.hpp>
 
+#include "batch_side.hpp"
 #include "bench_states.hpp"
 #ifdef RPR_BENCH_PINOCCHIO
 #include "pinocchio_side.hpp"
@@ -192,6 +196,7 @@ int main(int argc, char** argv) {
   register_scheme<1>();
   register_scheme<2>();
   register_scheme<3>();
+  for (benchmark::internal::Benchmark* b : rpr_bench::register_batch_benchmarks()) with_stats(b);
 #ifdef RPR_BENCH_MUJOCO
   benchmark::AddCustomContext("mujoco_version", rpr_bench::mujoco_version());
 #endif

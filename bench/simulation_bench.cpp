@@ -1,11 +1,11 @@
 // The simulation benchmarks of rpr_bench (docs/benchmarks.md, "Simulation benchmarks").
 //
-// Issue #3 (tracking case, 10 s, friction on; bench/simulation_cases.hpp), N = 1, 2, 3, r = 1e-6, 1e-10:
+// Tracking case (10 s, friction on; bench/simulation_cases.hpp), N = 1, 2, 3, r = 1e-6, 1e-10:
 //   rpr/simulation/schemeN/cvode_bdf/rtolR            CVODE BDF at rtol = atol = r
 //   rpr/simulation/schemeN/cvode_adams/rtolR          CVODE Adams at rtol = atol = r
 //   rpr/simulation/schemeN/rk4/error_of_cvode_M_rtolR RK4 at the largest step (dividing 10 s evenly) whose final-state
 //                                                     error is at most that of the CVODE run M at r
-// Issue #8 (free motion, 2 s), e = 1e-6, 1e-10:
+// Free motion (2 s), e = 1e-6, 1e-10:
 //   rpr/free_motion/schemeN/errE                      rpr's fastest way to a final-state error <= e (one of the three
 //                                                     below, chosen by timing them at set-up)
 //   rpr/free_motion/schemeN/errE/{rk4,cvode_adams,cvode_bdf}  each method at its cheapest setting reaching e
@@ -304,7 +304,7 @@ std::unique_ptr<CaseRunner> make_tracking_runner(int scheme) {
 
 void register_simulation_benchmarks(int scheme) {
   const std::string n = "/scheme" + std::to_string(scheme);
-  // Issue #3: CVODE at two tolerances, RK4 at the same final-state error.
+  // Tracking: CVODE at two tolerances, RK4 at the same final-state error.
   for (double rtol : {1e-6, 1e-10}) {
     for (int m = 1; m <= 2; ++m) {
       const std::string method = kMethods[m == 1 ? 2 : 1];  // BDF first
@@ -337,7 +337,7 @@ void register_simulation_benchmarks(int scheme) {
           ->Unit(benchmark::kMillisecond);
     }
   }
-  // Issue #8: free motion at two final-state errors; MuJoCo's RK4 next to rpr's fastest.
+  // Free motion at two final-state errors; MuJoCo's RK4 next to rpr's fastest.
   for (double target : {1e-6, 1e-10}) {
     const std::string base = "rpr/free_motion" + n + "/err" + tag(target);
 #ifdef RPR_BENCH_MUJOCO

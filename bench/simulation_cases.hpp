@@ -1,10 +1,10 @@
 // The simulation cases of rpr_bench (docs/benchmarks.md, "Simulation benchmarks"), shared by rpr's side and
 // MuJoCo's side (bench/mujoco_bench.cpp):
 //
-//   free motion (issue #8)  2 s, zero motor torque, no friction, rotor inertia on, gravity, from a state in which
-//                           every joint moves;
-//   tracking (issue #3)     10 s of the example arm with its friction (smooth sign) under a PD controller with
-//                           inverse-dynamics feed-forward that tracks sums of sines; velocities cross zero.
+//   free motion  2 s, zero motor torque, no friction, rotor inertia on, gravity, from a state in which
+//                every joint moves;
+//   tracking     10 s of the example arm with its friction (smooth sign) under a PD controller with
+//                inverse-dynamics feed-forward that tracks sums of sines; velocities cross zero.
 //
 // and what both sides measure: the final-state error, the largest component of |x - x_ref| over
 // x = (q1, q2, q3, qd1, qd2, qd3) [rad, m, rad/s, m/s].
@@ -24,7 +24,7 @@ inline double state_error(const rpr::Vector3d& q, const rpr::Vector3d& qd, const
   return std::max((q - q_ref).cwiseAbs().maxCoeff(), (qd - qd_ref).cwiseAbs().maxCoeff());
 }
 
-/// Issue #8's case: the example arm of the scheme without friction (viscous and Coulomb coefficients 0; rotor
+/// The free-motion case: the example arm of the scheme without friction (viscous and Coulomb coefficients 0; rotor
 /// inertia, payload, offset centres of mass and full tensors kept), released from a moving state.
 struct FreeMotionCase {
   int scheme = 1;
@@ -45,7 +45,7 @@ inline FreeMotionCase free_motion_case(int scheme) {
   return c;
 }
 
-/// Issue #3's case: the example arm with its friction, tracking q_ref(t) = a + b sin(w t) + c sin(2.3 w t) per joint
+/// The tracking case: the example arm with its friction, tracking q_ref(t) = a + b sin(w t) + c sin(2.3 w t) per joint
 /// for 10 s under motor torques n^-1 (ID(q_ref, qd_ref, qdd_ref) + Kp (q_ref - q) + Kd (qd_ref - qd)), Kp and Kd
 /// from the diagonal of M(q_ref(0)) for a closed-loop natural frequency of 20 rad/s, damping 0.7.
 struct TrackingCase {

@@ -41,19 +41,19 @@ class CaseRunner {
   double duration_ = 0;
 };
 
-/// The free-motion case of scheme N (issue #8) with its reference final state: CVODE Adams at rtol 1e-15, atol
+/// The free-motion case of scheme N with its reference final state: CVODE Adams at rtol 1e-15, atol
 /// 1e-17 (rpr's tightest run), cross-checked at construction against RK4 with 100 000 steps (abort if they differ by
 /// more than 1e-11).
 std::unique_ptr<CaseRunner> make_free_motion_runner(int scheme);
 
-/// The tracking case of scheme N (issue #3), reference as for free motion (RK4 with 1 000 000 steps).
+/// The tracking case of scheme N, reference as for free motion (RK4 with 1 000 000 steps).
 std::unique_ptr<CaseRunner> make_tracking_runner(int scheme);
 
 /// The fewest RK4 steps n with error_of_steps(n) <= target, by doubling from 8 and bisection (the error of RK4
 /// falls with the number of steps); 0 if 2^26 steps do not reach it.
 long smallest_rk4_steps(const std::function<double(long)>& error_of_steps, double target);
 
-/// Registers the simulation benchmarks of scheme N: rpr/simulation/... (issue #3) and rpr/free_motion/... (issue #8),
+/// Registers the simulation benchmarks of scheme N: rpr/simulation/... (tracking) and rpr/free_motion/...,
 /// and, when built with -DRPR_BENCH_MUJOCO=ON, mujoco/rk4_free_motion/... next to the latter.
 void register_simulation_benchmarks(int scheme);
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against their speed goals;
-the simulation benchmarks (tracking with friction) and the free motion side by side with MuJoCo against its goal.
+"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against their speed goals; the
+batches against the per-state loop; the simulation benchmarks (tracking with friction) and the free motion side by
+side with MuJoCo against its goal.
 
     ./build/bench/rpr_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \\
         --benchmark_format=json --benchmark_out=bench.json --benchmark_out_format=json
@@ -110,6 +111,30 @@ def simulation_tables(t, extra):
     print()
 
 
+BATCH_FUNCTIONS = ("inverse_dynamics", "inverse_dynamics_tilted", "forward_dynamics")
+
+
+def batch_table(t):
+    """The batches (rpr/batch_*) against the per-state loop over the same states (rpr/scalar_loop_*)."""
+    rows = []
+    for name in BATCH_FUNCTIONS:
+        for n in SCHEMES:
+            a, b = t.get(f"rpr/scalar_loop_{name}/scheme{n}"), t.get(f"rpr/batch_{name}/scheme{n}")
+            if a and b and a[1] and b[1]:
+                rows.append((n, name, a[1], b[1]))
+    if not rows:
+        return
+    print("Batches of 10 000 states against the per-state loop, million states per second.\n")
+    print("| scheme | function | per-state loop | batch | batch / loop |")
+    print("|---|---|---:|---:|---:|")
+    for n, name, loop, batch in rows:
+        print(f"| {n} | {name} | {loop / 1e6:.1f} | {batch / 1e6:.1f} | {batch / loop:.2f} |")
+    two = t.get("rpr/batch_inverse_dynamics_2threads/scheme1/real_time")
+    if two and two[1]:
+        print(f"\nTwo threads, inverse dynamics, scheme 1 (wall-clock): {two[1] / 1e6:.1f} million states per second.")
+    print()
+
+
 FREE_GOAL = 10.0
 
 
@@ -214,6 +239,7 @@ def main():
         print("| inverse_dynamics_trajectory: million states per second | " +
               " | ".join(f"{c[1] / 1e6:.1f}" if c and c[1] else "-" for c in cells) + " |")
     print()
+    batch_table(t)
     simulation_tables(t, extra)
     free_motion_tables(t, extra)
 
