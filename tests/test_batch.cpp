@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "rpr/batch/batch.hpp"
@@ -84,6 +85,32 @@ template <int N> rpr::Model<double, N> model_with_gravity(std::mt19937& rng, boo
   return rpr::Model<double, N>(p);
 }
 
+/// Calls f(model, batch, mode, description) for every case of the comparison with the per-state functions: tilted
+/// and vertical gravity, 1, 3 and 1001 states, both friction signs; each case a new random model and batch.
+template <int N, typename F> void for_each_batch_case(std::mt19937& rng, F f) {
+  for (bool vertical : {false, true})
+    for (std::size_t n : {std::size_t(1), std::size_t(3), std::size_t(1001)})
+      for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
+        const rpr::Model<double, N> model = model_with_gravity<N>(rng, vertical);
+        Batch b(rng, n);
+        f(model, b, mode, std::string(vertical ? " vertical" : " tilted") + " n " + std::to_string(n));
+      }
+}
+
+/// The largest errors of a batch against the per-state function: relative to max(1, |reference|), and to the size
+/// of the terms that are summed.
+struct WorstErrors {
+  double plain = 0, scaled = 0;
+
+  /// Checks one state, |got - ref| / scale < 1e-14, and keeps the largest errors.
+  void check(const rpr::Vector3d& got, const rpr::Vector3d& ref, double scale) {
+    const double err = inf_norm(got - ref);
+    CHECK(err / scale < 1e-14);
+    plain = std::max(plain, rel_error(got, ref));
+    scaled = std::max(scaled, err / scale);
+  }
+};
+
 }  // namespace
 
 TEST_CASE("vectorised sin/cos is within 1 ulp of std::sin, std::cos", "[batch][simd]") {
@@ -127,73 +154,62 @@ TEST_CASE("vectorised sin/cos is within 1 ulp of std::sin, std::cos", "[batch][s
 TEMPLATE_TEST_CASE("batched inverse dynamics equals the per-state function", "[batch]", RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(307 + N);
-  double worst_plain = 0, worst_scaled = 0;
-  for (bool vertical : {false, true})
-    for (std::size_t n : {std::size_t(1), std::size_t(3), std::size_t(1001)})
-      for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
-        const rpr::Model<double, N> model = model_with_gravity<N>(rng, vertical);
-        Batch b(rng, n);
-        if (n > 2) b.qd[1][1] = 0.0;  // sgn 0 = 0
-        rpr::BatchOptions options;
-        options.friction = mode;
-        rpr::inverse_dynamics_batch(model, b.states(), b.torque_out(), options);
-        for (std::size_t i = 0; i < n; ++i) {
-          const rpr::Vector3d q = b.at(b.q, i), qd = b.at(b.qd, i), qdd = b.at(b.qdd, i);
-          const rpr::Vector3d ref = rpr::inverse_dynamics(model, q, qd, qdd, mode);
-          const rpr::Vector3d got = b.at(b.out, i);
-          // Relative to the size of the terms that are summed (they may cancel): 1e-14.
-          const double scale = std::max({1.0, inf_norm(ref), inf_norm(rpr::mass_matrix(model, q) * qdd),
-                                         inf_norm(rpr::coriolis_vector(model, q, qd)),
-                                         inf_norm(rpr::gravity_torque(model, q)),
-                                         inf_norm(rpr::friction_torque(model, qd, mode))});
-          const double err = inf_norm(got - ref);
-          INFO("scheme " << N << (vertical ? " vertical" : " tilted") << " n " << n << " i " << i << "\nbatch "
-                         << got.transpose() << "\nref   " << ref.transpose());
-          CHECK(err / scale < 1e-14);
-          worst_plain = std::max(worst_plain, rel_error(got, ref));
-          worst_scaled = std::max(worst_scaled, err / scale);
-        }
-      }
+  WorstErrors worst;
+  for_each_batch_case<N>(rng, [&](const rpr::Model<double, N>& model, Batch& b, rpr::FrictionSign mode,
+                                  const std::string& description) {
+    const std::size_t n = b.q[0].size();
+    if (n > 2) b.qd[1][1] = 0.0;  // sgn 0 = 0
+    rpr::BatchOptions options;
+    options.friction = mode;
+    rpr::inverse_dynamics_batch(model, b.states(), b.torque_out(), options);
+    for (std::size_t i = 0; i < n; ++i) {
+      const rpr::Vector3d q = b.at(b.q, i), qd = b.at(b.qd, i), qdd = b.at(b.qdd, i);
+      const rpr::Vector3d ref = rpr::inverse_dynamics(model, q, qd, qdd, mode);
+      const rpr::Vector3d got = b.at(b.out, i);
+      // Relative to the size of the terms that are summed (they may cancel): 1e-14.
+      const double scale = std::max({1.0, inf_norm(ref), inf_norm(rpr::mass_matrix(model, q) * qdd),
+                                     inf_norm(rpr::coriolis_vector(model, q, qd)),
+                                     inf_norm(rpr::gravity_torque(model, q)),
+                                     inf_norm(rpr::friction_torque(model, qd, mode))});
+      INFO("scheme " << N << description << " i " << i << "\nbatch " << got.transpose() << "\nref   "
+                     << ref.transpose());
+      worst.check(got, ref, scale);
+    }
+  });
   // Measured (docs/batch.md): at most 3e-15 relative to max(1, |tau|), 3e-16 relative to the terms.
-  INFO("scheme " << N << " inverse: worst " << worst_plain << " relative to max(1, |tau|), " << worst_scaled
+  INFO("scheme " << N << " inverse: worst " << worst.plain << " relative to max(1, |tau|), " << worst.scaled
                  << " to the terms");
-  CHECK(worst_plain < 1e-13);
+  CHECK(worst.plain < 1e-13);
 }
 
 TEMPLATE_TEST_CASE("batched forward dynamics equals the per-state function", "[batch]", RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(311 + N);
-  double worst_plain = 0, worst_scaled = 0;
-  for (bool vertical : {false, true})
-    for (std::size_t n : {std::size_t(1), std::size_t(3), std::size_t(1001)})
-      for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
-        const rpr::Model<double, N> model = model_with_gravity<N>(rng, vertical);
-        Batch b(rng, n);
-        rpr::BatchOptions options;
-        options.friction = mode;
-        rpr::forward_dynamics_batch(model, b.forces(), b.acceleration_out(), options);
-        for (std::size_t i = 0; i < n; ++i) {
-          const rpr::Vector3d q = b.at(b.q, i), qd = b.at(b.qd, i), tau = b.at(b.tau, i);
-          const rpr::Vector3d ref = rpr::forward_dynamics(model, q, qd, tau, mode);
-          const rpr::Vector3d got = b.at(b.out, i);
-          // The right-hand side tau - C qd - G - F may cancel; M^-1 maps its rounding onto qdd.
-          const rpr::Matrix3d Minv = rpr::mass_matrix(model, q).inverse();
-          const double rhs_scale = std::max({inf_norm(tau), inf_norm(rpr::coriolis_vector(model, q, qd)),
-                                             inf_norm(rpr::gravity_torque(model, q)),
-                                             inf_norm(rpr::friction_torque(model, qd, mode))});
-          const double scale = std::max({1.0, inf_norm(ref), Minv.cwiseAbs().rowwise().sum().maxCoeff() * rhs_scale});
-          const double err = inf_norm(got - ref);
-          INFO("scheme " << N << (vertical ? " vertical" : " tilted") << " n " << n << " i " << i << "\nbatch "
-                         << got.transpose() << "\nref   " << ref.transpose());
-          CHECK(err / scale < 1e-14);
-          worst_plain = std::max(worst_plain, rel_error(got, ref));
-          worst_scaled = std::max(worst_scaled, err / scale);
-        }
-      }
+  WorstErrors worst;
+  for_each_batch_case<N>(rng, [&](const rpr::Model<double, N>& model, Batch& b, rpr::FrictionSign mode,
+                                  const std::string& description) {
+    rpr::BatchOptions options;
+    options.friction = mode;
+    rpr::forward_dynamics_batch(model, b.forces(), b.acceleration_out(), options);
+    for (std::size_t i = 0; i < b.q[0].size(); ++i) {
+      const rpr::Vector3d q = b.at(b.q, i), qd = b.at(b.qd, i), tau = b.at(b.tau, i);
+      const rpr::Vector3d ref = rpr::forward_dynamics(model, q, qd, tau, mode);
+      const rpr::Vector3d got = b.at(b.out, i);
+      // The right-hand side tau - C qd - G - F may cancel; M^-1 maps its rounding onto qdd.
+      const rpr::Matrix3d Minv = rpr::mass_matrix(model, q).inverse();
+      const double rhs_scale = std::max({inf_norm(tau), inf_norm(rpr::coriolis_vector(model, q, qd)),
+                                         inf_norm(rpr::gravity_torque(model, q)),
+                                         inf_norm(rpr::friction_torque(model, qd, mode))});
+      const double scale = std::max({1.0, inf_norm(ref), Minv.cwiseAbs().rowwise().sum().maxCoeff() * rhs_scale});
+      INFO("scheme " << N << description << " i " << i << "\nbatch " << got.transpose() << "\nref   "
+                     << ref.transpose());
+      worst.check(got, ref, scale);
+    }
+  });
   // Measured (docs/batch.md): at most 2e-14 relative to max(1, |qdd|), 6e-16 relative to the terms.
-  INFO("scheme " << N << " forward: worst " << worst_plain << " relative to max(1, |qdd|), " << worst_scaled
+  INFO("scheme " << N << " forward: worst " << worst.plain << " relative to max(1, |qdd|), " << worst.scaled
                  << " to the terms");
-  CHECK(worst_plain < 1e-13);
+  CHECK(worst.plain < 1e-13);
 }
 
 TEMPLATE_TEST_CASE("batched dynamics: threads, in place, empty and non-finite input", "[batch]", RPR_DOUBLE_CASES) {

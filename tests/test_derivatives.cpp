@@ -8,27 +8,7 @@ using namespace rpr_test;
 
 namespace {
 
-constexpr int kSamples = 25;
-
-using ADVector = Eigen::Matrix<AD, 3, 1>;
-
-/// An autodiff copy of \p x whose component i carries derivative slot offset + i.
-ADVector seeded(const rpr::Vector3d& x, int offset) {
-  ADVector out;
-  for (int i = 0; i < 3; ++i) {
-    out(i) = AD(x(i));
-    if (offset >= 0) out(i).derivatives()(offset + i) = 1.0;
-  }
-  return out;
-}
-
-/// Column j of the result: the derivative of \p y in slot offset + j.
-rpr::Matrix3d jacobian(const ADVector& y, int offset) {
-  rpr::Matrix3d J;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) J(i, j) = y(i).derivatives()(offset + j);
-  return J;
-}
+using ADVector = rpr::Vector3<AD>;
 
 /// The reference derivatives by autodiff: slots 0-2 carry q, 3-5 qd; a second pass seeds the third argument.
 template <int N, typename F> rpr::DynamicsDerivatives<double> autodiff_derivatives(F f, const State& x,
@@ -44,7 +24,7 @@ template <int N, typename F> rpr::DynamicsDerivatives<double> autodiff_derivativ
 
 /// Tolerance of the comparison with autodiff in double: 1e-10 relative for double and for the value part of an autodiff
 /// scalar (observed: ~1e-14), tolerance<float>() for float (observed: ~2e-6).
-template <typename S> double derivative_tolerance() { return rpr::epsilon_of<S>() > 1e-10 ? tolerance<S>() : 1e-10; }
+template <typename S> double derivative_tolerance() { return tolerance<S>(1e-10); }
 
 template <typename S> void check_derivatives(const rpr::DynamicsDerivatives<S>& got,
                                              const rpr::DynamicsDerivatives<double>& ref) {
@@ -57,13 +37,26 @@ template <typename S> void check_derivatives(const rpr::DynamicsDerivatives<S>& 
   CHECK(rel_error(to_double(got.d_dthird), ref.d_dthird) < tol);
 }
 
-/// Velocities that are sometimes tiny, so that the smooth friction sign is in its steep part.
-State state_for(std::mt19937& rng, int k) {
-  State x = random_state(rng);
+/// Sample \p k's state with velocities that are sometimes tiny, so that the smooth friction sign is in its steep part.
+State with_small_velocities(State x, int k) {
   if (k % 3 == 1) x.qd(k % 2) = 2e-4 * (k % 4 == 1 ? 1 : -1);
   if (k % 5 == 2) x.qd(2) = -5e-4;
   return x;
 }
+
+/// The model of a typed-test case and its autodiff twin, of sample \p k; on odd samples both with a wide smooth sign
+/// (0.5), so that its slope matters at ordinary velocities.
+template <typename TestType> struct ModelPair {
+  using S = typename TestType::Scalar;
+  typename TestType::ModelT model;
+  rpr::Model<AD, TestType::scheme> admodel;
+  ModelPair(const rpr::Parametersd& p, int k) : model(p.cast<S>()), admodel(p.cast<AD>()) {
+    if (k % 2 == 1) {
+      model.set_friction_regularisation(S(0.5));
+      admodel.set_friction_regularisation(AD(0.5));
+    }
+  }
+};
 
 }  // namespace
 
@@ -72,21 +65,16 @@ TEMPLATE_TEST_CASE("mass matrix second partials and gravity Jacobian agree with 
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(211 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const rpr::Model<AD, N> admodel(p.cast<AD>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
+    const rpr::Model<AD, N> admodel = autodiff_model<N>(p);
     const ADVector qa = seeded(x.q, 0);
     const rpr::MassMatrixPartials<AD> dM = rpr::mass_matrix_partials(admodel, qa);
     const rpr::MassMatrixSecondPartials<S> d2 = rpr::mass_matrix_second_partials(model, cast<S>(x.q));
-    rpr::Matrix3d ref22, ref23, ref32, ref33;
+    const rpr::Matrix3d ref22 = derivative(dM.dq2, 1), ref23 = derivative(dM.dq2, 2);
+    const rpr::Matrix3d ref32 = derivative(dM.dq3, 1), ref33 = derivative(dM.dq3, 2);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) {
-        ref22(r, c) = dM.dq2(r, c).derivatives()(1);
-        ref23(r, c) = dM.dq2(r, c).derivatives()(2);
-        ref32(r, c) = dM.dq3(r, c).derivatives()(1);
-        ref33(r, c) = dM.dq3(r, c).derivatives()(2);
         CHECK(dM.dq2(r, c).derivatives()(0) == 0.0);  // nothing depends on q1
         CHECK(dM.dq3(r, c).derivatives()(0) == 0.0);
       }
@@ -112,23 +100,17 @@ TEMPLATE_TEST_CASE("inverse dynamics derivatives agree with autodiff", "[derivat
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(223 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    typename TestType::ModelT model(p.cast<S>());
-    rpr::Model<AD, N> admodel(p.cast<AD>());
-    if (k % 2 == 1) {  // a wide smooth sign, so that its slope matters at ordinary velocities
-      model.set_friction_regularisation(S(0.5));
-      admodel.set_friction_regularisation(AD(0.5));
-    }
-    const State x = state_for(rng, k);
+  for (const auto& [k, p, sample_state] : random_samples(rng)) {
+    const ModelPair<TestType> m(p, k);
+    const State x = with_small_velocities(sample_state, k);
     for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
       INFO("scheme " << N << " sample " << k << " smooth " << (mode == rpr::FrictionSign::smooth));
       const auto ref = autodiff_derivatives<N>(
           [&](const ADVector& q, const ADVector& qd, const ADVector& qdd) {
-            return ADVector(rpr::inverse_dynamics(admodel, q, qd, qdd, mode));
+            return ADVector(rpr::inverse_dynamics(m.admodel, q, qd, qdd, mode));
           },
           x, x.qdd);
-      check_derivatives(rpr::inverse_dynamics_derivatives(model, cast<S>(x.q), cast<S>(x.qd), cast<S>(x.qdd), mode),
+      check_derivatives(rpr::inverse_dynamics_derivatives(m.model, cast<S>(x.q), cast<S>(x.qd), cast<S>(x.qdd), mode),
                         ref);
     }
   }
@@ -138,15 +120,9 @@ TEMPLATE_TEST_CASE("forward dynamics derivatives agree with autodiff", "[derivat
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(227 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    typename TestType::ModelT model(p.cast<S>());
-    rpr::Model<AD, N> admodel(p.cast<AD>());
-    if (k % 2 == 1) {
-      model.set_friction_regularisation(S(0.5));
-      admodel.set_friction_regularisation(AD(0.5));
-    }
-    const State x = state_for(rng, k);
+  for (const auto& [k, p, sample_state] : random_samples(rng)) {
+    const ModelPair<TestType> m(p, k);
+    const State x = with_small_velocities(sample_state, k);
     for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
       INFO("scheme " << N << " sample " << k << " smooth " << (mode == rpr::FrictionSign::smooth));
       // A torque that produces an ordinary acceleration, so that no term dwarfs the others.
@@ -155,10 +131,10 @@ TEMPLATE_TEST_CASE("forward dynamics derivatives agree with autodiff", "[derivat
       const rpr::Vector3d tau = rpr::inverse_dynamics(dm, x.q, x.qd, x.qdd, mode);
       const auto ref = autodiff_derivatives<N>(
           [&](const ADVector& q, const ADVector& qd, const ADVector& t) {
-            return ADVector(rpr::forward_dynamics(admodel, q, qd, t, mode));
+            return ADVector(rpr::forward_dynamics(m.admodel, q, qd, t, mode));
           },
           x, tau);
-      check_derivatives(rpr::forward_dynamics_derivatives(model, cast<S>(x.q), cast<S>(x.qd), cast<S>(tau), mode),
+      check_derivatives(rpr::forward_dynamics_derivatives(m.model, cast<S>(x.q), cast<S>(x.qd), cast<S>(tau), mode),
                         ref);
     }
   }
@@ -168,9 +144,8 @@ TEMPLATE_TEST_CASE("forward derivatives are minus M^-1 times the inverse derivat
                    "[derivatives]", RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(229 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Model<double, N> model(random_parameters(rng));
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const rpr::Model<double, N> model(p);
     const rpr::Vector3d tau = rpr::inverse_dynamics(model, x.q, x.qd, x.qdd, rpr::FrictionSign::smooth);
     const auto fd = rpr::forward_dynamics_derivatives(model, x.q, x.qd, tau, rpr::FrictionSign::smooth);
     const auto id = rpr::inverse_dynamics_derivatives(model, x.q, x.qd, x.qdd, rpr::FrictionSign::smooth);

@@ -6,31 +6,11 @@
 
 using namespace rpr_test;
 
-namespace {
-
-constexpr int kSamples = 25;
-
-/// An autodiff copy of a state: q(i) seeded with dq(i), qd(i) seeded with dqd(i), in derivative slot \p slot.
-Eigen::Matrix<AD, 3, 1> seeded(const rpr::Vector3d& x, const rpr::Vector3d& dx, int slot = 0) {
-  Eigen::Matrix<AD, 3, 1> out;
-  for (int i = 0; i < 3; ++i) {
-    out(i) = AD(x(i));
-    out(i).derivatives()(slot) = dx(i);
-  }
-  return out;
-}
-
-template <int N> rpr::Model<AD, N> ad_model(const rpr::Parametersd& p) { return rpr::Model<AD, N>(p.cast<AD>()); }
-
-}  // namespace
-
 TEMPLATE_TEST_CASE("mass matrix is symmetric positive definite", "[dynamics]", RPR_ALL_CASES) {
   using S = typename TestType::Scalar;
   std::mt19937 rng(11 + TestType::scheme);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const rpr::Matrix3d M = to_double(rpr::mass_matrix(model, cast<S>(x.q)));
     CHECK((M - M.transpose()).cwiseAbs().maxCoeff() == 0.0);
     Eigen::SelfAdjointEigenSolver<rpr::Matrix3d> eig(M);
@@ -43,10 +23,8 @@ TEMPLATE_TEST_CASE("inverse dynamics agrees with an independent Newton-Euler alg
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(23 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const rpr::Vector3d tau = to_double(rpr::inverse_dynamics(model, cast<S>(x.q), cast<S>(x.qd), cast<S>(x.qdd)));
     const rpr::Vector3d ref = newton_euler<double>(N, p, x.q, x.qd, x.qdd);
     INFO("scheme " << N << " sample " << k << "\nrpr " << tau.transpose() << "\nref " << ref.transpose());
@@ -70,22 +48,14 @@ TEMPLATE_TEST_CASE("Coriolis matrix is the Christoffel form and dM/dt - 2C is sk
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(37 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const rpr::Model<AD, N> admodel = ad_model<N>(p);
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
+    const rpr::Model<AD, N> admodel = autodiff_model<N>(p);
     // dM/dq_i by autodiff: slot i of the derivative carries d/dq_i.
-    Eigen::Matrix<AD, 3, 1> qa;
-    for (int i = 0; i < 3; ++i) {
-      qa(i) = AD(x.q(i));
-      qa(i).derivatives()(i) = 1.0;
-    }
-    const rpr::Matrix3<AD> Ma = rpr::mass_matrix(admodel, qa);
+    const rpr::Matrix3<AD> Ma = rpr::mass_matrix(admodel, seeded(x.q, 0));
     rpr::Matrix3d dM[3], Mdot = rpr::Matrix3d::Zero();
     for (int i = 0; i < 3; ++i) {
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) dM[i](r, c) = Ma(r, c).derivatives()(i);
+      dM[i] = derivative(Ma, i);
       Mdot += dM[i] * x.qd(i);
     }
     rpr::Matrix3d C_ref = rpr::Matrix3d::Zero();
@@ -108,10 +78,8 @@ TEMPLATE_TEST_CASE("dM/dt - 2C skew-symmetry also holds with dM/dt by central di
                    RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(41 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
     const rpr::Model<double, N> model(p);
-    const State x = random_state(rng);
     const double h = 1e-6;
     const rpr::Matrix3d Mdot =
         (rpr::mass_matrix(model, rpr::Vector3d(x.q + h * x.qd)) - rpr::mass_matrix(model, rpr::Vector3d(x.q - h * x.qd))) /
@@ -125,17 +93,10 @@ TEMPLATE_TEST_CASE("gravity vector is the gradient of the potential energy", "[d
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(53 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const rpr::Model<AD, N> admodel = ad_model<N>(p);
-    const State x = random_state(rng);
-    Eigen::Matrix<AD, 3, 1> qa;
-    for (int i = 0; i < 3; ++i) {
-      qa(i) = AD(x.q(i));
-      qa(i).derivatives()(i) = 1.0;
-    }
-    const AD V = rpr::potential_energy(admodel, qa);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
+    const rpr::Model<AD, N> admodel = autodiff_model<N>(p);
+    const AD V = rpr::potential_energy(admodel, seeded(x.q, 0));
     const rpr::Vector3d dV = V.derivatives().head<3>();
     CHECK(rel_error(to_double(rpr::gravity_torque(model, cast<S>(x.q))), dV) < tolerance<S>());
   }
@@ -145,12 +106,10 @@ TEMPLATE_TEST_CASE("power balance: qd^T (tau - F) = dE/dt", "[dynamics][invarian
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(67 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const rpr::Model<AD, N> admodel = ad_model<N>(p);
-    const State x = random_state(rng);
-    const AD E = rpr::total_energy(admodel, seeded(x.q, x.qd), seeded(x.qd, x.qdd));
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
+    const rpr::Model<AD, N> admodel = autodiff_model<N>(p);
+    const AD E = rpr::total_energy(admodel, seeded_along(x.q, x.qd), seeded_along(x.qd, x.qdd));
     const double dEdt = E.derivatives()(0);
     const rpr::Vector3<S> qs = cast<S>(x.q), qds = cast<S>(x.qd);
     const rpr::Vector3d tau = to_double(rpr::inverse_dynamics(model, qs, qds, cast<S>(x.qdd)));
@@ -165,10 +124,8 @@ TEMPLATE_TEST_CASE("kinetic energy equals the sum over bodies of the link kinema
                    RPR_ALL_CASES) {
   using S = typename TestType::Scalar;
   std::mt19937 rng(71 + TestType::scheme);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const rpr::Vector3<S> q = cast<S>(x.q), qd = cast<S>(x.qd);
     const auto kin = rpr::link_kinematics(model, q, qd, cast<S>(x.qdd));
     double T = 0;
@@ -193,10 +150,8 @@ TEMPLATE_TEST_CASE("kinetic energy equals the sum over bodies of the link kinema
 TEMPLATE_TEST_CASE("forward dynamics inverts inverse dynamics", "[dynamics]", RPR_ALL_CASES) {
   using S = typename TestType::Scalar;
   std::mt19937 rng(83 + TestType::scheme);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const rpr::Vector3<S> q = cast<S>(x.q), qd = cast<S>(x.qd), qdd = cast<S>(x.qdd);
     for (rpr::FrictionSign mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
       const rpr::Vector3<S> tau = rpr::inverse_dynamics(model, q, qd, qdd, mode);

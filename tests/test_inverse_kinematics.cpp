@@ -12,7 +12,7 @@ using namespace rpr_test;
 
 namespace {
 
-constexpr int kSamples = 50;
+constexpr int kIkSamples = 50;
 constexpr double kPi = 3.14159265358979323846;
 
 double wrapped(double a) { return std::remainder(a, 2 * kPi); }
@@ -59,17 +59,15 @@ TEMPLATE_TEST_CASE("FK(IK(x)) = x for every branch", "[ik]", RPR_ALL_CASES) {
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(301 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
+  for (const auto& [k, p, s] : random_samples(rng, kIkSamples)) {
+    const auto model = TestType::make_model(p);
     const rpr::Model<double, N> dmodel(p);
-    const State s = random_state(rng);
     const rpr::Vector3d x = rpr::gripper_position(dmodel, s.q);
     const rpr::IkSolutions<S> sol = rpr::inverse_kinematics(model, cast<S>(x));
     INFO("scheme " << N << " sample " << k << " target " << x.transpose() << " q " << s.q.transpose());
     REQUIRE(sol.status == rpr::IkStatus::ok);
     // In float a target within rounding of a branch boundary may lose the second branch (it is snapped onto it).
-    if (rpr::epsilon_of<S>() < 1e-10 || !near_branch_merge(dmodel, s.q, x))
+    if (!single_precision<S>() || !near_branch_merge(dmodel, s.q, x))
       CHECK(sol.count == expected_count(dmodel, x));
     CHECK(sol.geometric_count == sol.count);
     for (int i = 0; i < sol.count; ++i) {
@@ -85,23 +83,21 @@ TEMPLATE_TEST_CASE("FK(IK(x)) = x for every branch", "[ik]", RPR_ALL_CASES) {
   }
 }
 
-TEMPLATE_TEST_CASE("IK(FK(q)) contains q", "[ik]", RPR_DOUBLE_CASES, rpr_test::F1, rpr_test::F2, rpr_test::F3) {
+TEMPLATE_TEST_CASE("IK(FK(q)) contains q", "[ik]", RPR_DOUBLE_CASES, RPR_FLOAT_CASES) {
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(307 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State s = random_state(rng);
+  for (const auto& [k, p, s] : random_samples(rng, kIkSamples)) {
+    const auto model = TestType::make_model(p);
     const rpr::Vector3<S> x = rpr::gripper_position(model, cast<S>(s.q));
     const rpr::IkSolutions<S> sol = rpr::inverse_kinematics(model, x);
     // Joint errors of IK are those of FK over the conditioning: ~sqrt(eps) at worst near a boundary.
-    const double tol = rpr::epsilon_of<S>() > 1e-10 ? 1e-2 : 1e-6;
+    const double tol = tolerance<S>(1e-6, 1e-2);
     int found = 0;
     for (int i = 0; i < sol.count; ++i) found += same_joints(to_double(sol.q[i]), s.q, tol) ? 1 : 0;
     INFO("scheme " << N << " sample " << k << " q " << s.q.transpose());
     CHECK(found >= 1);
-    if (rpr::epsilon_of<S>() < 1e-10) CHECK(found == 1);
+    if (!single_precision<S>()) CHECK(found == 1);
     // And the nearest solution to q is q itself, with the angles on q's side of the 2 pi wrap.
     const rpr::Vector3d shifted(s.q(0) + 2 * kPi, s.q(1), s.q(2) - 4 * kPi);
     const rpr::Vector3d nearest = to_double(rpr::inverse_kinematics_nearest(model, x, cast<S>(shifted)));
@@ -113,22 +109,14 @@ TEST_CASE("IK is differentiable: dq/dx of each solution is the inverse position 
   std::mt19937 rng(311);
   auto run = [&](auto scheme_tag) {
     constexpr int N = decltype(scheme_tag)::value;
-    for (int k = 0; k < 10; ++k) {
-      const rpr::Parametersd p = random_parameters(rng);
-      const rpr::Model<AD, N> model(p.cast<AD>());
+    for (const auto& [k, p, s] : random_samples(rng, 10)) {
+      const rpr::Model<AD, N> model = autodiff_model<N>(p);
       const rpr::Model<double, N> dmodel(p);
-      const rpr::Vector3d x = rpr::gripper_position(dmodel, random_state(rng).q);
-      Eigen::Matrix<AD, 3, 1> xa;
-      for (int i = 0; i < 3; ++i) {
-        xa(i) = AD(x(i));
-        xa(i).derivatives()(i) = 1.0;
-      }
-      const auto sol = rpr::inverse_kinematics(model, xa);
+      const rpr::Vector3d x = rpr::gripper_position(dmodel, s.q);
+      const auto sol = rpr::inverse_kinematics(model, seeded(x, 0));
       REQUIRE(sol.count > 0);
       for (int i = 0; i < sol.count; ++i) {
-        rpr::Matrix3d dq_dx;
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) dq_dx(r, c) = sol.q[i](r).derivatives()(c);
+        const rpr::Matrix3d dq_dx = jacobian(sol.q[i], 0);
         const rpr::Matrix3d J = rpr::gripper_jacobian(dmodel, to_double(sol.q[i])).template topRows<3>();
         CHECK(rel_error((J * dq_dx).eval(), rpr::Matrix3d::Identity().eval()) < 1e-8);
       }
@@ -322,9 +310,9 @@ TEMPLATE_TEST_CASE("position Jacobian: closed-form determinant and smallest sing
                    RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(347 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Model<double, N> model(random_parameters(rng));
-    const rpr::Vector3d q = random_state(rng).q;
+  for (const auto& [k, p, s] : random_samples(rng, kIkSamples)) {
+    const rpr::Model<double, N> model(p);
+    const rpr::Vector3d q = s.q;
     const auto c = rpr::position_jacobian_conditioning(model, q);
     const rpr::Matrix3d J = rpr::gripper_jacobian(model, q).template topRows<3>();
     CHECK(c.det == Approx(J.determinant()).margin(1e-14));
@@ -369,10 +357,8 @@ TEMPLATE_TEST_CASE("inverse velocity kinematics: J qd = v away from singularitie
   constexpr int N = TestType::scheme;
   std::mt19937 rng(353 + N);
   int regular = 0;
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State s = random_state(rng);
+  for (const auto& [k, p, s] : random_samples(rng, kIkSamples)) {
+    const auto model = TestType::make_model(p);
     const rpr::Vector3<S> q = cast<S>(s.q), v = cast<S>(s.qd);
     const auto r = rpr::inverse_velocity_kinematics(model, q, v);
     const double sigma = rpr::value_of(rpr::position_jacobian_conditioning(model, q).sigma_min);
@@ -384,7 +370,7 @@ TEMPLATE_TEST_CASE("inverse velocity kinematics: J qd = v away from singularitie
     const rpr::Vector3d Jqd = to_double(rpr::Vector3<S>(rpr::gripper_jacobian(model, q).template topRows<3>() * r.qd));
     CHECK(rel_error(Jqd, s.qd) < tolerance<S>() / sigma);
   }
-  CHECK(regular > kSamples / 2);
+  CHECK(regular > kIkSamples / 2);
 }
 
 TEMPLATE_TEST_CASE("inverse velocity kinematics: damped least squares near singularities, bounded", "[ik][velocity]",
@@ -393,9 +379,8 @@ TEMPLATE_TEST_CASE("inverse velocity kinematics: damped least squares near singu
   std::mt19937 rng(359 + N);
   const double lambda = 0.05, eps = 0.05;
   const double bound = std::max(1 / eps, 1 / (std::sqrt(2.0) * lambda));
-  for (int k = 0; k < 20; ++k) {
-    const rpr::Model<double, N> model(random_parameters(rng));
-    const State s = random_state(rng);
+  for (const auto& [k, p, s] : random_samples(rng, 20)) {
+    const rpr::Model<double, N> model(p);
     // Approach the q3 singularity (scheme 1, 3: q3 = pi/2; scheme 2: q3 = 0) from 0.3 rad to 1e-9 rad.
     for (double delta = 0.3; delta > 1e-9; delta /= 3) {
       const rpr::Vector3d q(s.q(0), s.q(1), (N == 2 ? 0.0 : kPi / 2) + delta);

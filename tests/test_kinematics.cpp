@@ -7,31 +7,15 @@ using namespace rpr_test;
 
 namespace {
 
-constexpr int kSamples = 25;
-
 /// Directional-derivative autodiff copies: q seeded with qd, qd seeded with qdd (slot 0), so d/dt of any function of
 /// (q, qd) is its slot-0 derivative.
 struct Seeded {
-  Eigen::Matrix<AD, 3, 1> q, qd, qdd;
+  rpr::Vector3<AD> q, qd, qdd;
 };
-Seeded seed(const State& x) {
-  Seeded s;
-  for (int i = 0; i < 3; ++i) {
-    s.q(i) = AD(x.q(i));
-    s.q(i).derivatives()(0) = x.qd(i);
-    s.qd(i) = AD(x.qd(i));
-    s.qd(i).derivatives()(0) = x.qdd(i);
-    s.qdd(i) = AD(x.qdd(i));
-  }
-  return s;
-}
+Seeded seed(const State& x) { return {seeded_along(x.q, x.qd), seeded_along(x.qd, x.qdd), seeded(x.qdd, -1)}; }
 
-template <int R, int C> Eigen::Matrix<double, R, C> d_dt(const Eigen::Matrix<AD, R, C>& m) {
-  Eigen::Matrix<double, R, C> out;
-  for (int i = 0; i < R; ++i)
-    for (int j = 0; j < C; ++j) out(i, j) = m(i, j).derivatives()(0);
-  return out;
-}
+/// The time derivative of \p m: its slot-0 derivative under seed().
+template <int R, int C> Eigen::Matrix<double, R, C> d_dt(const Eigen::Matrix<AD, R, C>& m) { return derivative(m, 0); }
 
 rpr::Vector3d vee(const rpr::Matrix3d& W) { return {W(2, 1), W(0, 2), W(1, 0)}; }
 
@@ -41,10 +25,8 @@ TEMPLATE_TEST_CASE("link frames are MODEL.md's A_01 A_02 A_03", "[kinematics]", 
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(5 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const auto frames = rpr::link_frames(model, cast<S>(x.q));
     const auto ref = model_md_frames<double>(N, p.lengths, x.q);
     for (int i = 0; i < 3; ++i) CHECK(rel_error(to_double(frames[i]), ref[i]) < tolerance<S>());
@@ -58,10 +40,8 @@ TEMPLATE_TEST_CASE("link angular velocities are the paper's omega_i", "[kinemati
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(7 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const auto kin = rpr::link_kinematics(model, cast<S>(x.q), cast<S>(x.qd), cast<S>(x.qdd));
     const double s3 = std::sin(x.q(2)), c3 = std::cos(x.q(2)), w1 = x.qd(0), w3 = x.qd(2);
     const double e1 = x.qdd(0), e3 = x.qdd(2);
@@ -92,10 +72,8 @@ TEMPLATE_TEST_CASE("link kinematics are the time derivatives of the frames", "[k
                    RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(13 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const rpr::Model<AD, N> model(p.cast<AD>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const rpr::Model<AD, N> model = autodiff_model<N>(p);
     const Seeded s = seed(x);
     const auto frames = rpr::link_frames(model, s.q);
     const auto kin = rpr::link_kinematics(model, s.q, s.qd, s.qdd);
@@ -120,25 +98,16 @@ TEMPLATE_TEST_CASE("gripper Jacobian is the derivative of the gripper pose", "[k
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(17 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const rpr::Model<AD, N> admodel(p.cast<AD>());
-    const State x = random_state(rng);
-    Eigen::Matrix<AD, 3, 1> qa;
-    for (int i = 0; i < 3; ++i) {
-      qa(i) = AD(x.q(i));
-      qa(i).derivatives()(i) = 1.0;
-    }
-    const rpr::Matrix4<AD> A = rpr::gripper_pose(admodel, qa);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
+    const rpr::Model<AD, N> admodel = autodiff_model<N>(p);
+    const rpr::Matrix4<AD> A = rpr::gripper_pose(admodel, seeded(x.q, 0));
     rpr::Matrix63d J_ref;
     const rpr::Matrix3d R = to_double(rpr::Matrix3<AD>(A.topLeftCorner<3, 3>()));
     for (int j = 0; j < 3; ++j) {
-      rpr::Matrix3d dR;
-      for (int r = 0; r < 3; ++r) {
-        J_ref(r, j) = A(r, 3).derivatives()(j);
-        for (int c = 0; c < 3; ++c) dR(r, c) = A(r, c).derivatives()(j);
-      }
+      const rpr::Matrix4d dA = derivative(A, j);
+      J_ref.block<3, 1>(0, j) = dA.topRightCorner<3, 1>();
+      const rpr::Matrix3d dR = dA.topLeftCorner<3, 3>();
       J_ref.block<3, 1>(3, j) = vee(dR * R.transpose());  // base-frame angular velocity per unit qd_j
     }
     const rpr::Matrix63d J = to_double(rpr::gripper_jacobian(model, cast<S>(x.q)));

@@ -13,10 +13,8 @@ using namespace rpr_test;
 
 namespace {
 
-constexpr int kSamples = 25;
-
 /// 1e-10 relative for double and autodiff, float's own precision for float.
-template <typename S> double regressor_tolerance() { return rpr::epsilon_of<S>() > 1e-10 ? 2e-3 : 1e-10; }
+template <typename S> double regressor_tolerance() { return tolerance<S>(1e-10); }
 
 /// Y stacked over \p n random states: 3n x P.
 template <int N>
@@ -51,10 +49,8 @@ TEMPLATE_TEST_CASE("regressor times base parameters equals inverse dynamics", "[
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(211 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const typename TestType::ModelT model(p.cast<S>());
-    const State x = random_state(rng);
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const auto model = TestType::make_model(p);
     const rpr::Vector3<S> q = cast<S>(x.q), qd = cast<S>(x.qd), qdd = cast<S>(x.qdd);
     const auto theta = rpr::base_parameters(model);
     STATIC_REQUIRE(decltype(theta)::RowsAtCompileTime == rpr::kBaseParameterCount<N>);
@@ -74,20 +70,12 @@ TEMPLATE_TEST_CASE("regressor times base parameters equals inverse dynamics", "[
 }
 
 TEMPLATE_TEST_CASE("regressor: derivatives of Y theta in q and qd are those of inverse dynamics", "[regressor]",
-                   rpr_test::A1, rpr_test::A2, rpr_test::A3) {
+                   RPR_AUTODIFF_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(223 + N);
-  for (int k = 0; k < kSamples; ++k) {
-    const rpr::Parametersd p = random_parameters(rng);
-    const rpr::Model<AD, N> model(p.cast<AD>());
-    const State x = random_state(rng);
-    rpr::Vector3<AD> q, qd, qdd = cast<AD>(x.qdd);
-    for (int i = 0; i < 3; ++i) {
-      q(i) = AD(x.q(i));
-      q(i).derivatives()(i) = 1.0;
-      qd(i) = AD(x.qd(i));
-      qd(i).derivatives()(3 + i) = 1.0;
-    }
+  for (const auto& [k, p, x] : random_samples(rng)) {
+    const rpr::Model<AD, N> model = autodiff_model<N>(p);
+    const rpr::Vector3<AD> q = seeded(x.q, 0), qd = seeded(x.qd, 3), qdd = cast<AD>(x.qdd);
     const rpr::Vector3<AD> a = rpr::regressor(model, q, qd, qdd) * rpr::base_parameters(model);
     const rpr::Vector3<AD> b = rpr::inverse_dynamics(model, q, qd, qdd);
     Eigen::Matrix<double, 3, 6> da, db;

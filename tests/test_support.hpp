@@ -1,13 +1,16 @@
-// Shared test support: the scalar x scheme cases every typed test runs for, random physically valid parameters,
-// MODEL.md's transforms typed in literally, and an independent recursive Newton-Euler algorithm over them.
+// Shared test support: the scalar x scheme cases every typed test runs for, tolerances per scalar, relative errors,
+// random physically valid parameters and states, autodiff seeding, MODEL.md's transforms typed in literally, and an
+// independent recursive Newton-Euler algorithm over them.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "rpr/rpr.hpp"
 
@@ -20,6 +23,8 @@ template <typename S, int N> struct Case {
   using Scalar = S;
   static constexpr int scheme = N;
   using ModelT = rpr::Model<S, N>;
+  /// The model of this case from double parameters.
+  static ModelT make_model(const rpr::Parametersd& p) { return ModelT(p.cast<S>()); }
 };
 
 // Aliases without commas, so that they can stand in Catch2's TEMPLATE_TEST_CASE lists.
@@ -33,14 +38,23 @@ using A1 = Case<AD, 1>;
 using A2 = Case<AD, 2>;
 using A3 = Case<AD, 3>;
 
-// Every scalar and every scheme.
-#define RPR_ALL_CASES rpr_test::D1, rpr_test::D2, rpr_test::D3, rpr_test::F1, rpr_test::F2, rpr_test::F3, \
-                      rpr_test::A1, rpr_test::A2, rpr_test::A3
-// Every scheme in double.
+// Every scheme in double, in float, in autodiff; every scalar and every scheme.
 #define RPR_DOUBLE_CASES rpr_test::D1, rpr_test::D2, rpr_test::D3
+#define RPR_FLOAT_CASES rpr_test::F1, rpr_test::F2, rpr_test::F3
+#define RPR_AUTODIFF_CASES rpr_test::A1, rpr_test::A2, rpr_test::A3
+#define RPR_ALL_CASES RPR_DOUBLE_CASES, RPR_FLOAT_CASES, RPR_AUTODIFF_CASES
 
-/// Relative tolerance for results computed in \p S from double inputs.
-template <typename S> double tolerance() { return rpr::epsilon_of<S>() > 1e-10 ? 2e-3 : 1e-9; }
+/// Random samples per typed test.
+inline constexpr int kSamples = 25;
+
+/// Whether \p S is a single-precision type (float), as opposed to double and autodiff on double.
+template <typename S> bool single_precision() { return rpr::epsilon_of<S>() > 1e-10; }
+
+/// Relative tolerance for results computed in \p S from double inputs: \p in_float for float, \p in_double for
+/// double and for the value part of an autodiff scalar.
+template <typename S> double tolerance(double in_double = 1e-9, double in_float = 2e-3) {
+  return single_precision<S>() ? in_float : in_double;
+}
 
 template <typename S, int R, int C> Eigen::Matrix<double, R, C> to_double(const Eigen::Matrix<S, R, C>& m) {
   Eigen::Matrix<double, R, C> out;
@@ -53,6 +67,11 @@ template <typename S, int R, int C> Eigen::Matrix<double, R, C> to_double(const 
 template <typename A, typename B> double rel_error(const A& a, const B& b) {
   const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
   return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+/// max |a - b| / max |b|: the difference relative to the size of the reference \p b as a whole, without a floor.
+template <typename A, typename B> double relative_difference(const A& a, const B& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
 }
 
 inline rpr::Matrix3d random_rotation(std::mt19937& rng) {
@@ -108,8 +127,66 @@ inline State random_state(std::mt19937& rng) {
   return s;
 }
 
+/// One sample of a typed test: physically valid parameters and a state.
+struct Sample {
+  int index;
+  rpr::Parametersd p;
+  State x;
+};
+
+/// \p count samples from \p rng, each drawn as random_parameters(rng), then random_state(rng).
+inline std::vector<Sample> random_samples(std::mt19937& rng, int count = kSamples) {
+  std::vector<Sample> out;
+  for (int k = 0; k < count; ++k) {
+    rpr::Parametersd p = random_parameters(rng);
+    out.push_back(Sample{k, p, random_state(rng)});
+  }
+  return out;
+}
+
 template <typename S, int R, int C> Eigen::Matrix<S, R, C> cast(const Eigen::Matrix<double, R, C>& m) {
   return m.template cast<S>();
+}
+
+/// The model of scheme N in autodiff, from double parameters.
+template <int N> rpr::Model<AD, N> autodiff_model(const rpr::Parametersd& p) { return rpr::Model<AD, N>(p.cast<AD>()); }
+
+// ---- autodiff seeding -----------------------------------------------------------------------------------------
+
+/// An autodiff copy of \p x whose component i carries derivative slot offset + i (offset < 0: constants).
+inline rpr::Vector3<AD> seeded(const rpr::Vector3d& x, int offset) {
+  rpr::Vector3<AD> out;
+  for (int i = 0; i < 3; ++i) {
+    out(i) = AD(x(i));
+    if (offset >= 0) out(i).derivatives()(offset + i) = 1.0;
+  }
+  return out;
+}
+
+/// An autodiff copy of \p x moving along \p dx: component i carries dx(i) in derivative slot \p slot, so that the
+/// slot of any function of it is the directional derivative (d/dt when dx is the time derivative of x).
+inline rpr::Vector3<AD> seeded_along(const rpr::Vector3d& x, const rpr::Vector3d& dx, int slot = 0) {
+  rpr::Vector3<AD> out;
+  for (int i = 0; i < 3; ++i) {
+    out(i) = AD(x(i));
+    out(i).derivatives()(slot) = dx(i);
+  }
+  return out;
+}
+
+/// Derivative slot \p slot of every entry of \p m.
+template <int R, int C> Eigen::Matrix<double, R, C> derivative(const Eigen::Matrix<AD, R, C>& m, int slot) {
+  Eigen::Matrix<double, R, C> out;
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) out(i, j) = m(i, j).derivatives()(slot);
+  return out;
+}
+
+/// Column j: the derivative of \p y in slot offset + j, i.e. dy/dx for an x seeded(x, offset).
+inline rpr::Matrix3d jacobian(const rpr::Vector3<AD>& y, int offset) {
+  rpr::Matrix3d J;
+  for (int j = 0; j < 3; ++j) J.col(j) = derivative(y, offset + j);
+  return J;
 }
 
 // ---- MODEL.md's transforms, typed in as printed ----------------------------------------------------------------
