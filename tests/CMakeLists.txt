@@ -14,6 +14,8 @@ add_executable(rpr_tests
   test_regressor.cpp
   test_trig.cpp
   test_validation.cpp)
+# src/: the tests read the model objects of tests/data/*.json with the tool's reader (src/model_json.hpp).
+target_include_directories(rpr_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rpr_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(rpr_tests PRIVATE RPR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(rpr_tests)

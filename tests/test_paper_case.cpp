@@ -3,21 +3,16 @@
 // pinned: rpr gives the corrected value and not the printed one.
 #include <catch2/catch.hpp>
 
-#include <fstream>
 #include <string>
 
-#include "test_json.hpp"
+#include "reference_data.hpp"
 
 using namespace rpr_test;
 
 namespace {
 
 const json& paper() {
-  static const json data = [] {
-    std::ifstream in(RPR_TEST_DATA_DIR "/paper_case.json");
-    REQUIRE(in.good());
-    return json::parse(in);
-  }();
+  static const json data = read_data_file("paper_case.json");
   return data;
 }
 
@@ -121,7 +116,7 @@ TEMPLATE_TEST_CASE("paper case: the factory places the uniform links as MODEL.md
                    RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   const rpr::Parametersd p = paper_parameters(N, 1.5, true);
-  const rpr::Parametersd ref = parameters_from_json(scheme_entry(N).at("model"));
+  const rpr::Parametersd ref = rpr_tool::model_from_json(scheme_entry(N).at("model")).parameters;
   for (int i = 0; i < 3; ++i) {
     CHECK(p.lengths[i] == ref.lengths[i]);
     CHECK(p.links[i].mass == ref.links[i].mass);

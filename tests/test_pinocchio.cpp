@@ -2,50 +2,36 @@
 // models with full tensors, offset centres of mass, payloads, tilted gravity and drives, each with a random state.
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <nlohmann/json.hpp>
+#include <string>
 
-#include "test_json.hpp"
+#include "reference_data.hpp"
 
-using nlohmann::json;
 using namespace rpr_test;
-using rpr_test::parameters_from_json;
-using rpr_test::vec3;
-using rpr_test::mat;
 
 namespace {
 
 const json& reference() {
-  static const json data = [] {
-    std::ifstream in(RPR_TEST_DATA_DIR "/pinocchio_reference.json");
-    REQUIRE(in.good());
-    return json::parse(in);
-  }();
+  static const json data = read_data_file("pinocchio_reference.json");
   return data;
 }
 
-/// Relative error with the scale of the reference quantity as a whole.
-template <typename A, typename B> double rel(const A& a, const B& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
-}
-
-template <int N> void check_case(const json& c) {
-  const rpr::Model<double, N> model(parameters_from_json(c.at("model")));
+template <int N> void check_case(const json& c, const rpr::Parametersd& parameters) {
+  const rpr::Model<double, N> model(parameters);
   const rpr::Vector3d q = vec3(c.at("q")), qd = vec3(c.at("qd")), qdd = vec3(c.at("qdd"));
   INFO(c.at("label").get<std::string>());
   const double tol = 1e-10;
-  CHECK(rel(rpr::mass_matrix(model, q), mat<3, 3>(c.at("M"))) < tol);
-  CHECK(rel(rpr::gravity_torque(model, q), vec3(c.at("G"))) < tol);
+  CHECK(relative_difference(rpr::mass_matrix(model, q), mat<3, 3>(c.at("M"))) < tol);
+  CHECK(relative_difference(rpr::gravity_torque(model, q), vec3(c.at("G"))) < tol);
   const rpr::Vector3d Cqd = vec3(c.at("Cqd"));
   if (Cqd.cwiseAbs().maxCoeff() > 0)
-    CHECK(rel(rpr::coriolis_vector(model, q, qd), Cqd) < tol);
+    CHECK(relative_difference(rpr::coriolis_vector(model, q, qd), Cqd) < tol);
   else
     CHECK(rpr::coriolis_vector(model, q, qd).cwiseAbs().maxCoeff() == 0.0);
-  CHECK(rel(rpr::inverse_dynamics(model, q, qd, qdd), vec3(c.at("tau"))) < tol);
-  CHECK(rel(rpr::forward_dynamics(model, q, qd, vec3(c.at("tau_in"))), vec3(c.at("qdd_fd"))) < tol);
+  CHECK(relative_difference(rpr::inverse_dynamics(model, q, qd, qdd), vec3(c.at("tau"))) < tol);
+  CHECK(relative_difference(rpr::forward_dynamics(model, q, qd, vec3(c.at("tau_in"))), vec3(c.at("qdd_fd"))) < tol);
   const auto frames = rpr::link_frames(model, q);
-  for (int i = 0; i < 3; ++i) CHECK(rel(frames[i], mat<4, 4>(c.at("frames").at(i))) < tol);
-  CHECK(rel(rpr::gripper_jacobian(model, q), mat<6, 3>(c.at("jacobian"))) < tol);
+  for (int i = 0; i < 3; ++i) CHECK(relative_difference(frames[i], mat<4, 4>(c.at("frames").at(i))) < tol);
+  CHECK(relative_difference(rpr::gripper_jacobian(model, q), mat<6, 3>(c.at("jacobian"))) < tol);
   const double T = c.at("kinetic_energy").get<double>(), V = c.at("potential_energy").get<double>();
   CHECK(std::abs(rpr::kinetic_energy(model, q, qd) - T) <= tol * std::max(1.0, std::abs(T)));
   CHECK(std::abs(rpr::potential_energy(model, q) - V) <= tol * std::max(1.0, std::abs(V)));
@@ -57,8 +43,9 @@ TEMPLATE_TEST_CASE("rpr agrees with Pinocchio on the reference vectors", "[pinoc
   constexpr int N = TestType::scheme;
   int cases = 0;
   for (const json& c : reference().at("cases")) {
-    if (c.at("model").at("scheme").get<int>() != N) continue;
-    check_case<N>(c);
+    const rpr_tool::ModelDescription m = rpr_tool::model_from_json(c.at("model"));
+    if (m.scheme != N) continue;
+    check_case<N>(c, m.parameters);
     ++cases;
   }
   CHECK(cases >= 30);
