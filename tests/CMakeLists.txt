@@ -6,6 +6,7 @@ add_executable(rpr_tests
   test_main.cpp
   test_dynamics.cpp
   test_derivatives.cpp
+  test_instantiation.cpp
   test_inverse_kinematics.cpp
   test_kinematics.cpp
   test_paper_case.cpp
