@@ -1,5 +1,5 @@
-// Batched dynamics (rpr/batch.hpp) against the per-state functions, and the vectorised sin/cos (rpr/simd.hpp)
-// against std::sin, std::cos.
+// Batched dynamics (rpr/batch/batch.hpp) against the per-state functions, and the vectorised sin/cos
+// (rpr/math/lanes.hpp) against std::sin, std::cos.
 #include <catch2/catch.hpp>
 
 #include <cstdint>

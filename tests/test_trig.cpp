@@ -1,5 +1,5 @@
-// The two-lane sin/cos of rpr/trig.hpp against std::sin and std::cos: every result within 1e-15 relative, on random
-// angles of every size the fast path takes and on the hard cases (near multiples of pi/2, at the limits of its
+// The two-lane sin/cos of rpr/math/trig.hpp against std::sin and std::cos: every result within 1e-15 relative, on
+// random angles of every size the fast path takes and on the hard cases (near multiples of pi/2, at the limits of its
 // domain); std where the fast path does not apply; std for one angle and for every scalar but double.
 #include <catch2/catch.hpp>
 
@@ -49,7 +49,7 @@ std::vector<double> angles() {
 
 }  // namespace
 
-/// Whether sin_cos2 takes \p x through its fast path (the same tests as in rpr/trig.hpp).
+/// Whether sin_cos2 takes \p x through its fast path (the same tests as in rpr/math/trig.hpp).
 bool takes_fast_path(double x) {
   if (!(std::abs(x) <= rpr::detail::kFastTrigLimit)) return false;
   rpr::detail::Lanes2 fn, y0, y1;
