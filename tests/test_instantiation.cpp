@@ -28,11 +28,20 @@ template <typename S, int N> void call_every_function() {
   // core/scalar.hpp
   (void)rpr::value_of(S(1));
   (void)rpr::epsilon_of<S>();
-  // model/presets.hpp, model/dispatch.hpp
+  // model/presets.hpp, model/coefficients.hpp, schemes/registry.hpp
   const std::array<S, 3> lengths{S(0.8), S(0.5), S(0.35)}, masses{S(10), S(5), S(2)};
   const std::array<V, 3> principal{V::Ones(), V::Ones(), V::Ones()};
+  (void)rpr::paper_uniform_parameters<N>(lengths, masses, principal, S(1));
   (void)rpr::paper_uniform_parameters(N, lengths, masses, principal, S(1));
+  (void)rpr::example_parameters<N>();
+  (void)rpr::coefficient(model.coefficients(), rpr::Coefficient::m33);
   (void)rpr::with_model(N, p, [](const auto& m) { return m.total_mass(); });
+  (void)rpr::visit_scheme(N, [](auto n) { return decltype(n)::value; });
+  // math/symmetric3.hpp, with the zero pattern of scheme N
+  constexpr bool has_b = rpr::Scheme<N>::has_m12, has_e = rpr::Scheme<N>::has_m23;
+  const rpr::SymmetricEntries<S> entries{S(2), S(0), S(0.5), S(3), S(0), S(1)};
+  (void)rpr::solve_symmetric3<has_b, has_e>(entries, qd);
+  (void)rpr::inverse_symmetric3<has_b, has_e>(entries);
   // algorithm/kinematics.hpp, algorithm/jacobian.hpp
   (void)rpr::link_frames(model, q);
   (void)rpr::gripper_pose(model, q);
@@ -47,6 +56,7 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::inverse_kinematics_nearest(model, q, q, &limits, rpr::Vector3d::Ones());
   (void)rpr::position_jacobian_conditioning(model, q);
   (void)rpr::inverse_velocity_kinematics(model, q, qd, S(0.05), S(0.05));
+  (void)rpr::reach(model);
   // algorithm/mass_matrix.hpp, coriolis.hpp, gravity.hpp, friction.hpp
   (void)rpr::mass_matrix(model, q);
   (void)rpr::mass_matrix_partials(model, q);
@@ -126,7 +136,9 @@ template <int N> void call_every_double_function() {
   template struct rpr::LinkKinematics<S>;                      \
   template struct rpr::IkSolutions<S>;                         \
   template struct rpr::PositionJacobianConditioning<S>;        \
-  template struct rpr::VelocityIkResult<S>;
+  template struct rpr::VelocityIkResult<S>;                    \
+  template struct rpr::SymmetricEntries<S>;                    \
+  template struct rpr::IkTarget<S>;
 #define RPR_INSTANTIATE_CASE(S, N) \
   template class rpr::Model<S, N>; \
   template void rpr_test::call_every_function<S, N>();
