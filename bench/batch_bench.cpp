@@ -10,17 +10,16 @@
 //   rpr/batch_forward_dynamics/schemeN               the batch, one thread
 //   rpr/batch_inverse_dynamics_2threads/scheme1/real_time  the batch split over two threads, wall-clock time
 // Compare items_per_second of rpr/batch_* with rpr/scalar_loop_* of the same scheme (docs/batch.md).
-#include "batch_side.hpp"
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <random>
+#include <rpr/batch/batch.hpp>
+#include <rpr/rpr.hpp>
 #include <string>
 #include <vector>
 
-#include <rpr/batch/batch.hpp>
-#include <rpr/rpr.hpp>
+#include "batch_side.hpp"
 
 namespace rpr_bench {
 
@@ -147,9 +146,9 @@ std::vector<benchmark::internal::Benchmark*> register_batch_benchmarks() {
   register_scheme<2>(out);
   register_scheme<3>(out);
   // Two threads over the same batch (the machine's cores permitting): wall-clock time.
-  out.push_back(benchmark::RegisterBenchmark("rpr/batch_inverse_dynamics_2threads/scheme1",
-                                             [](benchmark::State& s) { batch<1, Inverse>(s, false, 2); })
-                    ->UseRealTime());
+  out.push_back(benchmark::RegisterBenchmark("rpr/batch_inverse_dynamics_2threads/scheme1", [](benchmark::State& s) {
+                  batch<1, Inverse>(s, false, 2);
+                })->UseRealTime());
   return out;
 }
 

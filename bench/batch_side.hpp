@@ -2,9 +2,9 @@
 // rpr/scalar_loop_<function>/schemeN, the per-state loop over the same states.
 #pragma once
 
-#include <vector>
-
 #include <benchmark/benchmark.h>
+
+#include <vector>
 
 namespace rpr_bench {
 

@@ -4,11 +4,9 @@
 #pragma once
 
 #include <catch2/catch.hpp>
-
 #include <fstream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "model_json.hpp"
 #include "test_support.hpp"

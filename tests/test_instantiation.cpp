@@ -119,25 +119,28 @@ template <int N> void call_every_double_function() {
 
 // Every scalar: S. Every scalar and scheme: S, N.
 #define RPR_FOR_EACH_SCALAR(X) X(float) X(double) X(rpr_test::AD)
-#define RPR_FOR_EACH_CASE(X)                                                                                    \
-  X(float, 1) X(float, 2) X(float, 3) X(double, 1) X(double, 2) X(double, 3) X(rpr_test::AD, 1) X(rpr_test::AD, 2) \
-  X(rpr_test::AD, 3)
+// clang-format off
+#define RPR_FOR_EACH_CASE(X)                     \
+  X(float, 1) X(float, 2) X(float, 3)            \
+  X(double, 1) X(double, 2) X(double, 3)         \
+  X(rpr_test::AD, 1) X(rpr_test::AD, 2) X(rpr_test::AD, 3)
+// clang-format on
 
-#define RPR_INSTANTIATE_SCALAR(S)                              \
-  template struct rpr::RigidBody<S>;                           \
-  template struct rpr::Drive<S>;                               \
-  template struct rpr::Parameters<S>;                          \
-  template struct rpr::FoldedCoefficients<S>;                  \
-  template struct rpr::ColumnBody<S>;                          \
-  template struct rpr::JointTrig<S>;                           \
-  template struct rpr::MassMatrixPartials<S>;                  \
-  template struct rpr::MassMatrixSecondPartials<S>;            \
-  template struct rpr::DynamicsDerivatives<S>;                 \
-  template struct rpr::LinkKinematics<S>;                      \
-  template struct rpr::IkSolutions<S>;                         \
-  template struct rpr::PositionJacobianConditioning<S>;        \
-  template struct rpr::VelocityIkResult<S>;                    \
-  template struct rpr::SymmetricEntries<S>;                    \
+#define RPR_INSTANTIATE_SCALAR(S)                       \
+  template struct rpr::RigidBody<S>;                    \
+  template struct rpr::Drive<S>;                        \
+  template struct rpr::Parameters<S>;                   \
+  template struct rpr::FoldedCoefficients<S>;           \
+  template struct rpr::ColumnBody<S>;                   \
+  template struct rpr::JointTrig<S>;                    \
+  template struct rpr::MassMatrixPartials<S>;           \
+  template struct rpr::MassMatrixSecondPartials<S>;     \
+  template struct rpr::DynamicsDerivatives<S>;          \
+  template struct rpr::LinkKinematics<S>;               \
+  template struct rpr::IkSolutions<S>;                  \
+  template struct rpr::PositionJacobianConditioning<S>; \
+  template struct rpr::VelocityIkResult<S>;             \
+  template struct rpr::SymmetricEntries<S>;             \
   template struct rpr::IkTarget<S>;
 #define RPR_INSTANTIATE_CASE(S, N) \
   template class rpr::Model<S, N>; \
