@@ -1,6 +1,6 @@
-// The constant parts C_1, C_2, C_3 of MODEL.md's link transforms A_i(q_i) = Z_i(q_i) C_i (C_i = A_i at q_i = 0; Z_i
-// the joint motion in frame i-1: rotation about z_{i-1} for joints 1 and 3, translation along z_{i-1} for joint 2),
-// written out from MODEL.md's tables, not from rpr's derivation (include/rpr/schemes/). The Pinocchio and MuJoCo
+// The constant parts C_1, C_2, C_3 of the link transforms of docs/model.md, A_i(q_i) = Z_i(q_i) C_i (C_i = A_i at
+// q_i = 0; Z_i the joint motion in frame i-1: rotation about z_{i-1} for joints 1 and 3, translation along z_{i-1} for
+// joint 2), written out from its tables, not from rpr's derivation (include/rpr/schemes/). The Pinocchio and MuJoCo
 // models of rpr_bench are built on them (bench/pinocchio_models.hpp, bench/mujoco_models.hpp);
 // tools/make_pinocchio_reference.py writes the same matrices.
 //

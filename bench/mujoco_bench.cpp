@@ -1,5 +1,5 @@
 // The MuJoCo benchmarks of rpr_bench: MuJoCo's own RK4 (mj_step with integrator RK4: four mj_forward passes per
-// step) over the free-motion case (bench/simulation_cases.hpp), on MJCF models written from MODEL.md's
+// step) over the free-motion case (bench/simulation_cases.hpp), on MJCF models written from docs/model.md's
 // frames (bench/mujoco_models.hpp). One mjData per model, allocated once; every iteration resets it (mj_resetData),
 // sets the initial state and steps through the whole 2 s.
 #include "mujoco_side.hpp"

@@ -1,6 +1,6 @@
-// MJCF models of the three R-P-R schemes of MODEL.md for MuJoCo (rpr_bench with -DRPR_BENCH_MUJOCO=ON).
+// MJCF models of the three R-P-R schemes of docs/model.md for MuJoCo (rpr_bench with -DRPR_BENCH_MUJOCO=ON).
 //
-// Built from MODEL.md's frames (bench/model_frames.hpp) as the Pinocchio models are:
+// Built from the frames of docs/model.md (bench/model_frames.hpp) as the Pinocchio models are:
 //   body "link<i>"   placed at C_{i-1} in its parent (C_0 = identity), so that its frame is the frame of joint i;
 //   joint <i>        hinge (joints 1, 3) or slide (joint 2) along the body's z axis, armature = I_rho n^2,
 //                    no damping, no limits, no friction loss;

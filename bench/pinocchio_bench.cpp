@@ -1,8 +1,8 @@
 // The Pinocchio benchmarks of rpr_bench: RNEA, ABA and CRBA on the same models and states as rpr's benchmarks.
 //
 // Pinocchio's intended usage: one pinocchio::Data per model, allocated once outside the timed loop, the algorithms
-// writing into it. MODEL.md's friction F(qd) is not part of a Pinocchio model, so the inverse- and forward-dynamics
-// loops add it exactly as rpr does: rnea(q, qd, qdd) + F(qd) against rpr::inverse_dynamics, and
+// writing into it. The friction F(qd) of docs/model.md is not part of a Pinocchio model, so the inverse- and
+// forward-dynamics loops add it exactly as rpr does: rnea(q, qd, qdd) + F(qd) against rpr::inverse_dynamics, and
 // aba(q, qd, tau - F(qd)) against rpr::forward_dynamics (rpr_bench::friction, bench/pinocchio_models.hpp).
 // CRBA fills only the upper triangle of data.M (Pinocchio's convention); it is timed as it is, without the
 // symmetrisation (the cross-check symmetrises it), whereas rpr::mass_matrix returns the full matrix.

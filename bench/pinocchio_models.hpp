@@ -1,10 +1,10 @@
-// Pinocchio models of the three R-P-R schemes of MODEL.md, for benchmarks and cross-checks.
+// Pinocchio models of the three R-P-R schemes of docs/model.md, for benchmarks and cross-checks.
 //
 // Mirrors tools/make_pinocchio_reference.py exactly (same joints, placements, inertias, frames,
 // gravity and armature), so a model built here reproduces the values in
 // tests/data/pinocchio_reference.json.
 //
-// Construction (MODEL.md, "Frames"): every A_i has the form A_i(q_i) = Z_i(q_i) * C_i with
+// Construction (docs/model.md, "Frames"): every A_i has the form A_i(q_i) = Z_i(q_i) * C_i with
 // C_i = A_i(q_i = 0) constant and Z_i the joint motion in frame i-1 (rotation about z_{i-1} for
 // joints 1 and 3, translation along z_{i-1} for joint 2). Therefore
 //   joint i          : JointModelRZ, JointModelPZ, JointModelRZ
@@ -14,7 +14,7 @@
 //                      at (joint 3, C_3), origin O3.
 // The payload (fixed in frame 3) is added to link 3's inertia. armature_j = I_rho_j * n_j^2
 // (reflected rotor inertia); Pinocchio >= 3 uses model.armature in crba, rnea, aba and
-// computeKineticEnergy. MODEL.md's friction F(qd) is not part of the Pinocchio model: add
+// computeKineticEnergy. The friction F(qd) of docs/model.md is not part of the Pinocchio model: add
 // rpr_bench::friction() yourself (the python generator does the same).
 //
 // Header-only; depends on Pinocchio (>= 3; tested with 4.1.0 from PyPI), Eigen and bench/model_frames.hpp only.
@@ -37,7 +37,7 @@
 
 namespace rpr_bench {
 
-/// Constant parts C_1, C_2, C_3 of MODEL.md's A_i (C_i = A_i at q_i = 0; bench/model_frames.hpp).
+/// Constant parts C_1, C_2, C_3 of the A_i of docs/model.md (C_i = A_i at q_i = 0; bench/model_frames.hpp).
 inline std::array<pinocchio::SE3, 3> constant_parts(int scheme, const std::array<double, 3>& lengths)
 {
     const std::array<Placement, 3> c = model_frames(scheme, lengths);
@@ -91,7 +91,7 @@ inline pinocchio::Model build_pinocchio_model(int scheme, const std::array<doubl
     return model;
 }
 
-/// MODEL.md's joint-side friction F_j = n_j^2 b_j qd_j + |n_j| tau_c_j sgn(qd_j), sgn exact (sgn 0 = 0).
+/// The joint-side friction of docs/model.md, F_j = n_j^2 b_j qd_j + |n_j| tau_c_j sgn(qd_j), sgn exact (sgn 0 = 0).
 inline Eigen::Vector3d friction(const std::array<double, 3>& gear_ratio, const std::array<double, 3>& viscous,
                                 const std::array<double, 3>& coulomb, const Eigen::Vector3d& qd)
 {

@@ -18,8 +18,9 @@ namespace rpr_bench {
 /// model, with the benchmark states. Opaque outside bench/pinocchio_bench.cpp.
 struct PinocchioCase;
 
-/// Pinocchio's answer for one state, with MODEL.md's friction F(qd) (not part of a Pinocchio model) added exactly as
-/// in the timed loops: tau = rnea(q, qd, qdd) + F(qd), qdd = aba(q, qd, tau - F(qd)), M = crba(q) made symmetric.
+/// Pinocchio's answer for one state, with the friction F(qd) of docs/model.md (not part of a Pinocchio model) added
+/// exactly as in the timed loops: tau = rnea(q, qd, qdd) + F(qd), qdd = aba(q, qd, tau - F(qd)), M = crba(q) made
+/// symmetric.
 struct PinocchioResult {
   rpr::Vector3d tau, qdd;
   rpr::Matrix3d M;

@@ -1,4 +1,4 @@
-// Kinematics against MODEL.md's printed transforms, the paper's angular velocities, and autodiff derivatives.
+// Kinematics against the transforms printed in docs/model.md, the paper's angular velocities, and autodiff derivatives.
 #include <catch2/catch.hpp>
 
 #include "test_support.hpp"
@@ -21,7 +21,7 @@ rpr::Vector3d vee(const rpr::Matrix3d& W) { return {W(2, 1), W(0, 2), W(1, 0)}; 
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("link frames are MODEL.md's A_01 A_02 A_03", "[kinematics]", RPR_ALL_CASES) {
+TEMPLATE_TEST_CASE("link frames are docs/model.md's A_01 A_02 A_03", "[kinematics]", RPR_ALL_CASES) {
   using S = typename TestType::Scalar;
   constexpr int N = TestType::scheme;
   std::mt19937 rng(5 + N);

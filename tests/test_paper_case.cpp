@@ -112,7 +112,7 @@ template <int N> void check_drive_sign(int joint) {
 
 }  // namespace
 
-TEMPLATE_TEST_CASE("paper case: the factory places the uniform links as MODEL.md's table", "[paper]",
+TEMPLATE_TEST_CASE("paper case: the factory places the uniform links as docs/model.md's table", "[paper]",
                    RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   const rpr::Parametersd p = paper_parameters(N, 1.5, true);

@@ -1,6 +1,6 @@
 // Shared test support: the scalar x scheme cases every typed test runs for, tolerances per scalar, relative errors,
-// random physically valid parameters and states, autodiff seeding, MODEL.md's transforms typed in literally, and an
-// independent recursive Newton-Euler algorithm over them.
+// random physically valid parameters and states, autodiff seeding, the transforms of docs/model.md typed in literally,
+// and an independent recursive Newton-Euler algorithm over them.
 #pragma once
 
 #include <Eigen/Core>
@@ -189,9 +189,9 @@ inline rpr::Matrix3d jacobian(const rpr::Vector3<AD>& y, int offset) {
   return J;
 }
 
-// ---- MODEL.md's transforms, typed in as printed ----------------------------------------------------------------
+// ---- the transforms of docs/model.md, typed in as printed -----------------------------------------------------
 
-/// A_1, A_2, A_3 of MODEL.md for \p scheme, exactly as printed there.
+/// A_1, A_2, A_3 of docs/model.md for \p scheme, exactly as printed there.
 template <typename S>
 std::array<rpr::Matrix4<S>, 3> model_md_transforms(int scheme, const std::array<double, 3>& lengths,
                                                    const rpr::Vector3<S>& q) {
@@ -224,7 +224,7 @@ std::array<rpr::Matrix4<S>, 3> model_md_frames(int scheme, const std::array<doub
   return {A[0], A[0] * A[1], A[0] * A[1] * A[2]};
 }
 
-/// MODEL.md's printed "gripper O3" of each scheme.
+/// The gripper O3 of each scheme as docs/model.md prints it.
 template <typename S> rpr::Vector3<S> model_md_gripper(int scheme, const std::array<double, 3>& l, const rpr::Vector3<S>& q) {
   using std::cos;
   using std::sin;
@@ -235,9 +235,9 @@ template <typename S> rpr::Vector3<S> model_md_gripper(int scheme, const std::ar
   return {-(q(1) + l[2] * c3) * s1, (q(1) + l[2] * c3) * c1, l[0] + l[2] * s3};
 }
 
-// ---- an independent recursive Newton-Euler algorithm over MODEL.md's transform chain ----------------------------
+// ---- an independent recursive Newton-Euler algorithm over the transform chain of docs/model.md ----------------
 
-/// Joint-side generalized forces by textbook recursive Newton-Euler in the base frame, on MODEL.md's A_i directly:
+/// Joint-side generalized forces by textbook recursive Newton-Euler in the base frame, on the A_i directly:
 /// joint i moves about/along z_{i-1} (revolute, prismatic, revolute), bodies are the links with the payload fixed in
 /// frame 3; gravity enters as a base acceleration -g0. Rotor inertia and exact friction are added at the end.
 /// Shares nothing with rpr's column-frame derivation but the parameter structs.
