@@ -83,6 +83,7 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::potential_energy(model, q);
   (void)rpr::total_energy(model, q, qd);
   // algorithm/regressor.hpp
+  (void)rpr::regressor_columns<N>();
   (void)rpr::base_parameter_names<N>();
   (void)rpr::base_parameter_meanings<N>();
   (void)rpr::base_parameters(model);
@@ -132,6 +133,7 @@ template <int N> void call_every_double_function() {
   template struct rpr::Parameters<S>;                   \
   template struct rpr::FoldedCoefficients<S>;           \
   template struct rpr::ColumnBody<S>;                   \
+  template struct rpr::FoldInput<S>;                    \
   template struct rpr::JointTrig<S>;                    \
   template struct rpr::MassMatrixPartials<S>;           \
   template struct rpr::MassMatrixSecondPartials<S>;     \
