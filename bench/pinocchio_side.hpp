@@ -1,6 +1,6 @@
 // The Pinocchio half of rpr_bench (built with -DRPR_BENCH_PINOCCHIO=ON), behind a small interface so that only
 // bench/pinocchio_bench.cpp includes Pinocchio: that file takes minutes to compile, and does not depend on rpr's
-// algorithms (only on rpr/parameters.hpp), so changing include/rpr does not recompile it.
+// algorithms (only on rpr/model/parameters.hpp), so changing include/rpr does not recompile it.
 #pragma once
 
 #include <memory>
@@ -18,8 +18,9 @@ namespace rpr_bench {
 /// model, with the benchmark states. Opaque outside bench/pinocchio_bench.cpp.
 struct PinocchioCase;
 
-/// Pinocchio's answer for one state, with MODEL.md's friction F(qd) (not part of a Pinocchio model) added exactly as
-/// in the timed loops: tau = rnea(q, qd, qdd) + F(qd), qdd = aba(q, qd, tau - F(qd)), M = crba(q) made symmetric.
+/// Pinocchio's answer for one state, with the friction F(qd) of docs/model.md (not part of a Pinocchio model) added
+/// exactly as in the timed loops: tau = rnea(q, qd, qdd) + F(qd), qdd = aba(q, qd, tau - F(qd)), M = crba(q) made
+/// symmetric.
 struct PinocchioResult {
   rpr::Vector3d tau, qdd;
   rpr::Matrix3d M;

@@ -6,6 +6,7 @@ add_executable(rpr_tests
   test_main.cpp
   test_dynamics.cpp
   test_derivatives.cpp
+  test_instantiation.cpp
   test_inverse_kinematics.cpp
   test_kinematics.cpp
   test_paper_case.cpp
@@ -16,6 +17,8 @@ add_executable(rpr_tests
   test_regressor.cpp
   test_trig.cpp
   test_validation.cpp)
+# src/: the tests read the model objects of tests/data/*.json with the tool's reader (src/model_json.hpp).
+target_include_directories(rpr_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rpr_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(rpr_tests PRIVATE RPR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 catch_discover_tests(rpr_tests)
