@@ -89,6 +89,11 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::base_parameters(model);
   (void)rpr::regressor(model, q, qd, qdd, smooth);
   (void)rpr::identifiable_columns(model, 1e-9);
+  // control/computed_torque.hpp
+  const rpr::ComputedTorque<rpr::Model<S, N>> controller(model, qd, qd, smooth);
+  (void)controller.commanded_acceleration(q, qd, q, qd, qdd);
+  (void)controller.joint_torques(q, qd, q, qd, qdd);
+  (void)controller.motor_torques(q, qd, q, qd, qdd);
 }
 
 /// The templates that take double models only, for scheme \p N (never run).
@@ -114,6 +119,9 @@ template <int N> void call_every_double_function() {
   rpr::Vector6d x = rpr::Vector6d::Zero();
   (void)rpr::rk4_step(rhs, 0.0, x, 1e-3, x);
   (void)rpr::semi_implicit_euler_step(rhs, 0.0, x, 1e-3, x);
+  // simulation/fixed_step_simulator.hpp (no SUNDIALS)
+  rpr::FixedStepSimulator<rpr::Model<double, N>> simulator(model);
+  (void)simulator.run(0.0, 1.0, q, qd, 0.1, rpr::zero_torque());
 }
 
 }  // namespace rpr_test
