@@ -23,7 +23,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Threads REQUIRED)  # rpr/batch.hpp may split a batch over std::threads
+find_package(Threads REQUIRED)  # rpr/batch/batch.hpp may split a batch over std::threads
 
 # ---- the header-only library -------------------------------------------------------------------------------------
 configure_file(include/rpr/core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rpr/core/version.hpp @ONLY)

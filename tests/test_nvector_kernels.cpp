@@ -1,4 +1,4 @@
-// rpr's N_Vector kernels (rpr/nvector_kernels.hpp) against SUNDIALS' own serial implementation, N_V*_Serial: the
+// rpr's N_Vector kernels (rpr/simulation/cvode/nvector_kernels.hpp) against SUNDIALS' own serial implementation, N_V*_Serial: the
 // same values to the bit, on random vectors, for the special coefficients of the linear sums (+-1, a = +-b) and with
 // the output aliasing an input; and that rpr's vectors (and CVODE's clones of them) carry the kernels.
 #include <catch2/catch.hpp>
