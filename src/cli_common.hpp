@@ -42,7 +42,17 @@ struct ModelChoice {
   }
 };
 
-/// \brief Parses "a,b,c" (three finite numbers) given to option \p name; throws UsageError otherwise.
+/// \brief The largest magnitude of a number in a list on the command line: joint positions and velocities, gripper
+/// positions, speed and acceleration limits, motor torques, gains (docs/tool.md, "Numbers on the command line").
+/// Beyond any arm's datasheet, and far enough from overflow that what is computed from such numbers stays finite.
+constexpr double kMaxListValue = 1e6;
+/// The longest duration on the command line [s] (about 30 years).
+constexpr double kMaxDuration = 1e9;
+/// The most rows a command writes.
+constexpr double kMaxRows = 1e9;
+
+/// \brief Parses "a,b,c" (three finite numbers, each of magnitude at most kMaxListValue) given to option \p name;
+/// throws UsageError otherwise.
 inline rpr::Vector3d parse_triplet(const std::string& text, const std::string& name) {
   rpr::Vector3d v;
   std::size_t start = 0;
@@ -64,6 +74,10 @@ inline rpr::Vector3d parse_triplet(const std::string& text, const std::string& n
     throw UsageError(name + ": expected 3 comma-separated numbers, e.g. 0,0.5,0 (got " + std::to_string(count) +
                      " in '" + text + "')");
   if (!problem.empty()) throw UsageError(name + ": " + problem);
+  for (int j = 0; j < 3; ++j)
+    if (!(std::abs(v(j)) <= kMaxListValue))
+      throw UsageError(name + ": value " + std::to_string(j + 1) + " must have a magnitude of at most 1e6 (got " +
+                       format_g(v(j)) + ")");
   return v;
 }
 
@@ -79,6 +93,25 @@ inline rpr::Vector3d parse_positive_triplet(const std::string& text, const std::
 /// \brief A checked positive number option.
 inline void require_positive_option(double x, const std::string& name) {
   if (!(x > 0) || !std::isfinite(x)) throw UsageError(name + ": must be a number > 0 (got " + format_g(x) + ")");
+}
+
+/// \brief A checked number option in [lo, hi].
+inline void require_option_in(double x, double lo, double hi, const std::string& name) {
+  if (!(x >= lo && x <= hi))
+    throw UsageError(name + ": must lie in [" + format_g(lo) + ", " + format_g(hi) + "] (got " + format_g(x) + ")");
+}
+
+/// \brief A checked duration option: > 0 and at most kMaxDuration.
+inline void require_duration_option(double x, const std::string& name) {
+  require_positive_option(x, name);
+  if (x > kMaxDuration) throw UsageError(name + ": must be at most 1e9 s (got " + format_g(x) + ")");
+}
+
+/// \brief Rows every \p dt (option \p name) over \p duration: at most kMaxRows of them (UsageError otherwise).
+inline void require_row_count(double duration, double dt, const std::string& name, const std::string& rows) {
+  if (!(duration / dt <= kMaxRows))
+    throw UsageError(name + ": " + format_g(dt) + " s gives more than 10^9 " + rows + " over " + format_g(duration) +
+                     " s");
 }
 
 /// What a subcommand does once the command line is parsed (returns the exit code).

@@ -55,6 +55,47 @@ MotorTable read_motor_csv(const std::string& path) {
   return m;
 }
 
+/// The rows of rpr simulate's CSV, one sample at a time, each checked to be finite.
+class SampleWriter {
+ public:
+  explicit SampleWriter(std::FILE* f)
+      : csv_(f, {"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"}) {}
+  void write(const rpr::Sample& s) {
+    const double row[10] = {s.t,
+                            s.q(0),
+                            s.q(1),
+                            s.q(2),
+                            s.qd(0),
+                            s.qd(1),
+                            s.qd(2),
+                            s.motor_torque(0),
+                            s.motor_torque(1),
+                            s.motor_torque(2)};
+    for (int i = 1; i < 10; ++i)
+      if (!std::isfinite(row[i]))
+        throw InputError("rpr simulate: the sample at t = " + format_g(s.t) + " s: " + csv_.header()[i] +
+                         " is not finite (" + format_g(row[i]) + ")");
+    csv_.row(row);
+    ++count_;
+    last_t_ = s.t;
+  }
+  std::size_t count() const { return count_; }
+  double last_t() const { return last_t_; }
+
+ private:
+  CsvWriter csv_;
+  std::size_t count_ = 0;
+  double last_t_ = 0;
+};
+
+/// Where a failed run keeps its samples: "sim.csv" -> "sim.partial.csv" (else the name + ".partial.csv").
+std::string partial_path(const std::string& out) {
+  const std::string ext = ".csv";
+  if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0)
+    return out.substr(0, out.size() - ext.size()) + ".partial.csv";
+  return out + ".partial.csv";
+}
+
 rpr::Integrator integrator_of(const std::string& name) {
   if (name == "cvode_adams") return rpr::Integrator::cvode_adams;
   if (name == "rk4") return rpr::Integrator::rk4;
@@ -66,10 +107,11 @@ int run(const SimulateOptions& o) {
   // The command line first (exit code 2), then the files (exit code 1).
   const int sources = !o.torque.empty() + !o.motor_csv.empty() + !o.track.empty();
   if (sources > 1) throw UsageError("give at most one of --torque, --motor-csv and --track");
-  if (o.duration_option->count() > 0) require_positive_option(o.duration, "--duration");
+  if (o.duration_option->count() > 0) require_duration_option(o.duration, "--duration");
   if (o.duration_option->count() == 0 && o.motor_csv.empty() && o.track.empty())
     throw UsageError("--duration is required (it defaults to the file's last time only with --motor-csv or --track)");
   require_positive_option(o.rtol, "--rtol");
+  require_option_in(o.rtol, 1e-15, 1, "--rtol");
   require_positive_option(o.dt_out, "--dt-out");
   rpr::SimulationOptions options;
   options.integrator = integrator_of(o.integrator);
@@ -82,6 +124,7 @@ int run(const SimulateOptions& o) {
       const std::string reason = parse_number(csv_detail::trim(o.atol), a);
       if (!reason.empty()) throw UsageError("--atol: " + reason);
       require_positive_option(a, "--atol");
+      require_option_in(a, 0, kMaxListValue, "--atol");
       options.atol.setConstant(a);
     } else {
       std::size_t start = 0;
@@ -93,6 +136,7 @@ int run(const SimulateOptions& o) {
         const std::string reason = parse_number(csv_detail::trim(field), a);
         if (!reason.empty()) throw UsageError("--atol: value " + std::to_string(v.size() + 1) + ": " + reason);
         require_positive_option(a, "--atol");
+        require_option_in(a, 0, kMaxListValue, "--atol");
         v.push_back(a);
         if (comma == std::string::npos) break;
         start = comma + 1;
@@ -132,8 +176,7 @@ int run(const SimulateOptions& o) {
     if (!dq0) v0 = rd;
   }
   if (!(T > 0)) throw InputError("the simulation would end at t = " + format_g(T) + ": give --duration > 0");
-  if (T / o.dt_out > 1e7)
-    throw UsageError("--dt-out: " + format_g(o.dt_out) + " s gives more than 10^7 rows over " + format_g(T) + " s");
+  require_row_count(T, o.dt_out, "--dt-out", "rows");
 
   return rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
     using ModelT = std::decay_t<decltype(model)>;
@@ -154,20 +197,27 @@ int run(const SimulateOptions& o) {
       };
     }
     rpr::Simulator<ModelT> sim(model, options);
+    // The samples go to the file as they are produced (the memory does not grow with the duration); the file is
+    // put in place when the run is complete, or kept as <out>.partial.csv when it fails.
+    AtomicOutput out(o.out);
+    SampleWriter writer(out.file());
+    sim.set_sample_callback([&writer](const rpr::Sample& s) { writer.write(s); });
     rpr::SimulationResult result;
     try {
-      result = sim.run(0.0, T, x0, v0, o.dt_out, motor);
+      sim.run(0.0, T, x0, v0, o.dt_out, motor, result);
     } catch (const rpr::SimulationError& e) {
-      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no output written)");
+      if (e.cause() == rpr::SimulationError::Cause::sample_callback_threw)
+        std::rethrow_exception(e.callback_exception());
+      if (writer.count() == 0)
+        throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no sample, no output)");
+      const std::string partial = partial_path(o.out);
+      out.keep_as(partial);
+      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + "; the " + std::to_string(writer.count()) +
+                             " samples up to t = " + format_g(writer.last_t()) + " s are in " + partial);
     }
-    AtomicOutput out(o.out);
-    CsvWriter w(out.file(), {"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
-    for (const rpr::Sample& s : result.samples)
-      w.row({s.t, s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.motor_torque(0), s.motor_torque(1),
-             s.motor_torque(2)});
     out.commit();
     std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
-                format_g(T).c_str(), result.samples.size(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
+                format_g(T).c_str(), writer.count(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
     return 0;
   });
 }

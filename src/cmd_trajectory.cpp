@@ -1,5 +1,6 @@
 // rpr trajectory: a smooth point-to-point motion in joint space, between joint targets or gripper positions
 // (closed-form inverse kinematics), written as a full trajectory CSV (docs/tool.md, "rpr trajectory").
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -27,7 +28,7 @@ int run(const TrajectoryOptions& o) {
   ProfileSpec spec;
   spec.kind = o.profile == "trapezoidal" ? ProfileKind::trapezoidal : ProfileKind::quintic;
   if (o.duration_option->count() > 0) {
-    require_positive_option(o.duration, "--duration");
+    require_duration_option(o.duration, "--duration");
     spec.duration = o.duration;
   }
   require_positive_option(o.dt, "--dt");
@@ -46,20 +47,34 @@ int run(const TrajectoryOptions& o) {
   if (!o.to.empty()) to = parse_triplet(o.to, "--to");
   ModelDescription m;
   if (o.model.given()) m = o.model.load();
-  if (!o.from_xyz.empty())
-    from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
+  if (!o.from_xyz.empty()) from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
   if (!o.to_xyz.empty()) to = solve_gripper_ik(m, to_target, from, "--to-xyz");
 
   const PointToPoint motion = plan_point_to_point(from, to, spec);
-  if (motion.T / o.dt > 1e7)
-    throw UsageError("--dt: " + format_g(o.dt) + " s gives more than 10^7 samples over " + format_g(motion.T) + " s");
-  const Trajectory traj = sample_point_to_point(from, motion, o.dt);
+  require_row_count(motion.T, o.dt, "--dt", "samples");
+  // Streamed: each sample is checked, then written; a sample that is not finite ends the command (and removes the
+  // temporary) with a message naming it, the quantity and the motion that gave it.
   AtomicOutput out(o.out);
-  write_trajectory_csv(out.file(), traj);
+  TrajectoryWriter writer(out.file());
+  std::size_t count = 0;
+  for_each_point_to_point_sample(from, motion, o.dt, [&](const TrajectorySample& s) {
+    const double values[9] = {s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.qdd(0), s.qdd(1), s.qdd(2)};
+    static const char* names[9] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "ddq1", "ddq2", "ddq3"};
+    for (int i = 0; i < 9; ++i)
+      if (!std::isfinite(values[i])) {
+        const int j = i % 3;
+        throw InputError("rpr trajectory: sample " + std::to_string(count + 1) + " (t = " + format_g(s.t) +
+                         " s): " + names[i] + " is not finite (" + format_g(values[i]) + "): joint " +
+                         std::to_string(j + 1) + " moves " + format_g(to(j) - from(j)) + " " +
+                         profile_detail::unit(j, false, false) + " in " + format_g(motion.T) + " s");
+      }
+    writer.write(s.t, s.q, s.qd, s.qdd);
+    ++count;
+  });
   out.commit();
 
   std::printf("rpr trajectory: %s from q = %s to q = %s in %s s, %zu samples -> %s\n", o.profile.c_str(),
-              triple(from).c_str(), triple(to).c_str(), format_g(motion.T).c_str(), traj.size(), o.out.c_str());
+              triple(from).c_str(), triple(to).c_str(), format_g(motion.T).c_str(), count, o.out.c_str());
   if (o.model.given())
     rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
       std::printf("gripper from %s to %s [m]\n", triple(rpr::gripper_position(model, from)).c_str(),

@@ -1,46 +1,113 @@
 /// \file loads.hpp
-/// \brief Drive loads along a sampled motion (inverse dynamics, exact friction sign) and the figures for sizing drives.
+/// \brief Drive loads along a sampled motion (inverse dynamics, exact friction sign) and the figures for sizing drives,
+/// computed one sample at a time.
+///
+/// The pipeline of `rpr loads`: a TrajectoryReader gives the samples, for_each_load() computes the loads of each
+/// (LoadSample) and checks them, and hands them in time order to what needs them: a LoadsSummary (the figures for
+/// sizing), a LoadsWriter (the CSV). Nothing keeps the samples, so the memory does not depend on the length of the
+/// motion; a figure that needs a second look at the motion gets it from a second reader on the same file.
 #pragma once
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "csv.hpp"
 #include "model_json.hpp"
+#include "read_ahead.hpp"
 #include "rpr/rpr.hpp"
 #include "trajectory.hpp"
 
 namespace rpr_tool {
 
-/// \brief Per sample: joint-side tau, motor torque M_D = tau / n, motor speed n qd [rad/s], power M_D n qd [W].
-struct LoadsTable {
-  std::vector<double> t;
-  std::vector<rpr::Vector3d> tau, motor, speed, power;
+/// \brief The loads at one sample: joint-side tau, motor torque M_D = tau / n, motor speed n qd [rad/s] and power
+/// M_D n qd [W].
+struct LoadSample {
+  double t = 0;
+  rpr::Vector3d tau{rpr::Vector3d::Zero()}, motor{rpr::Vector3d::Zero()}, speed{rpr::Vector3d::Zero()},
+      power{rpr::Vector3d::Zero()};
 };
 
-/// \brief Inverse dynamics at every sample of \p traj, with the exact friction sign (sgn 0 = 0) by default, or the
-/// smooth one of the simulation (v / sqrt(v^2 + v_eps^2), v_eps the model's friction_regularisation).
-inline LoadsTable compute_loads(const ModelDescription& m, const Trajectory& traj,
-                                rpr::FrictionSign friction = rpr::FrictionSign::exact) {
-  LoadsTable out;
-  out.t = traj.t;
+/// \brief The loads of one sample of motion (q, qd, qdd):
+/// \f[ \tau = M(q)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q),\quad M_D = \tau / n,\quad
+///     \omega_D = n \dot q,\quad P = M_D\,\omega_D \f]
+/// \param model the manipulator.
+/// \param n the gear ratios of its drives.
+/// \param s the sample.
+/// \param friction the sign function of Coulomb friction.
+template <class ModelT>
+LoadSample load_at(const ModelT& model, const rpr::Vector3d& n, const TrajectorySample& s, rpr::FrictionSign friction) {
+  LoadSample l;
+  l.t = s.t;
+  l.tau = rpr::inverse_dynamics(model, s.q, s.qd, s.qdd, friction);
+  l.motor = rpr::motor_torques(model, l.tau);
+  l.speed = n.cwiseProduct(s.qd);
+  l.power = l.motor.cwiseProduct(l.speed);
+  return l;
+}
+
+/// \brief Why the loads \p l of sample \p s are not all finite (empty if they are): the first quantity that is not,
+/// and what it was computed from, e.g. "tau2 is not finite (inf): the inverse dynamics overflow with this sample's
+/// ddq2 = 1e+308 (its largest input)", "motor1 = tau1 / n1 overflows (tau1 = 3, n1 = 1e-300)".
+inline std::string non_finite_load(const TrajectorySample& s, const LoadSample& l, const rpr::Vector3d& n) {
+  auto name = [](const char* what, int j) { return what + std::to_string(j + 1); };
+  for (int j = 0; j < 3; ++j)
+    if (!std::isfinite(l.tau(j))) {
+      static const char* inputs[9] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "ddq1", "ddq2", "ddq3"};
+      const double values[9] = {s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.qdd(0), s.qdd(1), s.qdd(2)};
+      int big = 0;
+      for (int i = 1; i < 9; ++i)
+        if (std::abs(values[i]) > std::abs(values[big])) big = i;
+      return name("tau", j) + " is not finite (" + format_g(l.tau(j)) +
+             "): the inverse dynamics overflow with this sample's " + inputs[big] + " = " + format_g(values[big]) +
+             " (its largest input)";
+    }
+  for (int j = 0; j < 3; ++j) {
+    if (!std::isfinite(l.motor(j)))
+      return name("motor", j) + " = " + name("tau", j) + " / " + name("n", j) + " overflows (" + name("tau", j) +
+             " = " + format_g(l.tau(j)) + ", " + name("n", j) + " = " + format_g(n(j)) + ")";
+    if (!std::isfinite(l.speed(j)))
+      return name("speed", j) + " = " + name("n", j) + " " + name("dq", j) + " overflows (" + name("n", j) + " = " +
+             format_g(n(j)) + ", " + name("dq", j) + " = " + format_g(s.qd(j)) + ")";
+    if (!std::isfinite(l.power(j)))
+      return name("power", j) + " = " + name("motor", j) + " " + name("speed", j) + " overflows (" + name("motor", j) +
+             " = " + format_g(l.motor(j)) + ", " + name("speed", j) + " = " + format_g(l.speed(j)) + ")";
+  }
+  return {};
+}
+
+/// \brief Where a sample comes from, for messages: "traj.csv:17 (t = 0.16 s)".
+inline std::string sample_location(const std::string& path, const TrajectorySample& s) {
+  return path + ":" + std::to_string(s.line) + " (t = " + format_g(s.t) + " s)";
+}
+
+/// \brief The loads along a trajectory, one sample at a time: each sample of \p reader (read and parsed a block ahead
+/// on a second thread) gets its loads (load_at()), which are checked to be finite (an InputError naming the file, the
+/// line, the time, the quantity and what it came from: non_finite_load()), then \p sink(sample, loads) is called, in
+/// time order.
+/// \param m the model.
+/// \param reader the trajectory, not yet read from.
+/// \param friction the sign function of Coulomb friction.
+/// \param sink called with (const TrajectorySample&, const LoadSample&) for every sample.
+template <class Sink>
+void for_each_load(const ModelDescription& m, TrajectoryReader& reader, rpr::FrictionSign friction, Sink&& sink) {
+  ReadAhead<TrajectorySample> samples([&reader](TrajectorySample& s) { return reader.next(s); }, 4096);
   rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
     rpr::Vector3d n;
     for (int j = 0; j < 3; ++j) n(j) = model.parameters().drives[static_cast<std::size_t>(j)].gear_ratio;
-    for (std::size_t k = 0; k < traj.size(); ++k) {
-      const rpr::Vector3d tau = rpr::inverse_dynamics(model, traj.q[k], traj.qd[k], traj.qdd[k], friction);
-      const rpr::Vector3d motor = rpr::motor_torques(model, tau);
-      const rpr::Vector3d speed = n.cwiseProduct(traj.qd[k]);
-      out.tau.push_back(tau);
-      out.motor.push_back(motor);
-      out.speed.push_back(speed);
-      out.power.push_back(motor.cwiseProduct(speed));
-    }
+    for (auto block = samples.next(); block.second > 0; block = samples.next())
+      for (std::size_t k = 0; k < block.second; ++k) {
+        const TrajectorySample& s = block.first[k];
+        const LoadSample l = load_at(model, n, s, friction);
+        const std::string problem = non_finite_load(s, l, n);
+        if (!problem.empty()) throw InputError(sample_location(reader.path(), s) + ": " + problem);
+        sink(s, l);
+      }
     return 0;
   });
-  return out;
 }
 
 /// The columns rpr loads writes.
@@ -49,58 +116,153 @@ inline std::vector<std::string> loads_columns() {
           "speed1", "speed2", "speed3", "power1", "power2", "power3"};
 }
 
-inline void write_loads_csv(std::FILE* f, const LoadsTable& loads) {
-  CsvWriter w(f, loads_columns());
-  for (std::size_t k = 0; k < loads.t.size(); ++k) {
-    std::vector<double> row{loads.t[k]};
-    for (const auto* v : {&loads.tau[k], &loads.motor[k], &loads.speed[k], &loads.power[k]})
-      for (int j = 0; j < 3; ++j) row.push_back((*v)(j));
-    w.row(row);
+/// \brief Writes loads as CSV rows (loads_columns()), one sample at a time.
+class LoadsWriter {
+ public:
+  explicit LoadsWriter(std::FILE* f) : csv_(f, loads_columns()) {}
+  void write(const LoadSample& l) {
+    double row[13];
+    row[0] = l.t;
+    for (int j = 0; j < 3; ++j) {
+      row[1 + j] = l.tau(j);
+      row[4 + j] = l.motor(j);
+      row[7 + j] = l.speed(j);
+      row[10 + j] = l.power(j);
+    }
+    csv_.row(row);
   }
-}
+
+ private:
+  CsvWriter csv_;
+};
 
 /// \brief What sizing a drive needs, per drive.
 struct DriveSummary {
-  rpr::Vector3d peak_torque, peak_torque_t;  ///< max |M_D| and the first time it occurs
-  rpr::Vector3d rms_torque;                  ///< sqrt( integral of M_D^2 dt / duration ), trapezoidal rule
-  rpr::Vector3d peak_speed;                  ///< max |n qd| [rad/s]
-  rpr::Vector3d peak_power, peak_power_t;    ///< max |M_D n qd| [W] and the first time it occurs
+  rpr::Vector3d peak_torque{rpr::Vector3d::Zero()}, peak_torque_t{rpr::Vector3d::Zero()};  ///< max |M_D|, first time
+  rpr::Vector3d rms_torque{rpr::Vector3d::Zero()};  ///< sqrt( integral of M_D^2 dt / duration ), trapezoidal rule
+  rpr::Vector3d peak_speed{rpr::Vector3d::Zero()};  ///< max |n qd| [rad/s]
+  rpr::Vector3d peak_power{rpr::Vector3d::Zero()},
+      peak_power_t{rpr::Vector3d::Zero()};  ///< max |M_D n qd| [W], first time
+};
+
+/// \brief The DriveSummary of a motion, accumulated one sample at a time: add() every sample in time order, then
+/// finish(). It keeps the running peaks and their times and the running trapezoidal sums, nothing per sample.
+///
+/// RMS over time by the trapezoidal rule applied to M_D^2:
+/// \f[ M_{D,\mathrm{rms}} = \sqrt{\frac{1}{t_N - t_0}\sum_k \frac{t_{k+1} - t_k}{2}\left(M_k^2 + M_{k+1}^2\right)} \f]
+/// (the sum in the order of the samples, as rms_trapezoidal() forms it).
+class LoadsSummary {
+ public:
+  /// \brief Adds the next sample (its t after the previous one's). Throws std::overflow_error naming the quantity if
+  /// a running sum overflows.
+  void add(const LoadSample& l) {
+    if (count_ == 0) {
+      first_t_ = l.t;
+      s_.peak_torque_t.setConstant(l.t);
+      s_.peak_power_t.setConstant(l.t);
+    }
+    for (int j = 0; j < 3; ++j) {
+      const double m = l.motor(j);
+      if (std::abs(m) > s_.peak_torque(j)) {
+        s_.peak_torque(j) = std::abs(m);
+        s_.peak_torque_t(j) = l.t;
+      }
+      s_.peak_speed(j) = std::max(s_.peak_speed(j), std::abs(l.speed(j)));
+      if (std::abs(l.power(j)) > s_.peak_power(j)) {
+        s_.peak_power(j) = std::abs(l.power(j));
+        s_.peak_power_t(j) = l.t;
+      }
+      if (count_ > 0) {
+        integral_(j) += 0.5 * (l.t - last_t_) * (last_motor_(j) * last_motor_(j) + m * m);
+        if (!std::isfinite(integral_(j)))
+          throw std::overflow_error("the integral of motor" + std::to_string(j + 1) +
+                                    "^2 dt (for its RMS) overflows (motor" + std::to_string(j + 1) + " = " +
+                                    format_g(m) + ")");
+      }
+    }
+    last_t_ = l.t;
+    last_motor_ = l.motor;
+    ++count_;
+  }
+
+  /// \brief The figures of the samples added (at least one).
+  DriveSummary finish() const {
+    DriveSummary s = s_;
+    for (int j = 0; j < 3; ++j)
+      s.rms_torque(j) = count_ < 2 ? std::abs(last_motor_(j)) : std::sqrt(integral_(j) / (last_t_ - first_t_));
+    return s;
+  }
+
+  std::size_t count() const { return count_; }
+  double first_t() const { return first_t_; }
+  double last_t() const { return last_t_; }
+
+ private:
+  DriveSummary s_;
+  rpr::Vector3d integral_{rpr::Vector3d::Zero()}, last_motor_{rpr::Vector3d::Zero()};
+  double first_t_ = 0, last_t_ = 0;
+  std::size_t count_ = 0;
 };
 
 /// \brief RMS over time of samples \p y at times \p t: sqrt( trapz(t, y^2) / (t_last - t_first) ), the trapezoidal
 /// rule applied to y^2 (so a constant gives itself, and uneven sampling is weighted by time, not by count).
 inline double rms_trapezoidal(const std::vector<double>& t, const std::vector<double>& y) {
-  if (t.size() < 2) return y.empty() ? 0.0 : std::abs(y.front());
-  double integral = 0;
-  for (std::size_t k = 0; k + 1 < t.size(); ++k)
-    integral += 0.5 * (t[k + 1] - t[k]) * (y[k] * y[k] + y[k + 1] * y[k + 1]);
-  return std::sqrt(integral / (t.back() - t.front()));
+  LoadsSummary s;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    LoadSample l;
+    l.t = t[k];
+    l.motor(0) = y[k];
+    s.add(l);
+  }
+  return s.count() == 0 ? 0.0 : s.finish().rms_torque(0);
 }
 
-inline DriveSummary summarize(const LoadsTable& loads) {
-  DriveSummary s;
-  s.peak_torque.setZero();
-  s.peak_torque_t.setConstant(loads.t.front());
-  s.peak_speed.setZero();
-  s.peak_power.setZero();
-  s.peak_power_t.setConstant(loads.t.front());
-  for (int j = 0; j < 3; ++j) {
-    std::vector<double> m(loads.t.size());
-    for (std::size_t k = 0; k < loads.t.size(); ++k) {
-      m[k] = loads.motor[k](j);
-      if (std::abs(m[k]) > s.peak_torque(j)) {
-        s.peak_torque(j) = std::abs(m[k]);
-        s.peak_torque_t(j) = loads.t[k];
-      }
-      s.peak_speed(j) = std::max(s.peak_speed(j), std::abs(loads.speed[k](j)));
-      if (std::abs(loads.power[k](j)) > s.peak_power(j)) {
-        s.peak_power(j) = std::abs(loads.power[k](j));
-        s.peak_power_t(j) = loads.t[k];
-      }
+/// \brief The loads at every sample of a trajectory held whole (for the tests and small motions; the tool streams
+/// with for_each_load()).
+struct LoadsTable {
+  std::vector<double> t;
+  std::vector<rpr::Vector3d> tau, motor, speed, power;
+};
+
+/// \brief load_at() at every sample of \p traj, with the exact friction sign (sgn 0 = 0) by default, or the smooth
+/// one of the simulation (v / sqrt(v^2 + v_eps^2), v_eps the model's friction_regularisation).
+inline LoadsTable compute_loads(const ModelDescription& m, const Trajectory& traj,
+                                rpr::FrictionSign friction = rpr::FrictionSign::exact) {
+  LoadsTable out;
+  rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
+    rpr::Vector3d n;
+    for (int j = 0; j < 3; ++j) n(j) = model.parameters().drives[static_cast<std::size_t>(j)].gear_ratio;
+    for (std::size_t k = 0; k < traj.size(); ++k) {
+      TrajectorySample s;
+      s.t = traj.t[k];
+      s.q = traj.q[k];
+      s.qd = traj.qd[k];
+      s.qdd = traj.qdd[k];
+      const LoadSample l = load_at(model, n, s, friction);
+      out.t.push_back(l.t);
+      out.tau.push_back(l.tau);
+      out.motor.push_back(l.motor);
+      out.speed.push_back(l.speed);
+      out.power.push_back(l.power);
     }
-    s.rms_torque(j) = rms_trapezoidal(loads.t, m);
+    return 0;
+  });
+  return out;
+}
+
+/// \brief The DriveSummary of a whole LoadsTable (LoadsSummary over its samples).
+inline DriveSummary summarize(const LoadsTable& loads) {
+  LoadsSummary s;
+  for (std::size_t k = 0; k < loads.t.size(); ++k) {
+    LoadSample l;
+    l.t = loads.t[k];
+    l.tau = loads.tau[k];
+    l.motor = loads.motor[k];
+    l.speed = loads.speed[k];
+    l.power = loads.power[k];
+    s.add(l);
   }
-  return s;
+  return s.finish();
 }
 
 }  // namespace rpr_tool

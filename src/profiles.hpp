@@ -144,26 +144,34 @@ inline PointToPoint plan_point_to_point(const rpr::Vector3d& from, const rpr::Ve
   return out;
 }
 
-/// \brief Samples the motion at t = 0, dt, 2 dt, ... and at its end T (the last step may be shorter; a step
-/// shorter than 1e-9 dt is merged into the one before).
-inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointToPoint& motion, double dt) {
-  Trajectory traj;
+/// \brief Calls \p f(const TrajectorySample&) at t = 0, dt, 2 dt, ... and at the motion's end T (the last step may
+/// be shorter; a step shorter than 1e-9 dt is merged into the one before), one sample at a time.
+template <class F>
+void for_each_point_to_point_sample(const rpr::Vector3d& from, const PointToPoint& motion, double dt, F&& f) {
   const double T = motion.T;
   const long steps = std::max(1L, static_cast<long>(std::ceil(T / dt - 1e-9)));
+  TrajectorySample s;
   for (long k = 0; k <= steps; ++k) {
-    const double t = k == steps ? T : static_cast<double>(k) * dt;
-    rpr::Vector3d q, qd, qdd;
+    s.t = k == steps ? T : static_cast<double>(k) * dt;
     for (int j = 0; j < 3; ++j) {
-      const Point p = motion.joints[static_cast<std::size_t>(j)](t);
-      q(j) = from(j) + p.y;
-      qd(j) = p.yd;
-      qdd(j) = p.ydd;
+      const Point p = motion.joints[static_cast<std::size_t>(j)](s.t);
+      s.q(j) = from(j) + p.y;
+      s.qd(j) = p.yd;
+      s.qdd(j) = p.ydd;
     }
-    traj.t.push_back(t);
-    traj.q.push_back(q);
-    traj.qd.push_back(qd);
-    traj.qdd.push_back(qdd);
+    f(s);
   }
+}
+
+/// \brief The samples of for_each_point_to_point_sample() as a whole trajectory.
+inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointToPoint& motion, double dt) {
+  Trajectory traj;
+  for_each_point_to_point_sample(from, motion, dt, [&traj](const TrajectorySample& s) {
+    traj.t.push_back(s.t);
+    traj.q.push_back(s.q);
+    traj.qd.push_back(s.qd);
+    traj.qdd.push_back(s.qdd);
+  });
   return traj;
 }
 

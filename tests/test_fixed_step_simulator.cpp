@@ -1,9 +1,11 @@
 // The fixed-step simulator of rpr::rpr (rpr::FixedStepSimulator through rpr/rpr.hpp alone, no SUNDIALS): energy
 // conservation of a free motion, end-stop hits and elastic bounces of scheme 2's falling slide at their analytic
-// times, and the options it takes.
+// times, the options it takes, and the samples handed to a callback as they come.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "rpr/rpr.hpp"
 #include "test_support.hpp"
@@ -125,4 +127,57 @@ TEST_CASE("fixed-step simulator: rk4 by default, CVODE integrators rejected nami
   sim.set_options(euler);
   CHECK(sim.options().integrator == rpr::Integrator::semi_implicit_euler);
   CHECK(sim.run(0.0, 0.01, Vector3d::Zero(), Vector3d::Zero(), 0.01, rpr::zero_torque()).samples.size() == 2);
+}
+
+TEST_CASE("fixed-step simulator: a sample callback takes the samples as they come, the same as those kept",
+          "[fixed-step-simulator][sample-callback]") {
+  // With the slide's stop under LimitAction::stop the run ends with one more sample at the hit: the callback gets it
+  // too, once.
+  const rpr::Model2d model(frictionless(2));
+  rpr::SimulationOptions o;
+  o.integrator = rpr::Integrator::rk4;
+  o.fixed_step = 1e-3;
+  o.limits[1] = rpr::JointLimit{-0.3, 1.0};
+  rpr::FixedStepSimulator<rpr::Model2d> sim(model, o);
+  const Vector3d q0(0.2, 0.1, -0.3), qd0(1.0, 0.2, 0.7);
+  const rpr::SimulationResult kept = sim.run(0.0, 5.0, q0, qd0, 0.1, rpr::zero_torque());
+  REQUIRE(kept.stopped_at_limit);
+  CHECK(kept.sample_count == kept.samples.size());
+
+  std::vector<rpr::Sample> seen;
+  sim.set_sample_callback([&seen](const rpr::Sample& s) { seen.push_back(s); });
+  const rpr::SimulationResult streamed = sim.run(0.0, 5.0, q0, qd0, 0.1, rpr::zero_torque());
+  CHECK(streamed.samples.empty());
+  CHECK(streamed.sample_count == kept.samples.size());
+  REQUIRE(seen.size() == kept.samples.size());
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    CHECK(seen[k].t == kept.samples[k].t);
+    CHECK(seen[k].q == kept.samples[k].q);
+    CHECK(seen[k].qd == kept.samples[k].qd);
+    CHECK(seen[k].motor_torque == kept.samples[k].motor_torque);
+  }
+  CHECK(streamed.t == kept.t);
+  CHECK(streamed.q == kept.q);
+
+  // A callback that throws ends the run after the samples before, with the exception.
+  seen.clear();
+  sim.set_sample_callback([&seen](const rpr::Sample& s) {
+    if (s.t > 0.25) throw std::runtime_error("disk full");
+    seen.push_back(s);
+  });
+  try {
+    sim.run(0.0, 5.0, q0, qd0, 0.1, rpr::zero_torque());
+    FAIL("no error");
+  } catch (const rpr::SimulationError& e) {
+    CHECK(e.cause() == rpr::SimulationError::Cause::sample_callback_threw);
+    CHECK(e.flag_name() == "RPR_SAMPLE_CALLBACK_THREW");
+    CHECK(std::string(e.what()).find("the sample callback threw at t = 0.3") != std::string::npos);
+    CHECK(std::string(e.what()).find("disk full") != std::string::npos);
+    CHECK(e.partial().sample_count == 3);
+    REQUIRE(e.callback_exception() != nullptr);
+  }
+  CHECK(seen.size() == 3);  // t = 0, 0.1, 0.2
+  // An empty function: the samples are kept again.
+  sim.set_sample_callback(nullptr);
+  CHECK(sim.run(0.0, 1.0, q0, qd0, 0.1, rpr::zero_torque()).samples.size() == 11);
 }

@@ -274,6 +274,34 @@ TEST_CASE("cli: a bad trajectory CSV - exit 1 - one line naming file and line - 
                  "no/such/dir/loads.csv: cannot create the output file: No such file or directory");
 }
 
+TEST_CASE("cli: nothing non-finite is written - exit 1 - one line naming the sample, the quantity, the input",
+          "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_non_finite");
+  const std::string head = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n0,0,0.3,0,0,0,0,0,0,0\n";
+  // An acceleration of 1e308: the inverse dynamics overflow.
+  write_file(dir / "traj.csv", head + "0.01,0,0.3,0,0,0,0,1e308,0,0\n0.02,0,0.3,0,0,0,0,0,0,0\n");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out loads.csv", 1,
+                 "traj.csv:3 (t = 0.01 s): tau1 is not finite (inf): the inverse dynamics overflow with this sample's "
+                 "ddq1 = 1e+308 (its largest input)");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv", 1, "traj.csv:3 (t = 0.01 s): tau1 is not finite", true);
+  // Finite loads whose square overflows in the RMS sum.
+  write_file(dir / "traj.csv", head + "0.01,0,0.3,0,0,0,0,1e160,0,0\n");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out loads.csv", 1,
+                 "traj.csv:3 (t = 0.01 s): the integral of motor1^2 dt (for its RMS) overflows (motor1 = ", true);
+  // A trajectory whose accelerations overflow within the ranges of the command line.
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1e6,0,0 --duration 1e-160 --dt 2.5e-161 --out t.csv", 1,
+                 "rpr trajectory: sample 2 (t = 2.5e-161 s): ddq1 is not finite (inf): joint 1 moves 1000000 rad in "
+                 "1e-160 s");
+  // Out of the command line's ranges.
+  expect_failure(dir, "trajectory --from 0,0.3,0 --to 1e308,0.6,0.8 --duration 1.5 --out t.csv", 2,
+                 "rpr trajectory: --to: value 1 must have a magnitude of at most 1e6 (got 1e+308) (see rpr trajectory "
+                 "--help)");
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1,1,1 --duration 2e9 --out t.csv", 2,
+                 "rpr trajectory: --duration: must be at most 1e9 s (got 2000000000) (see rpr trajectory --help)");
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1,1,1 --duration 10 --dt 1e-9 --out t.csv", 2,
+                 "rpr trajectory: --dt: 1e-09 s gives more than 10^9 samples over 10 s (see rpr trajectory --help)");
+}
+
 TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_usage");
   write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
@@ -453,10 +481,48 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
   expect_failure(dir, "simulate --scheme 1 --track traj.csv --out s.csv", 1,
                  "traj.csv:3: column t: not increasing (0 after 0)");
   write_file(dir / "model.json", "{\"scheme\": 2}");
-  expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1, "model.json: lengths: missing (required)");
-  // A run that fails: exit 3, one line, no output.
-  expect_failure(dir, "simulate --scheme 1 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 3,
-                 "rpr simulate: simulation failed: ", true);
+  expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1,
+                 "model.json: lengths: missing (required)");
+  // Numbers on the command line out of their ranges.
+  expect_failure(dir, "simulate --scheme 1 --q0 1e7,0,0 --duration 1 --out s.csv", 2,
+                 "rpr simulate: --q0: value 1 must have a magnitude of at most 1e6 (got 10000000)" + see);
+  expect_failure(dir, "simulate --scheme 1 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 2,
+                 "rpr simulate: --torque: value 1 must have a magnitude of at most 1e6 (got 1e+300)" + see);
+  expect_failure(dir, "simulate --scheme 1 --rtol 1e-20 --duration 1 --out s.csv", 2,
+                 "rpr simulate: --rtol: must lie in [1e-15, 1] (got 1e-20)" + see);
+  expect_failure(dir, "simulate --scheme 1 --duration 1e10 --out s.csv", 2,
+                 "rpr simulate: --duration: must be at most 1e9 s (got 10000000000)" + see);
+  expect_failure(dir, "simulate --scheme 1 --duration 1e9 --dt-out 0.1 --out s.csv", 2,
+                 "rpr simulate: --dt-out: 0.1 s gives more than 10^9 rows over 1000000000 s" + see);
+}
+
+TEST_CASE("cli: simulate - a failed run keeps the samples it reached in <out>.partial.csv", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_simulate_partial");
+  // Torques that jump to 1e300 N m after t = 0.5 s: the state becomes non-finite in the next step.
+  write_file(dir / "motors.csv", "t,motor1,motor2,motor3\n0,0,0,0\n0.5,0,0,0\n0.50001,1e300,1e300,1e300\n");
+  write_file(dir / "sim.csv", "an older result\n");
+  const RunResult r = run_rpr(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --out sim.csv");
+  INFO(r.err);
+  CHECK(r.exit_code == 3);
+  REQUIRE(r.err_lines().size() == 1);
+  const std::string line = r.err_lines()[0];
+  CHECK(line.rfind("rpr simulate: simulation failed: RPR_NON_FINITE_STATE: ", 0) == 0);
+  const std::string tail = "; the 51 samples up to t = 0.5 s are in sim.partial.csv";
+  CHECK(line.size() > tail.size());
+  CHECK(line.substr(line.size() - tail.size()) == tail);
+  // The file of a complete run is left as it was; the partial one has the samples up to the failure.
+  CHECK(rpr_tool_test::read_file(dir / "sim.csv") == "an older result\n");
+  auto files = rpr_tool_test::list_dir(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"motors.csv", "sim.csv", "sim.partial.csv"});
+  const rpr_tool::CsvTable partial = rpr_tool::read_csv((dir / "sim.partial.csv").string());
+  REQUIRE(partial.rows.size() == 51);
+  CHECK(partial.rows.back()[0] == 0.5);
+  // The same run up to t = 0.5 s succeeds and gives the same rows.
+  expect_success(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --duration 0.5 --out sim.csv");
+  const rpr_tool::CsvTable full = rpr_tool::read_csv((dir / "sim.csv").string());
+  REQUIRE(full.rows.size() == partial.rows.size());
+  for (std::size_t k = 0; k < full.rows.size(); ++k) CHECK(full.rows[k] == partial.rows[k]);
 }
 
 #endif  // RPR_TOOL_HAS_SIMULATE

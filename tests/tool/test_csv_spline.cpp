@@ -1,9 +1,13 @@
 // The CSV reader and writer, the splines and the trajectory reader of the rpr tool.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string_view>
 
 #include "csv.hpp"
 #include "loads.hpp"
+#include "read_ahead.hpp"
 #include "spline.hpp"
 #include "tool_test_support.hpp"
 #include "trajectory.hpp"
@@ -47,13 +51,160 @@ TEST_CASE("CSV: numbers", "[tool][csv]") {
   CHECK(rpr_tool::format_g(-0.8) == "-0.8");
 }
 
+TEST_CASE("CSV: numbers not in from_chars' syntax are read as strtod reads them", "[tool][csv]") {
+  double x = 0;
+  CHECK(rpr_tool::parse_number("+1.5", x).empty());
+  CHECK(x == 1.5);
+  CHECK(rpr_tool::parse_number("0x10", x).empty());
+  CHECK(x == 16);
+  CHECK(rpr_tool::parse_number("1e-400", x).empty());  // underflow to zero: a number
+  CHECK(x == 0);
+  CHECK(rpr_tool::parse_number("+-1", x) == "not a number ('+-1')");
+  CHECK(rpr_tool::parse_number("infinity", x) == "not a finite number ('infinity')");
+  CHECK(rpr_tool::parse_number("1e", x) == "not a number ('1e')");
+}
+
+TEST_CASE("CSV: numbers are written in the shortest form that reads back exactly", "[tool][csv]") {
+  auto written = [](double v) {
+    char buf[32];
+    return std::string(buf, rpr_tool::write_number(buf, v));
+  };
+  CHECK(written(0.1) == "0.1");
+  CHECK(written(-0.0) == "0");
+  CHECK(written(1e300) == "1e+300");
+  CHECK(written(5e-324) == "5e-324");
+  CHECK(written(1.0 / 3.0) == "0.3333333333333333");
+  CHECK(written(-2.2250738585072014e-308) == "-2.2250738585072014e-308");  // the longest form: 24 characters
+  // Random bit patterns (every finite one reads back as itself) and the parse of the reader takes them back.
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  int checked = 0;
+  for (int k = 0; k < 200000; ++k) {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    double v;
+    std::memcpy(&v, &state, sizeof v);
+    if (!std::isfinite(v)) continue;
+    char buf[32];
+    char* end = rpr_tool::write_number(buf, v);
+    REQUIRE(end - buf <= 24);
+    double back = 0;
+    REQUIRE(rpr_tool::parse_number(std::string_view(buf, static_cast<std::size_t>(end - buf)), back).empty());
+    CHECK(back == v + 0.0);
+    CHECK(std::strtod(std::string(buf, end).c_str(), nullptr) == v + 0.0);
+    ++checked;
+  }
+  CHECK(checked > 190000);
+}
+
+TEST_CASE("CSV: a file of several read blocks streams row by row", "[tool][csv]") {
+  const fs::path dir = rpr_tool_test::work_dir("csv_blocks");
+  // About 3.4 MB: rows cross the 1 MiB blocks of the reader anywhere; the last line has no line end.
+  std::string text = "a,b,c\n";
+  const int rows = 60000;
+  auto value = [](int k, int i) { return std::sin(0.001 * k + i) * std::pow(10.0, (k + i) % 7 - 3); };
+  for (int k = 0; k < rows; ++k) {
+    for (int i = 0; i < 3; ++i) text += (i ? "," : "") + rpr_tool::format_g(value(k, i));
+    if (k % 1000 == 0) text += "\r\n\n";  // CR-LF, and a blank line (counted)
+    if (k + 1 < rows) text += "\n";
+  }
+  write_file(dir / "big.csv", text);
+  rpr_tool::CsvReader reader((dir / "big.csv").string());
+  CHECK(reader.header() == std::vector<std::string>{"a", "b", "c"});
+  double row[3];
+  int k = 0, extra_lines = 0;
+  while (reader.next(row)) {
+    REQUIRE(k < rows);
+    for (int i = 0; i < 3; ++i) REQUIRE(row[i] == value(k, i));
+    CHECK(reader.line() == 2 + k + extra_lines);
+    if (k % 1000 == 0) extra_lines += 2;
+    ++k;
+  }
+  CHECK(k == rows);
+  CHECK(reader.rows() == rows);
+  // A line longer than 1 MiB is refused, naming it.
+  write_file(dir / "long.csv", "a\n1\n" + std::string(std::size_t(1) << 21, '7') + "\n");
+  rpr_tool::CsvReader long_reader((dir / "long.csv").string());
+  CHECK(long_reader.next(row));
+  try {
+    long_reader.next(row);
+    FAIL("no error");
+  } catch (const rpr_tool::InputError& e) {
+    CHECK(std::string(e.what()) == (dir / "long.csv").string() + ":3: line longer than 1048576 bytes");
+  }
+}
+
+TEST_CASE("read ahead: blocks in order, the producer's error after the items before it", "[tool][csv]") {
+  for (std::size_t block : {1u, 7u, 64u}) {
+    int produced = 0;
+    rpr_tool::ReadAhead<int> items(
+        [&produced](int& item) {
+          if (produced == 1000) throw rpr_tool::InputError("item 1000");
+          item = produced++;
+          return true;
+        },
+        block);
+    int expected = 0;
+    try {
+      for (auto b = items.next(); b.second > 0; b = items.next())
+        for (std::size_t i = 0; i < b.second; ++i) CHECK(b.first[i] == expected++);
+      FAIL("no error");
+    } catch (const rpr_tool::InputError& e) {
+      CHECK(std::string(e.what()) == "item 1000");
+    }
+    CHECK(expected == 1000);
+  }
+  // An end without an error; and a consumer that stops early (the destructor stops the producer).
+  rpr_tool::ReadAhead<int> three(
+      [n = 0](int& item) mutable {
+        item = 5;
+        return n++ < 3;
+      },
+      2);
+  auto b = three.next();
+  REQUIRE(b.second == 2);
+  CHECK(b.first[0] == 5);
+  CHECK(three.next().second == 1);
+  CHECK(three.next().second == 0);
+  rpr_tool::ReadAhead<int> endless([](int& item) { return (item = 1); }, 16);
+  CHECK(endless.next().second == 16);
+}
+
+TEST_CASE("loads: a non-finite load names the quantity and what it came from", "[tool][loads]") {
+  rpr_tool::TrajectorySample s;
+  s.qd = rpr::Vector3d(0.5, 1e300, 2);
+  s.qdd = rpr::Vector3d(1, 2, 3);
+  const rpr::Vector3d n(1e-10, 1e10, 1);
+  rpr_tool::LoadSample l;
+  l.tau = rpr::Vector3d(1e300, 1, 1);
+  l.motor = l.tau.cwiseQuotient(n);
+  l.speed = n.cwiseProduct(s.qd);
+  l.power = l.motor.cwiseProduct(l.speed);
+  CHECK(rpr_tool::non_finite_load(s, l, n) == "motor1 = tau1 / n1 overflows (tau1 = 1e+300, n1 = 1e-10)");
+  l.motor(0) = 1;
+  l.power(0) = 0.5;
+  CHECK(rpr_tool::non_finite_load(s, l, n) == "speed2 = n2 dq2 overflows (n2 = 10000000000, dq2 = 1e+300)");
+  l.speed(1) = 1;
+  l.motor(2) = 1e200;
+  l.speed(2) = 1e200;
+  l.power = l.motor.cwiseProduct(l.speed);
+  CHECK(rpr_tool::non_finite_load(s, l, n) == "power3 = motor3 speed3 overflows (motor3 = 1e+200, speed3 = 1e+200)");
+  l.tau(1) = std::nan("");
+  s.q(2) = -1e305;
+  CHECK(rpr_tool::non_finite_load(s, l, n) ==
+        "tau2 is not finite (nan): the inverse dynamics overflow with this sample's q3 = -1e+305 (its largest input)");
+  l = rpr_tool::LoadSample{};
+  CHECK(rpr_tool::non_finite_load(s, l, n).empty());
+}
+
 TEST_CASE("CSV: reading a trajectory - every kind of error with its line", "[tool][csv]") {
   const fs::path dir = rpr_tool_test::work_dir("csv_trajectory_errors");
   const std::string head = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n";
   const std::string row0 = "0,0,0,0,0,0,0,0,0,0\n", row1 = "0.1,0,0,0,0,0,0,0,0,0\n";
   CHECK(trajectory_error(dir, head + row0 + row1).empty());
   CHECK(trajectory_error(dir, "t,q1,q2,q3\n0,0,0,0\n1,1,1,1\n").empty());
-  CHECK(trajectory_error(dir, "\xEF\xBB\xBFt , q1,q2,q3\r\n0, 0,0,0\r\n\r\n1,1,1,1\r\n\n").empty());  // BOM, CR-LF, spaces
+  CHECK(trajectory_error(dir, "\xEF\xBB\xBFt , q1,q2,q3\r\n0, 0,0,0\r\n\r\n1,1,1,1\r\n\n")
+            .empty());                                                     // BOM, CR-LF, spaces
   CHECK(trajectory_error(dir, "q3,q2,q1,t\n0,0,0,0\n1,1,1,1\n").empty());  // any column order
   CHECK(trajectory_error(dir, "") == "traj.csv: empty file (expected a header line of column names)");
   CHECK(trajectory_error(dir, head) == "traj.csv: no data rows after the header");
@@ -175,7 +326,9 @@ TEST_CASE("spline: 2 points give the line - 3 the parabola - a sine converges at
 }
 
 TEST_CASE("spline: quintic Hermite reproduces a quintic - linear interpolation holds its ends", "[tool][spline]") {
-  auto f = [](double t) { return 0.5 + t - 2 * t * t + 0.3 * std::pow(t, 3) + 1.1 * std::pow(t, 4) - 0.4 * std::pow(t, 5); };
+  auto f = [](double t) {
+    return 0.5 + t - 2 * t * t + 0.3 * std::pow(t, 3) + 1.1 * std::pow(t, 4) - 0.4 * std::pow(t, 5);
+  };
   auto fd = [](double t) { return 1 - 4 * t + 0.9 * t * t + 4.4 * std::pow(t, 3) - 2.0 * std::pow(t, 4); };
   auto fdd = [](double t) { return -4 + 1.8 * t + 13.2 * t * t - 8.0 * std::pow(t, 3); };
   std::vector<double> t{0.0, 0.25, 0.9, 1.0, 1.7}, y, yd, ydd;

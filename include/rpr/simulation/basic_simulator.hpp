@@ -1,6 +1,6 @@
 /// \file basic_simulator.hpp
 /// \brief The interface rpr::FixedStepSimulator and rpr::Simulator share: run from an initial state under a
-/// motor-torque function, options, model, step callback, copies and moves (docs/simulation.md).
+/// motor-torque function, options, model, step and sample callbacks, copies and moves (docs/simulation.md).
 ///
 /// Nothing here needs SUNDIALS; the integration itself is the engine's (fixed_step_simulator.hpp,
 /// cvode/simulator.hpp).
@@ -40,6 +40,8 @@ template <class Engine> class BasicSimulator {
   using model_type = typename Engine::model_type;
   /// Called at every accepted internal step with (t, q, qd).
   using StepCallback = typename Engine::StepCallback;
+  /// Called with every sample as it is produced.
+  using SampleCallback = typename Engine::SampleCallback;
 
   /// \brief A simulator of \p model (copied) with \p options.
   /// \param model the manipulator.
@@ -48,10 +50,11 @@ template <class Engine> class BasicSimulator {
   explicit BasicSimulator(const model_type& model, SimulationOptions options = Engine::default_options())
       : impl_(std::make_unique<Engine>(model, options)) {}
 
-  /// \brief A new simulator with the model, options and step callback of \p other (its own engine).
+  /// \brief A new simulator with the model, options and callbacks of \p other (its own engine).
   /// \param other the simulator to copy.
   BasicSimulator(const BasicSimulator& other) : impl_(std::make_unique<Engine>(other.impl().model, other.impl().opt)) {
     impl_->step_cb = other.impl().step_cb;
+    impl_->sample_cb = other.impl().sample_cb;
   }
   /// \brief Replaces this simulator by a copy of \p other.
   /// \param other the simulator to copy.
@@ -129,6 +132,13 @@ template <class Engine> class BasicSimulator {
   /// an empty function removes it. If it throws, the run ends with a SimulationError (Cause::step_callback_threw).
   /// \param cb the callback.
   void set_step_callback(StepCallback cb) { impl().step_cb = std::move(cb); }
+
+  /// \brief A function called with every sample as it is produced, in time order, instead of keeping the samples in
+  /// SimulationResult::samples (which stays empty; SimulationResult::sample_count counts them): a run's memory does
+  /// not grow with its number of samples, which can go to a file as they come. An empty function removes it. If it
+  /// throws, the run ends with a SimulationError (Cause::sample_callback_threw) after the samples before.
+  /// \param cb the callback.
+  void set_sample_callback(SampleCallback cb) { impl().sample_cb = std::move(cb); }
 
   /// \brief The options in use.
   const SimulationOptions& options() const { return impl().opt; }

@@ -163,6 +163,8 @@ template <class ModelT> class SimulationCore {
   using RootMask = std::array<bool, 6>;
   /// Called with (t, q, qd) after every accepted step.
   using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;
+  /// Called with every sample, which is then not kept in the result.
+  using SampleCallback = std::function<void(const Sample&)>;
 
   explicit SimulationCore(const ModelT& m) : model(m) {}
   SimulationCore(const SimulationCore&) = delete;
@@ -173,6 +175,7 @@ template <class ModelT> class SimulationCore {
   ModelT model;
   SimulationOptions opt;
   StepCallback step_cb;
+  SampleCallback sample_cb;
   int nroots = 0;                    // end-stop slots: one per finite limit
   std::array<int, 6> slot_joint{};   // joint of each
   std::array<bool, 6> slot_upper{};  // its side
@@ -188,7 +191,8 @@ template <class ModelT> class SimulationCore {
   std::exception_ptr failure_exception;
   bool rhs_not_finite = false;  // the last right-hand side was not finite (recoverable for CVODE)
   double rhs_not_finite_t = 0;
-  double good_t = 0;  // last good state
+  double last_sample_t = 0;  // time of the last sample (of out.sample_count)
+  double good_t = 0;         // last good state
   Vector6 good_x = Vector6::Zero();
 
   /// Takes options already validated: the end-stop slots of the finite limits.
@@ -227,7 +231,8 @@ template <class ModelT> class SimulationCore {
                                     format_number(opt.limits[j].upper) + ")");
     }
     out.samples.clear();
-    if (times.size() < 10000000) out.samples.reserve(times.size() + 1);
+    out.sample_count = 0;
+    if (!sample_cb && times.size() < 10000000) out.samples.reserve(times.size() + 1);
     out.limit_events.clear();
     out.stats = SimulationStats{};
     out.stopped_at_limit = false;
@@ -456,12 +461,22 @@ template <class ModelT> class SimulationCore {
 
   // ---- output, statistics and failure ---------------------------------------------------------------------------
 
-  /// Appends the sample of state \p x at time t, with the motor torque there.
+  /// The sample of state \p x at time t, with the motor torque there: appended to the result, or handed to the
+  /// sample callback (if it throws, the run fails).
   void emit(double t, const Vector6& x, SimulationResult& out) {
     const Vector3d q = x.template head<3>(), qd = x.template tail<3>();
     Vector3d m;
     if (!call_motor(t, q, qd, m)) fail_callback(out);
-    out.samples.push_back(Sample{t, q, qd, m});
+    last_sample_t = t;
+    ++out.sample_count;
+    if (!sample_cb) return out.samples.push_back(Sample{t, q, qd, m});
+    try {
+      sample_cb(Sample{t, q, qd, m});
+    } catch (...) {
+      --out.sample_count;
+      record_failure(Cause::sample_callback_threw, "the sample callback threw", std::current_exception(), t);
+      fail_callback(out);
+    }
   }
 
   /// Calls the step callback after an accepted step; if it throws, the run fails.
@@ -501,7 +516,7 @@ template <class ModelT> class SimulationCore {
   /// The run ends at a hit under LimitAction::stop: the sample at the hit, then finish().
   void stop_at(double t, const Vector6& x, SimulationResult& out) {
     out.stopped_at_limit = true;
-    if (out.samples.empty() || out.samples.back().t != t) emit(t, x, out);
+    if (out.sample_count == 0 || last_sample_t != t) emit(t, x, out);
     finish(t, x, out);
   }
 
@@ -522,6 +537,7 @@ template <class ModelT> class SimulationCore {
         {Cause::motor_callback_threw, "RPR_MOTOR_CALLBACK_THREW"},
         {Cause::motor_callback_non_finite, "RPR_MOTOR_CALLBACK_NON_FINITE"},
         {Cause::step_callback_threw, "RPR_STEP_CALLBACK_THREW"},
+        {Cause::sample_callback_threw, "RPR_SAMPLE_CALLBACK_THREW"},
         {Cause::non_finite_state, "RPR_NON_FINITE_STATE"},
     };
     for (const auto& n : names)

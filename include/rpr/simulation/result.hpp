@@ -5,6 +5,7 @@
 /// Plain data; nothing here needs SUNDIALS.
 #pragma once
 
+#include <cstddef>
 #include <exception>
 #include <functional>
 #include <memory>
@@ -68,8 +69,11 @@ struct LimitEvent {
 
 /// \brief The outcome of a simulation run (Simulator::run, FixedStepSimulator::run).
 struct SimulationResult {
-  /// The requested output times, in order; after an end-stop LimitAction::stop one more sample at the hit.
+  /// The requested output times, in order; after an end-stop LimitAction::stop one more sample at the hit. Empty
+  /// when a sample callback takes the samples (BasicSimulator::set_sample_callback).
   std::vector<Sample> samples;
+  /// The number of samples produced (those in \c samples, or those handed to the sample callback).
+  std::size_t sample_count = 0;
   double t = 0;  ///< time reached: the end time, or the hit under LimitAction::stop
   Vector3d q{Vector3d::Zero()}, qd{Vector3d::Zero()};  ///< state at t
   SimulationStats stats;
@@ -92,6 +96,7 @@ class SimulationError : public Error {
     motor_callback_threw,       ///< the MotorTorqueFunction threw (callback_exception() holds it)
     motor_callback_non_finite,  ///< the MotorTorqueFunction returned a NaN or an infinity
     step_callback_threw,        ///< the step callback threw (callback_exception() holds it)
+    sample_callback_threw,      ///< the sample callback threw (callback_exception() holds it)
     non_finite_state,           ///< a fixed-step integrator produced a non-finite state or acceleration
   };
 
