@@ -28,3 +28,15 @@ if(RPR_TOOL_HAS_SIMULATE)
 endif()
 add_dependencies(rpr_tool_cli_tests rpr_tool)
 catch_discover_tests(rpr_tool_cli_tests TEST_PREFIX "tool: ")
+
+# The seeded mutation test of the program (tests/tool/fuzz_cli.py): 2000 runs of every command on mutated model
+# files, CSV files and command lines; each must succeed with finite numbers only, or fail with one line and no output.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME tool_fuzz_cli
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_cli.py --rpr $<TARGET_FILE:rpr_tool>
+                   --cases 2000 --seed 1 --jobs 2 --work ${RPR_TOOL_TEST_WORK_DIR}/fuzz)
+  set_tests_properties(tool_fuzz_cli PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "rpr tool: Python 3 not found, the fuzz test of the program is not run")
+endif()
