@@ -45,6 +45,19 @@ nlohmann::ordered_json derived_figures(const ModelDescription& m) {
   return d;
 }
 
+/// Throws InputError naming the first derived figure in \p j that is not finite (JSON would write it as null).
+void require_finite_figures(const nlohmann::ordered_json& j, const std::string& path, const std::string& model) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>()))
+    throw InputError(model + ": derived." + path +
+                     " is not finite: the model's masses, inertias or lengths overflow it");
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it)
+      require_finite_figures(*it, path + (path.empty() ? "" : ".") + it.key(), model);
+  if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i)
+      require_finite_figures(j[i], path + "[" + std::to_string(i) + "]", model);
+}
+
 }  // namespace
 
 void add_check_command(CLI::App& app, Action& action) {
@@ -62,6 +75,7 @@ void add_check_command(CLI::App& app, Action& action) {
       nlohmann::ordered_json doc;
       doc["model"] = model_to_json(m);
       doc["derived"] = derived_figures(m);
+      require_finite_figures(doc["derived"], "", opt->model.file.empty() ? "the built-in model" : opt->model.file);
       if (!opt->out.empty()) {
         AtomicOutput out(opt->out);
         std::fputs(pretty_json(doc["model"]).c_str(), out.file());

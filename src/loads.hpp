@@ -51,7 +51,8 @@ LoadSample load_at(const ModelT& model, const rpr::Vector3d& n, const Trajectory
 
 /// \brief Why the loads \p l of sample \p s are not all finite (empty if they are): the first quantity that is not,
 /// and what it was computed from, e.g. "tau2 is not finite (inf): the inverse dynamics overflow with this sample's
-/// ddq2 = 1e+308 (its largest input)", "motor1 = tau1 / n1 overflows (tau1 = 3, n1 = 1e-300)".
+/// ddq2 = 1e+308 (its largest input)" (or with the model's parameters, when the sample's inputs are moderate),
+/// "motor1 = tau1 / n1 overflows (tau1 = 1e+300, n1 = 1e-10)".
 inline std::string non_finite_load(const TrajectorySample& s, const LoadSample& l, const rpr::Vector3d& n) {
   auto name = [](const char* what, int j) { return what + std::to_string(j + 1); };
   for (int j = 0; j < 3; ++j)
@@ -61,9 +62,15 @@ inline std::string non_finite_load(const TrajectorySample& s, const LoadSample& 
       int big = 0;
       for (int i = 1; i < 9; ++i)
         if (std::abs(values[i]) > std::abs(values[big])) big = i;
+      // Products of two inputs overflow from about 1e154: a smaller largest input points at the model.
+      if (std::abs(values[big]) >= 1e150)
+        return name("tau", j) + " is not finite (" + format_g(l.tau(j)) +
+               "): the inverse dynamics overflow with this sample's " + inputs[big] + " = " + format_g(values[big]) +
+               " (its largest input)";
       return name("tau", j) + " is not finite (" + format_g(l.tau(j)) +
-             "): the inverse dynamics overflow with this sample's " + inputs[big] + " = " + format_g(values[big]) +
-             " (its largest input)";
+             "): the inverse dynamics overflow with the model's masses, inertias, lengths or friction (this sample's "
+             "largest input is " +
+             inputs[big] + " = " + format_g(values[big]) + ")";
     }
   for (int j = 0; j < 3; ++j) {
     if (!std::isfinite(l.motor(j)))

@@ -405,8 +405,8 @@ def run_case(rpr, work, index, case, timeout):
     elif r.returncode == 0:
         if err:
             problem = "exit 0 with stderr: " + err[:300]
-        elif NON_FINITE_WORD.search(out):
-            problem = "exit 0, non-finite number on stdout: " + out[:500]
+        elif NON_FINITE_WORD.search(out) or (args[0] == "check" and re.search(r"\bnull\b", out)):
+            problem = "exit 0, non-finite number on stdout (JSON writes it as null): " + out[:500]
         else:
             for name in sorted(new):
                 path = os.path.join(d, name)

@@ -292,14 +292,16 @@ TEST_CASE("cli: nothing non-finite is written - exit 1 - one line naming the sam
   expect_failure(dir, "trajectory --from 0,0,0 --to 1e6,0,0 --duration 1e-160 --dt 2.5e-161 --out t.csv", 1,
                  "rpr trajectory: sample 2 (t = 2.5e-161 s): ddq1 is not finite (inf): joint 1 moves 1000000 rad in "
                  "1e-160 s");
-  // Out of the command line's ranges.
-  expect_failure(dir, "trajectory --from 0,0.3,0 --to 1e308,0.6,0.8 --duration 1.5 --out t.csv", 2,
-                 "rpr trajectory: --to: value 1 must have a magnitude of at most 1e6 (got 1e+308) (see rpr trajectory "
-                 "--help)");
-  expect_failure(dir, "trajectory --from 0,0,0 --to 1,1,1 --duration 2e9 --out t.csv", 2,
-                 "rpr trajectory: --duration: must be at most 1e9 s (got 2000000000) (see rpr trajectory --help)");
-  expect_failure(dir, "trajectory --from 0,0,0 --to 1,1,1 --duration 10 --dt 1e-9 --out t.csv", 2,
-                 "rpr trajectory: --dt: 1e-09 s gives more than 10^9 samples over 10 s (see rpr trajectory --help)");
+  // Out of the command line's ranges: usage errors (exit 2).
+  const std::string see = " (see rpr trajectory --help)";
+  const std::vector<std::pair<std::string, std::string>> out_of_range = {
+      {"--from 0,0.3,0 --to 1e308,0.6,0.8 --duration 1.5",
+       "--to: value 1 must have a magnitude of at most 1e6 (got 1e+308)"},
+      {"--from 0,0,0 --to 1,1,1 --duration 2e9", "--duration: must be at most 1e9 s (got 2000000000)"},
+      {"--from 0,0,0 --to 1,1,1 --duration 10 --dt 1e-9", "--dt: 1e-09 s gives more than 10^9 samples over 10 s"},
+  };
+  for (const auto& c : out_of_range)
+    expect_failure(dir, "trajectory " + c.first + " --out t.csv", 2, "rpr trajectory: " + c.second + see);
 }
 
 TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {

@@ -193,6 +193,11 @@ TEST_CASE("loads: a non-finite load names the quantity and what it came from", "
   s.q(2) = -1e305;
   CHECK(rpr_tool::non_finite_load(s, l, n) ==
         "tau2 is not finite (nan): the inverse dynamics overflow with this sample's q3 = -1e+305 (its largest input)");
+  s.q(2) = 0.25;  // moderate inputs: the model's parameters are named
+  s.qd(1) = 1.5;
+  CHECK(rpr_tool::non_finite_load(s, l, n) ==
+        "tau2 is not finite (nan): the inverse dynamics overflow with the model's masses, inertias, lengths or "
+        "friction (this sample's largest input is ddq3 = 3)");
   l = rpr_tool::LoadSample{};
   CHECK(rpr_tool::non_finite_load(s, l, n).empty());
 }
