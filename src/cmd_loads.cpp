@@ -20,11 +20,13 @@ struct LoadsOptions {
   std::string friction = "exact";
 };
 
+/// A speed in rad/s in revolutions per minute.
+double rpm(double rad_per_s) { return rad_per_s * 60.0 / (2.0 * 3.14159265358979323846); }
+
 /// The summary's figures, checked to be finite before anything is written; "rpm" overflows first.
 void check_summary(const DriveSummary& s, const std::string& traj_name) {
   for (int j = 0; j < 3; ++j) {
-    const double rpm = s.peak_speed(j) * 60.0 / (2.0 * 3.14159265358979323846);
-    if (!std::isfinite(rpm))
+    if (!std::isfinite(rpm(s.peak_speed(j))))
       throw InputError(traj_name + ": drive " + std::to_string(j + 1) + ": the peak motor speed in rpm overflows (" +
                        format_g(s.peak_speed(j)) + " rad/s)");
     if (!std::isfinite(s.rms_torque(j)))
@@ -42,8 +44,7 @@ void print_summary(const DriveSummary& s, const LoadsSummary& sums, bool derived
   std::printf("%-6s %14s %8s %12s %14s %10s %12s %8s\n", "", "[N m]", "[s]", "[N m]", "[rad/s]", "[rpm]", "[W]", "[s]");
   for (int j = 0; j < 3; ++j)
     std::printf("%-6d %14.6g %8.4g %12.6g %14.6g %10.6g %12.6g %8.4g\n", j + 1, s.peak_torque(j), s.peak_torque_t(j),
-                s.rms_torque(j), s.peak_speed(j), s.peak_speed(j) * 60.0 / (2.0 * 3.14159265358979323846),
-                s.peak_power(j), s.peak_power_t(j));
+                s.rms_torque(j), s.peak_speed(j), rpm(s.peak_speed(j)), s.peak_power(j), s.peak_power_t(j));
   std::printf("RMS over time by the trapezoidal rule: sqrt(integral of M_D^2 dt / duration).\n");
 }
 

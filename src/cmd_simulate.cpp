@@ -61,16 +61,12 @@ class SampleWriter {
   explicit SampleWriter(std::FILE* f)
       : csv_(f, {"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"}) {}
   void write(const rpr::Sample& s) {
-    const double row[10] = {s.t,
-                            s.q(0),
-                            s.q(1),
-                            s.q(2),
-                            s.qd(0),
-                            s.qd(1),
-                            s.qd(2),
-                            s.motor_torque(0),
-                            s.motor_torque(1),
-                            s.motor_torque(2)};
+    double row[10] = {s.t};
+    for (int j = 0; j < 3; ++j) {
+      row[1 + j] = s.q(j);
+      row[4 + j] = s.qd(j);
+      row[7 + j] = s.motor_torque(j);
+    }
     for (int i = 1; i < 10; ++i)
       if (!std::isfinite(row[i]))
         throw InputError("rpr simulate: the sample at t = " + format_g(s.t) + " s: " + csv_.header()[i] +
@@ -212,8 +208,11 @@ int run(const SimulateOptions& o) {
         throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no sample, no output)");
       const std::string partial = partial_path(o.out);
       out.keep_as(partial);
-      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + "; the " + std::to_string(writer.count()) +
-                             " samples up to t = " + format_g(writer.last_t()) + " s are in " + partial);
+      const std::string kept = writer.count() == 1
+                                   ? "the sample at t = " + format_g(writer.last_t()) + " s is in "
+                                   : "the " + std::to_string(writer.count()) +
+                                         " samples up to t = " + format_g(writer.last_t()) + " s are in ";
+      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + "; " + kept + partial);
     }
     out.commit();
     std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
