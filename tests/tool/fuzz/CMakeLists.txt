@@ -1,4 +1,7 @@
 # libFuzzer targets of the tool's readers (RPR_LIBFUZZER, clang only): README.md beside this file.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "RPR_LIBFUZZER needs clang, whose libFuzzer it uses (e.g. CXX=clang++-14)")
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 foreach(target model_json csv)
   add_executable(rpr_fuzz_${target} fuzz_${target}.cpp)
