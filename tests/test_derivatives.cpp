@@ -11,8 +11,8 @@ namespace {
 using ADVector = rpr::Vector3<AD>;
 
 /// The reference derivatives by autodiff: slots 0-2 carry q, 3-5 qd; a second pass seeds the third argument.
-template <int N, typename F> rpr::DynamicsDerivatives<double> autodiff_derivatives(F f, const State& x,
-                                                                                   const rpr::Vector3d& third) {
+template <int N, typename F>
+rpr::DynamicsDerivatives<double> autodiff_derivatives(F f, const State& x, const rpr::Vector3d& third) {
   const ADVector y = f(seeded(x.q, 0), seeded(x.qd, 3), seeded(third, -1));
   const ADVector y3 = f(seeded(x.q, -1), seeded(x.qd, -1), seeded(third, 0));
   rpr::DynamicsDerivatives<double> out;
@@ -26,8 +26,8 @@ template <int N, typename F> rpr::DynamicsDerivatives<double> autodiff_derivativ
 /// scalar (observed: ~1e-14), tolerance<float>() for float (observed: ~2e-6).
 template <typename S> double derivative_tolerance() { return tolerance<S>(1e-10); }
 
-template <typename S> void check_derivatives(const rpr::DynamicsDerivatives<S>& got,
-                                             const rpr::DynamicsDerivatives<double>& ref) {
+template <typename S>
+void check_derivatives(const rpr::DynamicsDerivatives<S>& got, const rpr::DynamicsDerivatives<double>& ref) {
   const double tol = derivative_tolerance<S>();
   INFO("d_dq\n" << to_double(got.d_dq) << "\nref\n" << ref.d_dq);
   CHECK(rel_error(to_double(got.d_dq), ref.d_dq) < tol);
@@ -176,17 +176,23 @@ TEMPLATE_TEST_CASE("dynamics derivatives agree with central finite differences",
   for (int j = 0; j < 3; ++j) {
     const rpr::Vector3d e = h * rpr::Vector3d::Unit(j);
     id_fd.d_dq.col(j) = (rpr::inverse_dynamics(model, rpr::Vector3d(x.q + e), x.qd, x.qdd, mode) -
-                         rpr::inverse_dynamics(model, rpr::Vector3d(x.q - e), x.qd, x.qdd, mode)) / (2 * h);
+                         rpr::inverse_dynamics(model, rpr::Vector3d(x.q - e), x.qd, x.qdd, mode)) /
+                        (2 * h);
     id_fd.d_dqd.col(j) = (rpr::inverse_dynamics(model, x.q, rpr::Vector3d(x.qd + e), x.qdd, mode) -
-                          rpr::inverse_dynamics(model, x.q, rpr::Vector3d(x.qd - e), x.qdd, mode)) / (2 * h);
+                          rpr::inverse_dynamics(model, x.q, rpr::Vector3d(x.qd - e), x.qdd, mode)) /
+                         (2 * h);
     id_fd.d_dthird.col(j) = (rpr::inverse_dynamics(model, x.q, x.qd, rpr::Vector3d(x.qdd + e), mode) -
-                             rpr::inverse_dynamics(model, x.q, x.qd, rpr::Vector3d(x.qdd - e), mode)) / (2 * h);
+                             rpr::inverse_dynamics(model, x.q, x.qd, rpr::Vector3d(x.qdd - e), mode)) /
+                            (2 * h);
     fd_fd.d_dq.col(j) = (rpr::forward_dynamics(model, rpr::Vector3d(x.q + e), x.qd, tau, mode) -
-                         rpr::forward_dynamics(model, rpr::Vector3d(x.q - e), x.qd, tau, mode)) / (2 * h);
+                         rpr::forward_dynamics(model, rpr::Vector3d(x.q - e), x.qd, tau, mode)) /
+                        (2 * h);
     fd_fd.d_dqd.col(j) = (rpr::forward_dynamics(model, x.q, rpr::Vector3d(x.qd + e), tau, mode) -
-                          rpr::forward_dynamics(model, x.q, rpr::Vector3d(x.qd - e), tau, mode)) / (2 * h);
+                          rpr::forward_dynamics(model, x.q, rpr::Vector3d(x.qd - e), tau, mode)) /
+                         (2 * h);
     fd_fd.d_dthird.col(j) = (rpr::forward_dynamics(model, x.q, x.qd, rpr::Vector3d(tau + e), mode) -
-                             rpr::forward_dynamics(model, x.q, x.qd, rpr::Vector3d(tau - e), mode)) / (2 * h);
+                             rpr::forward_dynamics(model, x.q, x.qd, rpr::Vector3d(tau - e), mode)) /
+                            (2 * h);
   }
   // Central differences: truncation O(h^2), rounding O(eps |f| / h); relative 1e-6 covers both.
   CHECK(rel_error(id.d_dq, id_fd.d_dq) < 1e-6 * std::max(1.0, tau.norm()));
@@ -212,4 +218,127 @@ TEMPLATE_TEST_CASE("exact friction sign: the derivative of sgn is zero, also at 
     CHECK(exact.d_dqd(j, j) == Approx(k.viscous(j)));  // 2C vanishes at rest
     CHECK(smooth.d_dqd(j, j) == Approx(k.viscous(j) + k.coulomb(j) / eps));
   }
+}
+
+// ---- linearize ---------------------------------------------------------------------------------------------------
+
+namespace {
+
+/// The input u of sample \p x: the motor torques of its motion (motor side), or the joint-side forces.
+template <int N> rpr::Vector3d input_of(const rpr::Model<double, N>& model, const State& x, rpr::InputSide side) {
+  const rpr::Vector3d tau = rpr::inverse_dynamics(model, x.q, x.qd, x.qdd);
+  return side == rpr::InputSide::motor ? rpr::motor_torques(model, tau) : tau;
+}
+
+/// xdot = f(x, u) of linearize(), in any scalar: (qd, forward_dynamics(q, qd, tau(u))).
+template <typename S, int N>
+rpr::Vector6<S> state_derivative(const rpr::Model<S, N>& model, const rpr::Vector3<S>& q, const rpr::Vector3<S>& qd,
+                                 const rpr::Vector3<S>& u, rpr::InputSide side, rpr::FrictionSign mode) {
+  const rpr::Vector3<S> tau = side == rpr::InputSide::motor ? rpr::joint_torques(model, u) : u;
+  rpr::Vector6<S> out;
+  out << qd, rpr::forward_dynamics(model, q, qd, tau, mode);
+  return out;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("linearize: A and B agree with autodiff, motor- and joint-side input", "[derivatives][linearize]",
+                   RPR_ALL_CASES) {
+  using S = typename TestType::Scalar;
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(307 + N);
+  for (const auto& [k, p, x0] : random_samples(rng, 10)) {
+    const ModelPair<TestType> m(p, k);
+    const State x = with_small_velocities(x0, k);
+    const rpr::Model<double, N> dmodel(p);
+    for (const auto side : {rpr::InputSide::motor, rpr::InputSide::joint})
+      for (const auto mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
+        const rpr::Vector3d u = input_of(dmodel, x, side);
+        const rpr::StateSpace<S> lin = rpr::linearize(m.model, cast<S>(x.q), cast<S>(x.qd), cast<S>(u), side, mode);
+        // Autodiff of xdot = f(x, u): slots 0-5 carry (q, qd), then again 0-2 carry u.
+        const rpr::Vector6<AD> fx =
+            state_derivative(m.admodel, seeded(x.q, 0), seeded(x.qd, 3), seeded(u, -1), side, mode);
+        const rpr::Vector6<AD> fu =
+            state_derivative(m.admodel, seeded(x.q, -1), seeded(x.qd, -1), seeded(u, 0), side, mode);
+        rpr::Matrix6d A;
+        rpr::Matrix63d B;
+        for (int c = 0; c < 6; ++c) A.col(c) = derivative(fx, c);
+        for (int c = 0; c < 3; ++c) B.col(c) = derivative(fu, c);
+        const double tol = derivative_tolerance<S>();
+        INFO("sample " << k << (side == rpr::InputSide::motor ? " motor" : " joint") << " input\nA\n"
+                       << to_double(lin.A) << "\nautodiff\n"
+                       << A << "\nB\n"
+                       << to_double(lin.B) << "\nautodiff\n"
+                       << B);
+        CHECK(rel_error(to_double(lin.A), A) < tol);
+        CHECK(rel_error(to_double(lin.B), B) < tol);
+        CHECK(rel_error(to_double(lin.xdot), to_double(fx)) < tol);
+        CHECK(to_double(lin.A).template topLeftCorner<3, 3>().isZero(0.0));
+        CHECK(to_double(lin.A).template topRightCorner<3, 3>().isIdentity(0.0));
+        CHECK(to_double(lin.B).template topRows<3>().isZero(0.0));
+      }
+  }
+}
+
+TEMPLATE_TEST_CASE("linearize: A and B agree with central finite differences to 1e-7", "[derivatives][linearize]",
+                   RPR_DOUBLE_CASES) {
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(311 + N);
+  for (int k = 0; k < 10; ++k) {
+    rpr::Model<double, N> model(random_parameters(rng));
+    model.set_friction_regularisation(0.3);  // the smooth sign's slope matters, its third derivative stays moderate
+    const State x = random_state(rng);
+    for (const auto side : {rpr::InputSide::motor, rpr::InputSide::joint})
+      for (const auto mode : {rpr::FrictionSign::exact, rpr::FrictionSign::smooth}) {
+        const rpr::Vector3d u = input_of(model, x, side);
+        const rpr::StateSpace<double> lin = rpr::linearize(model, x.q, x.qd, u, side, mode);
+        rpr::Matrix6d A;
+        rpr::Matrix63d B;
+        for (int c = 0; c < 6; ++c) {
+          const double h = 1e-5 * std::max(1.0, c < 3 ? std::abs(x.q(c)) : std::abs(x.qd(c - 3)));
+          rpr::Vector3d qp = x.q, qm = x.q, qdp = x.qd, qdm = x.qd;
+          if (c < 3) {
+            qp(c) += h;
+            qm(c) -= h;
+          } else {
+            qdp(c - 3) += h;
+            qdm(c - 3) -= h;
+          }
+          A.col(c) =
+              (state_derivative(model, qp, qdp, u, side, mode) - state_derivative(model, qm, qdm, u, side, mode)) /
+              (2 * h);
+        }
+        for (int c = 0; c < 3; ++c) {
+          const double h = 1e-5 * std::max(1.0, std::abs(u(c)));
+          const rpr::Vector3d e = h * rpr::Vector3d::Unit(c);
+          B.col(c) = (state_derivative(model, x.q, x.qd, rpr::Vector3d(u + e), side, mode) -
+                      state_derivative(model, x.q, x.qd, rpr::Vector3d(u - e), side, mode)) /
+                     (2 * h);
+        }
+        INFO("sample " << k << "\nA\n"
+                       << lin.A << "\nfinite differences\n"
+                       << A << "\nB\n"
+                       << lin.B << "\nfinite differences\n"
+                       << B);
+        CHECK(rel_error(lin.A, A) < 1e-7);
+        CHECK(rel_error(lin.B, B) < 1e-7);
+      }
+  }
+}
+
+TEST_CASE("linearize: B of motor-side input is M^-1 diag(n); the upright scheme-3 arm is an equilibrium",
+          "[derivatives][linearize]") {
+  const rpr::Model3d model(rpr::example_parameters(3));
+  const rpr::Vector3d q(0.4, 0.3, -0.2), qd = rpr::Vector3d::Zero();
+  const rpr::Vector3d u = rpr::motor_torques(model, rpr::gravity_torque(model, q));  // holds the arm still
+  const rpr::StateSpace<double> lin = rpr::linearize(model, q, qd, u);
+  rpr::Vector3d n;
+  for (int j = 0; j < 3; ++j) n(j) = model.parameters().drives[j].gear_ratio;
+  const rpr::Matrix3d expected = rpr::mass_matrix(model, q).inverse() * n.asDiagonal();
+  CHECK(rel_error(lin.B.bottomRows<3>().eval(), expected) < 1e-12);
+  CHECK(lin.xdot.cwiseAbs().maxCoeff() < 1e-12);  // held by the gravity torques: at rest
+  const rpr::StateSpace<double> joint =
+      rpr::linearize(model, q, qd, rpr::gravity_torque(model, q), rpr::InputSide::joint);
+  CHECK(rel_error(joint.A, lin.A) < 1e-12);
+  CHECK(rel_error(joint.B.bottomRows<3>().eval(), rpr::mass_matrix(model, q).inverse().eval()) < 1e-12);
 }

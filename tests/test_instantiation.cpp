@@ -78,6 +78,9 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::inverse_mass_matrix(model, q);
   (void)rpr::inverse_dynamics_derivatives(model, q, qd, qdd, smooth);
   (void)rpr::forward_dynamics_derivatives(model, q, qd, qdd, smooth);
+  // algorithm/linearization.hpp
+  (void)rpr::linearize(model, q, qd, qdd);
+  (void)rpr::linearize(model, q, qd, qdd, rpr::InputSide::joint, smooth);
   // algorithm/energy.hpp
   (void)rpr::kinetic_energy(model, q, qd);
   (void)rpr::potential_energy(model, q);

@@ -592,48 +592,35 @@ TEST_CASE("simulators move and copy", "[simulation]") {
 
 // ---- the Jacobian hook -------------------------------------------------------------------------------------------
 
-TEMPLATE_TEST_CASE("the analytic state Jacobian, control by difference quotients, matches the full right-hand side",
-                   "[simulation][jacobian]", rpr_test::D1, rpr_test::D2, rpr_test::D3) {
+TEMPLATE_TEST_CASE(
+    "the simulator's analytic Jacobian, control by difference quotients, matches the full right-hand side",
+    "[simulation][jacobian]", rpr_test::D1, rpr_test::D2, rpr_test::D3) {
   constexpr int N = TestType::scheme;
   rpr::Parametersd p = rpr::example_parameters(N);
   p.friction_regularisation = 0.05;
   const rpr::Model<double, N> model(p);
-  const rpr::Model<AD, N> admodel(p.cast<AD>());
   const rpr::Vector3d kp(40.0, 0.5, 3.0), kd(4.0, 0.05, 0.3), q_ref(0.1, 0.2, 0.3);
-  const auto tau_of = [&](double, const Vector3d& q, const Vector3d& qd) -> Vector3d {
-    return rpr::joint_torques(model, Vector3d(kp.cwiseProduct(q_ref - q) - kd.cwiseProduct(qd)));
+  const rpr::MotorTorqueFunction motor = [&](double, const Vector3d& q, const Vector3d& qd) -> Vector3d {
+    return kp.cwiseProduct(q_ref - q) - kd.cwiseProduct(qd);
   };
+  // The core both simulators run, with the feedback above as its motor torques.
+  rpr::detail::FixedStepEngine<rpr::Model<double, N>> core(
+      model, rpr::detail::FixedStepEngine<rpr::Model<double, N>>::default_options());
+  core.motor = &motor;
   const auto rhs = [&](const rpr::Vector6d& x) {
     rpr::Vector6d out;
-    const Vector3d q = x.head<3>(), qd = x.tail<3>();
-    out << qd, rpr::forward_dynamics(model, q, qd, tau_of(0.0, q, qd), rpr::FrictionSign::smooth);
+    REQUIRE(core.derivative(0.0, x.data(), out.data(), nullptr) == 0);
     return out;
   };
   std::mt19937 rng(3 + N);
   for (int k = 0; k < 5; ++k) {
     const State s = random_state(rng);
-    // The partials of forward dynamics at fixed tau by autodiff, independently of forward_dynamics_derivatives.
-    const Vector3d tau = tau_of(0.0, s.q, s.qd);
-    Eigen::Matrix<AD, 3, 1> qa, qda;
-    for (int i = 0; i < 3; ++i) {
-      qa(i) = AD(s.q(i), 6, i);
-      qda(i) = AD(s.qd(i), 6, 3 + i);
-    }
-    const Eigen::Matrix<AD, 3, 1> qdd =
-        rpr::forward_dynamics(admodel, qa, qda, Eigen::Matrix<AD, 3, 1>(tau.cast<AD>()), rpr::FrictionSign::smooth);
-    rpr::Matrix3d d_dq, d_dqd;
-    for (int r = 0; r < 3; ++r) {
-      d_dq.row(r) = qdd(r).derivatives().head<3>().transpose();
-      d_dqd.row(r) = qdd(r).derivatives().tail<3>().transpose();
-    }
-    const rpr::Matrix3d d_dtau = rpr::mass_matrix(model, s.q).inverse();
-    rpr::Matrix3d tau_q, tau_qd;
-    rpr::detail::control_difference_quotients(tau_of, 0.0, s.q, s.qd, tau, tau_q, tau_qd);
-    const Eigen::Matrix<double, 6, 6> J = rpr::detail::state_jacobian(d_dq, d_dqd, d_dtau, tau_q, tau_qd);
-    // Central differences of the whole right-hand side.
     rpr::Vector6d x;
     x << s.q, s.qd;
-    Eigen::Matrix<double, 6, 6> Jfd;
+    rpr::Matrix6d J;
+    REQUIRE(core.analytic_jacobian(0.0, x.data(), J.data()) == 0);
+    // Central differences of the whole right-hand side.
+    rpr::Matrix6d Jfd;
     for (int c = 0; c < 6; ++c) {
       const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
       rpr::Vector6d xp = x, xm = x;
@@ -644,6 +631,7 @@ TEMPLATE_TEST_CASE("the analytic state Jacobian, control by difference quotients
     INFO("scheme " << N << "\nJ\n" << J << "\nfinite differences\n" << Jfd);
     CHECK((J - Jfd).cwiseAbs().maxCoeff() < 1e-5 * std::max(1.0, Jfd.cwiseAbs().maxCoeff()));
   }
+  core.motor = nullptr;
   CHECK(Sim<N>::analytic_jacobian_available());
 }
 

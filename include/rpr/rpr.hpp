@@ -13,6 +13,7 @@
 #include "rpr/algorithm/inverse_kinematics.hpp"
 #include "rpr/algorithm/jacobian.hpp"
 #include "rpr/algorithm/kinematics.hpp"
+#include "rpr/algorithm/linearization.hpp"
 #include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/algorithm/regressor.hpp"
 #include "rpr/batch/batch.hpp"

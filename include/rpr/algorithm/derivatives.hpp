@@ -259,25 +259,37 @@ DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>&
   return out;
 }
 
+namespace detail {
+
+/// forward_dynamics_derivatives(), and the accelerations qdd of the state into \p qdd.
+template <typename Scalar, int N>
+DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
+                                                         const Vector3<Scalar>& qd, const Vector3<Scalar>& tau,
+                                                         FrictionSign mode, Vector3<Scalar>& qdd) {
+  const JointTrig<Scalar> t(q);
+  const auto column_gravity = [&] { return base_to_column(t.s1, t.c1, model.gravity()); };
+  const MassAndBias<Scalar> r = mass_and_bias(model, q(1), t.s3, t.c3, column_gravity, qd, mode);
+  DynamicsDerivatives<Scalar> out;
+  out.d_dthird = inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(upper_triangle(r.mass));
+  qdd = out.d_dthird * (tau - r.bias);  // the forward-dynamics solution
+  Matrix3<Scalar> A_q, A_qd;
+  inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, to_partials(r.mass), A_q, A_qd);
+  out.d_dq = -(out.d_dthird * A_q);
+  out.d_dqd = -(out.d_dthird * A_qd);
+  return out;
+}
+
+}  // namespace detail
+
 template <typename Scalar, int N, typename Q, typename Qd, typename Tau>
 DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>& model,
                                                          const Eigen::MatrixBase<Q>& q_arg,
                                                          const Eigen::MatrixBase<Qd>& qd_arg,
                                                          const Eigen::MatrixBase<Tau>& tau_arg, FrictionSign mode) {
-  const auto& q = detail::vector3_arg<Scalar>(q_arg);
-  const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
-  const auto& tau = detail::vector3_arg<Scalar>(tau_arg);
-  const JointTrig<Scalar> t(q);
-  const auto column_gravity = [&] { return detail::base_to_column(t.s1, t.c1, model.gravity()); };
-  const detail::MassAndBias<Scalar> r = detail::mass_and_bias(model, q(1), t.s3, t.c3, column_gravity, qd, mode);
-  DynamicsDerivatives<Scalar> out;
-  out.d_dthird = inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(r.mass));
-  const Vector3<Scalar> qdd = out.d_dthird * (tau - r.bias);  // the forward-dynamics solution
-  Matrix3<Scalar> A_q, A_qd;
-  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(r.mass), A_q, A_qd);
-  out.d_dq = -(out.d_dthird * A_q);
-  out.d_dqd = -(out.d_dthird * A_qd);
-  return out;
+  Vector3<Scalar> qdd;
+  return detail::forward_dynamics_derivatives(model, detail::vector3_arg<Scalar>(q_arg),
+                                              detail::vector3_arg<Scalar>(qd_arg), detail::vector3_arg<Scalar>(tau_arg),
+                                              mode, qdd);
 }
 
 }  // namespace rpr

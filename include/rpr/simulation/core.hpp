@@ -20,10 +20,10 @@
 #include <utility>
 #include <vector>
 
-#include "rpr/algorithm/derivatives.hpp"
-#include "rpr/core/format.hpp"
 #include "rpr/algorithm/forward_dynamics.hpp"
 #include "rpr/algorithm/inverse_dynamics.hpp"
+#include "rpr/algorithm/linearization.hpp"
+#include "rpr/core/format.hpp"
 #include "rpr/model/validation.hpp"
 #include "rpr/simulation/end_stops.hpp"
 #include "rpr/simulation/options.hpp"
@@ -90,47 +90,26 @@ inline OutputTimes output_list(const std::vector<double>& times) {
   return OutputTimes(times);
 }
 
-/// \brief The 6x6 Jacobian of \f$\dot x = (\dot q, \ddot q)\f$ from the partials of the accelerations:
-/// \f[ \frac{\partial \dot x}{\partial x} = \begin{bmatrix} 0 & I \\ A & B \end{bmatrix},\quad
-///     A = \frac{\partial \ddot q}{\partial q}
-///       + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial q},\quad
-///     B = \frac{\partial \ddot q}{\partial \dot q}
-///       + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial \dot q} \f]
-/// \param qdd_q \f$\partial\ddot q/\partial q\f$ at fixed tau (forward_dynamics_derivatives' d_dq).
-/// \param qdd_qd \f$\partial\ddot q/\partial\dot q\f$ at fixed tau (d_dqd).
-/// \param qdd_tau \f$\partial\ddot q/\partial\tau = M^{-1}\f$ (DynamicsDerivatives::d_dthird).
-/// \param tau_q \f$\partial\tau/\partial q\f$ of the control (zero for an open-loop torque).
-/// \param tau_qd \f$\partial\tau/\partial\dot q\f$ of the control.
-inline Eigen::Matrix<double, 6, 6> state_jacobian(const Matrix3d& qdd_q, const Matrix3d& qdd_qd,
-                                                  const Matrix3d& qdd_tau, const Matrix3d& tau_q,
-                                                  const Matrix3d& tau_qd) {
-  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
-  J.topRightCorner<3, 3>().setIdentity();
-  J.bottomLeftCorner<3, 3>() = qdd_q + qdd_tau * tau_q;
-  J.bottomRightCorner<3, 3>() = qdd_qd + qdd_tau * tau_qd;
-  return J;
-}
-
-/// \brief Forward difference quotients of the joint-side control torques \f$\tau(t, q, \dot q)\f$, increments
+/// \brief Forward difference quotients of a control law \f$u(t, q, \dot q)\f$, increments
 /// \f$\sqrt{\epsilon}\max(|x_i|, 1)\f$.
-/// \param tau_of callable (t, q, qd) -> Vector3d; may throw.
+/// \param u_of callable (t, q, qd) -> Vector3d; may throw.
 /// \param t time.
 /// \param q joint positions.
 /// \param qd joint velocities.
-/// \param tau0 tau_of(t, q, qd).
-/// \param tau_q receives \f$\partial\tau/\partial q\f$.
-/// \param tau_qd receives \f$\partial\tau/\partial\dot q\f$.
+/// \param u0 u_of(t, q, qd).
+/// \param u_q receives \f$\partial u/\partial q\f$.
+/// \param u_qd receives \f$\partial u/\partial\dot q\f$.
 template <typename F>
-void control_difference_quotients(F&& tau_of, double t, const Vector3d& q, const Vector3d& qd, const Vector3d& tau0,
-                                  Matrix3d& tau_q, Matrix3d& tau_qd) {
+void control_difference_quotients(F&& u_of, double t, const Vector3d& q, const Vector3d& qd, const Vector3d& u0,
+                                  Matrix3d& u_q, Matrix3d& u_qd) {
   const double s = std::sqrt(std::numeric_limits<double>::epsilon());
   for (int i = 0; i < 3; ++i) {
     Vector3d qp = q, qdp = qd;
     const double hq = s * std::max(std::abs(q(i)), 1.0), hqd = s * std::max(std::abs(qd(i)), 1.0);
     qp(i) += hq;
     qdp(i) += hqd;
-    tau_q.col(i) = (tau_of(t, qp, qd) - tau0) / (qp(i) - q(i));
-    tau_qd.col(i) = (tau_of(t, q, qdp) - tau0) / (qdp(i) - qd(i));
+    u_q.col(i) = (u_of(t, qp, qd) - u0) / (qp(i) - q(i));
+    u_qd.col(i) = (u_of(t, q, qdp) - u0) / (qdp(i) - qd(i));
   }
 }
 
@@ -337,23 +316,22 @@ template <class ModelT> class SimulationCore {
     return 0;
   }
 
-  /// The analytic Jacobian of x' into \p J (6x6, column-major): forward_dynamics_derivatives for the model,
-  /// difference quotients for the control. 0, 1 (not finite), -1 (callback failed).
+  /// The analytic Jacobian of x' into \p J (6x6, column-major), A + B du/dx: A and B of the model's linearization
+  /// (linearize(), motor-side input), the control's du/dx by difference quotients. 0, 1 (not finite), -1 (callback
+  /// failed).
   int analytic_jacobian(double t, const double* x, double* J) noexcept {
     const Vector3d q(x[0], x[1], x[2]), qd(x[3], x[4], x[5]);
     Vector3d m;
     if (!call_motor(t, q, qd, m)) return -1;
     try {
-      const Vector3d tau = rpr::joint_torques(model, m);
-      const auto d = rpr::forward_dynamics_derivatives(model, q, qd, tau, opt.friction);
-      Matrix3d tau_q, tau_qd;
-      const auto tau_of = [this](double tt, const Vector3d& qq, const Vector3d& vv) -> Vector3d {
-        return rpr::joint_torques(model, (*motor)(tt, qq, vv));
-      };
-      control_difference_quotients(tau_of, t, q, qd, tau, tau_q, tau_qd);
-      const Eigen::Matrix<double, 6, 6> Jx = state_jacobian(d.d_dq, d.d_dqd, d.d_dthird, tau_q, tau_qd);
+      const StateSpace<double> lin = rpr::linearize(model, q, qd, m, InputSide::motor, opt.friction);
+      Matrix3d m_q, m_qd;
+      control_difference_quotients(*motor, t, q, qd, m, m_q, m_qd);
+      Eigen::Matrix<double, 3, 6> du_dx;
+      du_dx << m_q, m_qd;
+      const Matrix6d Jx = lin.A + lin.B * du_dx;
       if (!Jx.allFinite()) return 1;
-      Eigen::Map<Eigen::Matrix<double, 6, 6>> out(J);
+      Eigen::Map<Matrix6d> out(J);
       out = Jx;
     } catch (...) {
       record_failure(Cause::motor_callback_threw, "the motor torque callback threw", std::current_exception(), t);
