@@ -33,6 +33,11 @@ else()
   message(STATUS "rpr: no SUNDIALS: the CVODE simulation tests (rpr_simulation_tests) are skipped")
 endif()
 
+# The sampled-control example runs as a test: its loop must end without a stop or an error.
+if(TARGET sampled_control)
+  add_test(NAME example.sampled_control COMMAND sampled_control)
+endif()
+
 # The command-line tool (tests/tool).
 if(TARGET rpr_tool)
   add_subdirectory(tool)

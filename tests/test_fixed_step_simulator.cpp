@@ -126,3 +126,81 @@ TEST_CASE("fixed-step simulator: rk4 by default, CVODE integrators rejected nami
   CHECK(sim.options().integrator == rpr::Integrator::semi_implicit_euler);
   CHECK(sim.run(0.0, 0.01, Vector3d::Zero(), Vector3d::Zero(), 0.01, rpr::zero_torque()).samples.size() == 2);
 }
+
+TEMPLATE_TEST_CASE("fixed-step simulator: a step of sampled control is a run over the period, to the bit",
+                   "[fixed-step-simulator][stepping]", rpr_test::D1, rpr_test::D2, rpr_test::D3) {
+  constexpr int N = TestType::scheme;
+  using ModelT = rpr::Model<double, N>;
+  const ModelT model(rpr::example_parameters(N));
+  for (const auto integrator : {rpr::Integrator::rk4, rpr::Integrator::semi_implicit_euler}) {
+    rpr::SimulationOptions o;
+    o.integrator = integrator;
+    o.fixed_step = 3e-4;  // not a divisor of the period
+    rpr::FixedStepSimulator<ModelT> stepping(model, o), runs(model, o);
+    Vector3d q(0.3, 0.1, 0.5), qd(0.8, 0.2, -1.0);
+    stepping.start(0.0, q, qd);
+    long steps = 0;
+    for (int k = 0; k < 100; ++k) {
+      // A feedback of the sampled state, held over the period.
+      const Vector3d u = Vector3d(0.05, 0.02, 0.01).cwiseProduct(Vector3d(0.2, 0.3, 0.1) - q) - 0.002 * qd;
+      const double t = stepping.time();
+      REQUIRE(stepping.step(1e-3, u) == rpr::StepStatus::reached);
+      const rpr::SimulationResult r = runs.run(t, stepping.time(), q, qd, 1e-3, rpr::constant_torque(u));
+      CHECK(stepping.q() == r.q);
+      CHECK(stepping.qd() == r.qd);
+      steps += r.stats.steps;
+      q = r.q;
+      qd = r.qd;
+    }
+    CHECK(stepping.stats().steps == steps);
+    CHECK(stepping.stats().restarts == 0);
+  }
+}
+
+TEST_CASE("fixed-step simulator: stepping keeps a resting joint on its stop, one hit",
+          "[fixed-step-simulator][stepping]") {
+  const rpr::Model2d model(frictionless(2));
+  rpr::SimulationOptions o;
+  o.integrator = rpr::Integrator::rk4;
+  o.fixed_step = 1e-4;
+  o.limits[1].lower = -0.1;
+  o.on_limit = rpr::LimitAction::bounce;
+  o.restitution = 0.0;
+  rpr::FixedStepSimulator<rpr::Model2d> sim(model, o);
+  sim.start(0.0, Vector3d(0.0, 0.0, 0.3), Vector3d(0.5, -0.2, 0.4));
+  int hits = 0;
+  for (int k = 0; k < 1000; ++k) hits += sim.step(1e-3, Vector3d(0.01, 0.0, 0.0)) == rpr::StepStatus::hit;
+  CHECK(hits == 1);
+  CHECK(sim.limit_events().size() == 1);
+  CHECK(sim.q()(1) == -0.1);
+  CHECK(sim.qd()(1) == 0.0);
+  // A run() from that state starts on the stop and logs the contact again, one hit per run: what stepping avoids.
+  rpr::SimulationResult r = sim.run(0.0, 1e-3, sim.q(), sim.qd(), 1e-3, rpr::constant_torque(Vector3d(0.01, 0, 0)));
+  CHECK(r.limit_events.size() == 1);
+}
+
+TEST_CASE("simulation and control take Eigen expressions wherever they take a vector", "[fixed-step-simulator][api]") {
+  const rpr::Model3d model(rpr::example_parameters(3));
+  const Vector3d q(0.2, 0.3, 0.4), qd(0.1, -0.2, 0.3);
+  // Each call with expressions gives what it gives for the vectors they evaluate to.
+  CHECK(rpr::linearize(model, q + q, Vector3d::Zero(), 0.5 * qd).A ==
+        rpr::linearize(model, Vector3d(2 * q), Vector3d(0, 0, 0), Vector3d(0.5 * qd)).A);
+  const rpr::ComputedTorque<rpr::Model3d> controller(model, Vector3d::Constant(100.0), 2 * Vector3d::Constant(10.0));
+  CHECK(controller.motor_torques(q, qd, q + qd, Vector3d::Zero(), -qd) ==
+        controller.motor_torques(q, qd, Vector3d(q + qd), Vector3d(0, 0, 0), Vector3d(-qd)));
+  const rpr::HeldJoints held{rpr::StopSide::none, rpr::StopSide::lower, rpr::StopSide::none};
+  CHECK(
+      rpr::held_forward_dynamics(model, q, qd.cwiseProduct(Vector3d(1, 0, 1)), Vector3d::Ones(),
+                                 rpr::FrictionSign::exact, held) ==
+      rpr::held_forward_dynamics(model, q, Vector3d(0.1, 0.0, 0.3), Vector3d(1, 1, 1), rpr::FrictionSign::exact, held));
+  CHECK(rpr::impact_velocity(model, 2 * q, qd, 2, 0.5) == rpr::impact_velocity(model, Vector3d(2 * q), qd, 2, 0.5));
+  const Vector3d u = 0.01 * qd;
+  rpr::FixedStepSimulator<rpr::Model3d> a(model), b(model);
+  a.start(0.0, q.reverse(), Vector3d::Zero());
+  b.start(0.0, Vector3d(0.4, 0.3, 0.2), Vector3d(0, 0, 0));
+  REQUIRE(a.step(1e-3, 0.01 * qd) == rpr::StepStatus::reached);
+  REQUIRE(b.step(1e-3, u) == rpr::StepStatus::reached);
+  CHECK(a.q() == b.q());
+  CHECK(a.run(0.0, 0.01, q.reverse(), Vector3d::Zero(), 0.01, rpr::constant_torque(0.01 * qd)).q ==
+        b.run(0.0, 0.01, Vector3d(0.4, 0.3, 0.2), Vector3d(0, 0, 0), 0.01, rpr::constant_torque(u)).q);
+}

@@ -125,6 +125,13 @@ template <int N> void call_every_double_function() {
   // simulation/fixed_step_simulator.hpp (no SUNDIALS)
   rpr::FixedStepSimulator<rpr::Model<double, N>> simulator(model);
   (void)simulator.run(0.0, 1.0, q, qd, 0.1, rpr::zero_torque());
+  simulator.start(0.0, q, qd);
+  (void)simulator.step(1e-3, qd);
+  (void)simulator.time();
+  (void)simulator.q();
+  (void)simulator.qd();
+  (void)simulator.limit_events();
+  (void)simulator.stats();
 }
 
 }  // namespace rpr_test

@@ -1,9 +1,8 @@
 // The simulation layer (rpr/simulation.hpp): physical invariants of simulated motions, agreement between the
 // integrators, FixedStepSimulator against Simulator, end-stop events and impacts, restarts without allocation, and the
 // handling of bad input and failures.
-#include <catch2/catch.hpp>
-
 #include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
 #include <optional>
 #include <stdexcept>
 
@@ -53,8 +52,8 @@ template <typename ModelT> double impact_loss(const ModelT& m, const rpr::LimitE
 
 // ---- physics ---------------------------------------------------------------------------------------------------
 
-TEMPLATE_TEST_CASE("without torque and friction the total energy is conserved", "[simulation][energy]",
-                   rpr_test::D1, rpr_test::D2, rpr_test::D3) {
+TEMPLATE_TEST_CASE("without torque and friction the total energy is conserved", "[simulation][energy]", rpr_test::D1,
+                   rpr_test::D2, rpr_test::D3) {
   constexpr int N = TestType::scheme;
   const rpr::Model<double, N> model(frictionless(N));
   const double E0 = rpr::total_energy(model, kQ0, kQd0), scale = energy_scale(model, kQ0, kQd0);
@@ -71,8 +70,8 @@ TEMPLATE_TEST_CASE("without torque and friction the total energy is conserved", 
   }
 }
 
-TEMPLATE_TEST_CASE("with friction the total energy never increases", "[simulation][energy]", rpr_test::D1,
-                   rpr_test::D2, rpr_test::D3) {
+TEMPLATE_TEST_CASE("with friction the total energy never increases", "[simulation][energy]", rpr_test::D1, rpr_test::D2,
+                   rpr_test::D3) {
   constexpr int N = TestType::scheme;
   const rpr::Model<double, N> model(rpr::example_parameters(N));
   rpr::SimulationOptions o;
@@ -135,9 +134,9 @@ TEST_CASE("scheme 3: the hanging end link swings on the free slide with the line
   const double h = 1e-6;
   for (int c = 0; c < 2; ++c) {
     const Vector3d dq = h * Vector3d::Unit(c + 1);
-    K.col(c) = (rpr::gravity_torque(model, Vector3d(q_eq + dq)) - rpr::gravity_torque(model, Vector3d(q_eq - dq)))
-                   .tail<2>() /
-               (2 * h);
+    K.col(c) =
+        (rpr::gravity_torque(model, Vector3d(q_eq + dq)) - rpr::gravity_torque(model, Vector3d(q_eq - dq))).tail<2>() /
+        (2 * h);
   }
   K = 0.5 * (K + K.transpose()).eval();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> eig(K, Mb);
@@ -451,8 +450,8 @@ TEST_CASE("elastic end stops conserve the energy, inelastic ones remove (1 - e^2
     const rpr::SimulationResult r = sim.run(0.0, 2.0, q0, qd0, 0.01, rpr::zero_torque());
     double worst = 0;
     for (const rpr::Sample& s : r.samples) worst = std::max(worst, std::abs(rpr::total_energy(model, s.q, s.qd) - E0));
-    INFO(rpr::detail::integrator_name(integrator) << ": " << r.limit_events.size() << " impacts, |E - E0| <= "
-                                                  << worst);
+    INFO(rpr::detail::integrator_name(integrator)
+         << ": " << r.limit_events.size() << " impacts, |E - E0| <= " << worst);
     CHECK(r.limit_events.size() >= 4);
     CHECK(r.stats.restarts == static_cast<long>(r.limit_events.size()));
     CHECK(worst / scale < (integrator == rpr::Integrator::rk4 ? 1e-7 : 1e-8));
@@ -507,7 +506,8 @@ TEST_CASE("a plastic impact leaves the slide resting on its stop until the drive
     CHECK(r.limit_events[0].t < 1.0);
     double worst_rest = 0, worst_rise = 0;
     for (const rpr::Sample& s : r.samples) {
-      if (s.t > r.limit_events[0].t && s.t <= t_r) worst_rest = std::max(worst_rest, std::abs(s.q(1) - lower) + std::abs(s.qd(1)));
+      if (s.t > r.limit_events[0].t && s.t <= t_r)
+        worst_rest = std::max(worst_rest, std::abs(s.q(1) - lower) + std::abs(s.qd(1)));
       if (s.t > t_r) {
         const double expected = lower + n2 * k * std::pow(s.t - t_r, 3) / (6 * m22);
         worst_rise = std::max(worst_rise, std::abs(s.q(1) - expected));
@@ -525,16 +525,16 @@ TEST_CASE("a run started on a limit and moving into it hits it at once", "[simul
   rpr::SimulationOptions o;
   o.limits[2] = rpr::JointLimit{-1.0, 0.5};
   Sim<2> sim(model, o);
-  const rpr::SimulationResult r = sim.run(0.0, 1.0, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, 0.2), 0.1,
-                                          rpr::zero_torque());
+  const rpr::SimulationResult r =
+      sim.run(0.0, 1.0, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, 0.2), 0.1, rpr::zero_torque());
   CHECK(r.stopped_at_limit);
   CHECK(r.t == 0.0);
   REQUIRE(r.limit_events.size() == 1);
   CHECK(r.limit_events[0].upper);
   CHECK(r.samples.size() == 1);
   // Moving away from it: no event.
-  const rpr::SimulationResult away = sim.run(0.0, 0.2, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, -0.2), 0.1,
-                                             rpr::zero_torque());
+  const rpr::SimulationResult away =
+      sim.run(0.0, 0.2, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, -0.2), 0.1, rpr::zero_torque());
   CHECK(!away.stopped_at_limit);
   CHECK(away.limit_events.empty());
   CHECK(away.q(2) < 0.5);
@@ -590,6 +590,213 @@ TEST_CASE("simulators move and copy", "[simulation]") {
   CHECK(b.options().integrator == rpr::Integrator::cvode_adams);
 }
 
+namespace {
+
+/// Runs \p f and returns the field of the ParameterError it throws ("" if none).
+template <typename F> std::string field_of(F&& f) {
+  try {
+    f();
+  } catch (const rpr::ParameterError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+}  // namespace
+
+// ---- sampled control: start() and step() --------------------------------------------------------------------------
+
+namespace {
+
+/// A smooth reference of joint motion and its derivatives.
+void reference(double t, Vector3d& q, Vector3d& qd, Vector3d& qdd) {
+  q << 0.5 * std::sin(t), 0.3 + 0.1 * std::sin(2 * t), 0.3 * std::cos(t);
+  qd << 0.5 * std::cos(t), 0.2 * std::cos(2 * t), -0.3 * std::sin(t);
+  qdd << -0.5 * std::sin(t), -0.4 * std::sin(2 * t), -0.3 * std::cos(t);
+}
+
+/// The motor torques of period k, the zero-order hold of a sequence: what a long run is given to replay a loop.
+rpr::MotorTorqueFunction held_sequence(const std::vector<double>& t_start, const std::vector<Vector3d>& u) {
+  return [&t_start, &u](double t, const Vector3d&, const Vector3d&) -> Vector3d {
+    const auto k = std::upper_bound(t_start.begin(), t_start.end(), t) - t_start.begin();
+    return u[static_cast<std::size_t>(std::max<std::ptrdiff_t>(k - 1, 0))];
+  };
+}
+
+}  // namespace
+
+TEST_CASE("a 1 kHz zero-order-hold loop gives the motion of one long run with the same torques",
+          "[simulation][stepping]") {
+  rpr::Parametersd p = rpr::example_parameters(3);
+  p.friction_regularisation = 0.05;  // no stick-slip: the long run is then an accurate reference
+  const rpr::Model3d model(p);
+  const rpr::ComputedTorque<rpr::Model3d> controller(model, Vector3d(400.0, 900.0, 100.0), Vector3d(40.0, 60.0, 20.0),
+                                                     rpr::FrictionSign::smooth);
+  for (const auto integrator : {rpr::Integrator::cvode_bdf, rpr::Integrator::cvode_adams, rpr::Integrator::rk4}) {
+    rpr::SimulationOptions o = tight(integrator);
+    o.rtol = 1e-10;
+    o.fixed_step = 1e-4;
+    o.limits[2] = rpr::JointLimit{-0.4, 0.303};  // joint 3, started towards it, hits its upper stop
+    o.on_limit = rpr::LimitAction::bounce;
+    o.restitution = 0.0;
+    Sim<3> sim(model, o);
+    Vector3d q_ref, qd_ref, qdd_ref;
+    reference(0.0, q_ref, qd_ref, qdd_ref);
+    const Vector3d q0 = q_ref, qd0 = qd_ref + Vector3d(0.0, 0.0, 0.2);
+    sim.start(0.0, q0, qd0);
+    std::vector<double> t_start;
+    std::vector<Vector3d> u, q_reached;
+    int hits = 0;
+    for (int k = 0; k < 300; ++k) {
+      reference(sim.time(), q_ref, qd_ref, qdd_ref);
+      t_start.push_back(sim.time());
+      u.push_back(controller.motor_torques(sim.q(), sim.qd(), q_ref, qd_ref, qdd_ref));
+      const rpr::StepStatus status = sim.step(1e-3, u.back());
+      REQUIRE(status != rpr::StepStatus::stopped);
+      hits += status == rpr::StepStatus::hit;
+      q_reached.push_back(sim.q());
+    }
+    std::vector<double> times = t_start;
+    times.push_back(sim.time());
+    rpr::SimulationOptions lo = tight();
+    lo.limits = o.limits;
+    lo.on_limit = o.on_limit;
+    lo.restitution = o.restitution;
+    const rpr::SimulationResult whole = Sim<3>(model, lo).run(times, q0, qd0, held_sequence(t_start, u));
+    double worst = 0;
+    for (std::size_t k = 0; k < q_reached.size(); ++k)
+      worst = std::max(worst, (q_reached[k] - whole.samples[k + 1].q).cwiseAbs().maxCoeff());
+    INFO(rpr::detail::integrator_name(integrator)
+         << ": " << sim.stats().steps << " steps, " << sim.stats().restarts << " restarts; the long run "
+         << whole.stats.steps << " steps; largest difference in q " << worst);
+    CHECK(worst < 1e-7);
+    CHECK((sim.qd() - whole.qd).cwiseAbs().maxCoeff() < 1e-6);
+    REQUIRE(sim.limit_events().size() == whole.limit_events.size());
+    CHECK(sim.limit_events().size() >= 1);
+    CHECK(hits == static_cast<int>(sim.limit_events().size()));  // a period has at most one bounce here
+    for (std::size_t k = 0; k < whole.limit_events.size(); ++k)
+      CHECK(std::abs(sim.limit_events()[k].t - whole.limit_events[k].t) < 1e-7);
+    CHECK(sim.time() == Approx(0.3).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("stepping: a joint resting on its stop is one hit, not one per period; the drive lifts it off",
+          "[simulation][stepping][end-stop]") {
+  const rpr::Parametersd p = frictionless(2);
+  const rpr::Model2d model(p);
+  const double n2 = p.drives[1].gear_ratio;
+  const double weight = 9.81 * (p.links[1].mass + p.links[2].mass + p.payload.mass);
+  const double lower = -0.1, k = 0.05, t_r = 1.0 + weight / (n2 * k);  // n2 k (t - 1) = weight at t_r
+  for (const auto integrator : {rpr::Integrator::cvode_bdf, rpr::Integrator::cvode_adams, rpr::Integrator::rk4}) {
+    rpr::SimulationOptions o;
+    o.integrator = integrator;
+    o.fixed_step = 1e-4;
+    o.limits[1].lower = lower;
+    o.on_limit = rpr::LimitAction::bounce;
+    o.restitution = 0.0;
+    Sim<2> sim(model, o);
+    sim.start(0.0, Vector3d(0.0, 0.0, 0.3), Vector3d(0.5, -0.2, 0.4));
+    int hits = 0;
+    double lift_off = -1;
+    const long before = rpr_test_allocations();
+    while (sim.time() < 2.5) {
+      const double t = sim.time();
+      const rpr::StepStatus status = sim.step(1e-3, Vector3d(0.01, t > 1.0 ? k * (t - 1.0) : 0.0, 0.0));
+      hits += status == rpr::StepStatus::hit;
+      if (lift_off < 0 && t > 1.0 && sim.q()(1) > lower) lift_off = t;
+    }
+    const long allocations = rpr_test_allocations() - before;
+    INFO(rpr::detail::integrator_name(integrator)
+         << ": lift-off predicted at " << t_r << ", in the period from " << lift_off);
+    CHECK(hits == 1);
+    REQUIRE(sim.limit_events().size() == 1);
+    CHECK(sim.limit_events().front().t < 0.5);
+    // The hold changes the torque at the periods' starts: the slide leaves the stop in the period after t_r.
+    CHECK(lift_off >= t_r - 1e-3);
+    CHECK(lift_off < t_r + 1e-3);
+    CHECK(sim.q()(1) > lower + 1e-3);
+    CHECK(allocations <= 1);  // the one event's entry in limit_events()
+  }
+}
+
+TEST_CASE("stepping: a stop at a limit ends the stepping at the hit, and a further step throws",
+          "[simulation][stepping][end-stop]") {
+  const rpr::Parametersd p = frictionless(2);
+  const rpr::Model2d model(p);
+  const double m = p.links[1].mass + p.links[2].mass + p.payload.mass;
+  const double n2 = p.drives[1].gear_ratio;
+  const double a = 9.81 * m / (m + p.drives[1].rotor_inertia * n2 * n2);
+  const double lower = -0.3, q20 = 0.1, v0 = 0.2;
+  const double t_hit = (v0 + std::sqrt(v0 * v0 + 2 * a * (q20 - lower))) / a;
+  for (const auto integrator : {rpr::Integrator::cvode_bdf, rpr::Integrator::rk4}) {
+    rpr::SimulationOptions o;
+    o.integrator = integrator;
+    o.fixed_step = 1e-3;
+    o.limits[1].lower = lower;
+    o.on_limit = rpr::LimitAction::stop;
+    Sim<2> sim(model, o);
+    sim.start(0.0, Vector3d(0.2, q20, -0.3), Vector3d(1.0, v0, 0.7));
+    int periods = 0;
+    rpr::StepStatus status = rpr::StepStatus::reached;
+    while (status == rpr::StepStatus::reached && periods < 10000) {
+      status = sim.step(1e-2, Vector3d::Zero());
+      ++periods;
+    }
+    INFO(rpr::detail::integrator_name(integrator) << ": stopped at " << sim.time() << ", analytic hit " << t_hit);
+    REQUIRE(status == rpr::StepStatus::stopped);
+    CHECK(periods == static_cast<int>(std::ceil(t_hit / 1e-2)));
+    CHECK(std::abs(sim.time() - t_hit) < 1e-8);
+    CHECK(sim.q()(1) == lower);
+    REQUIRE(sim.limit_events().size() == 1);
+    CHECK(sim.limit_events().front().t == sim.time());
+    CHECK(sim.qd()(1) < 0);  // the velocity of approach
+    try {
+      (void)sim.step(1e-2, Vector3d::Zero());
+      FAIL("no exception");
+    } catch (const rpr::Error& e) {
+      CHECK(std::string(e.what()).find("stopped at a limit") != std::string::npos);
+      CHECK(std::string(e.what()).find("joint 2 hit its lower limit") != std::string::npos);
+    }
+    sim.start(0.0, Vector3d(0.2, q20, -0.3), Vector3d(1.0, v0, 0.7));  // start() goes on
+    CHECK(sim.step(1e-2, Vector3d::Zero()) == rpr::StepStatus::reached);
+  }
+}
+
+TEST_CASE("stepping: bad arguments, steps before start(), after run() or a failure", "[simulation][stepping]") {
+  const rpr::Model1d model(rpr::example_parameters(1));
+  Sim<1> sim(model);
+  CHECK_THROWS_AS(sim.step(1e-3, Vector3d::Zero()), rpr::Error);
+  CHECK_THROWS_AS(sim.time(), rpr::Error);
+  CHECK(field_of([&] { sim.start(std::nan(""), kQ0, kQd0); }) == "t0");
+  CHECK(field_of([&] { sim.start(0.0, Vector3d(0, std::nan(""), 0), kQd0); }) == "q0[1]");
+  sim.start(0.0, kQ0, kQd0);
+  CHECK(sim.time() == 0.0);
+  CHECK(sim.q() == kQ0);
+  CHECK(sim.qd() == kQd0);
+  CHECK(field_of([&] { (void)sim.step(0.0, Vector3d::Zero()); }) == "dt");
+  CHECK(field_of([&] { (void)sim.step(-1e-3, Vector3d::Zero()); }) == "dt");
+  CHECK(field_of([&] { (void)sim.step(1e-3, Vector3d(0, std::nan(""), 0)); }) == "motor_torques[1]");
+  CHECK(sim.step(1e-3, Vector3d::Zero()) == rpr::StepStatus::reached);  // a bad argument changes nothing
+  CHECK(sim.time() == 1e-3);
+  (void)sim.run(0.0, 0.1, kQ0, kQd0, 0.1, rpr::zero_torque());
+  CHECK_THROWS_AS(sim.step(1e-3, Vector3d::Zero()), rpr::Error);  // run() ended the stepping
+
+  rpr::SimulationOptions o;
+  o.max_steps = 5;
+  sim.set_options(o);
+  sim.start(0.0, kQ0, kQd0);
+  try {
+    (void)sim.step(1.0, Vector3d::Zero());
+    FAIL("no exception");
+  } catch (const rpr::SimulationError& e) {
+    CHECK(e.flag_name() == "CV_TOO_MUCH_WORK");
+    CHECK(e.partial().stats.steps == 5);
+  }
+  CHECK_THROWS_WITH(sim.step(1e-3, Vector3d::Zero()), Catch::Contains("the last step failed"));
+  sim.start(0.0, kQ0, kQd0);
+  for (int k = 0; k < 3; ++k) CHECK(sim.step(1e-4, Vector3d::Zero()) == rpr::StepStatus::reached);  // per step()
+}
+
 // ---- the Jacobian hook -------------------------------------------------------------------------------------------
 
 TEMPLATE_TEST_CASE(
@@ -636,20 +843,6 @@ TEMPLATE_TEST_CASE(
 }
 
 // ---- bad input ---------------------------------------------------------------------------------------------------
-
-namespace {
-
-/// Runs \p f and returns the field of the ParameterError it throws ("" if none).
-template <typename F> std::string field_of(F&& f) {
-  try {
-    f();
-  } catch (const rpr::ParameterError& e) {
-    return e.field();
-  }
-  return "";
-}
-
-}  // namespace
 
 TEST_CASE("bad options are rejected with the option's name", "[simulation][validation]") {
   const rpr::Model1d model(rpr::example_parameters(1));

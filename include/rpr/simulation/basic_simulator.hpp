@@ -1,6 +1,7 @@
 /// \file basic_simulator.hpp
 /// \brief The interface rpr::FixedStepSimulator and rpr::Simulator share: run from an initial state under a
-/// motor-torque function, options, model, step callback, copies and moves (docs/simulation.md).
+/// motor-torque function, sampled control one period at a time (start, step), options, model, step callback, copies
+/// and moves (docs/simulation.md).
 ///
 /// Nothing here needs SUNDIALS; the integration itself is the engine's (fixed_step_simulator.hpp,
 /// cvode/simulator.hpp).
@@ -30,9 +31,11 @@ template <class ModelT> class CvodeEngine;      // cvode/simulator.hpp
 /// the interface of rpr::FixedStepSimulator and rpr::Simulator, which are the types to use.
 ///
 /// It owns its engine (the model, the options and, for CVODE, the SUNDIALS objects), created once by the constructor
-/// or set_options(); nothing is allocated per step or per right-hand-side evaluation. Movable; copying builds a new,
-/// independent simulator with the same model, options and step callback. Not thread-safe: one run at a time per
-/// object.
+/// or set_options(); nothing is allocated per step or per right-hand-side evaluation. Two ways to drive it: run()
+/// integrates over a time span under a MotorTorqueFunction; start() and step() advance it one control period at a
+/// time with the motor torques held (sampled control), keeping the integrator's and the end stops' state between
+/// periods. Movable; copying builds a new, independent simulator with the same model, options and step callback (not
+/// the state of a stepping). Not thread-safe: one run or stepping at a time per object.
 /// \tparam Engine detail::FixedStepEngine<ModelT> or detail::CvodeEngine<ModelT>.
 template <class Engine> class BasicSimulator {
  public:
@@ -69,7 +72,8 @@ template <class Engine> class BasicSimulator {
   /// \brief Frees the engine (for CVODE: its memory first, the SUNDIALS context last).
   ~BasicSimulator() = default;
 
-  /// \brief Simulates from t0 to t_end and samples at t0, t0 + dt_out, ... (< t_end) and at t_end itself
+  /// \brief Simulates from t0 to t_end and samples at t0, t0 + dt_out, ... (< t_end) and at t_end itself; ends a
+  /// stepping under way
   /// (CVODE: by CVodeGetDky interpolation; the fixed-step integrators land on every sample time).
   /// \param t0 start time [s].
   /// \param t_end end time [s] (> t0).
@@ -125,6 +129,46 @@ template <class Engine> class BasicSimulator {
     impl().run(detail::output_list(times), q0, qd0, motor, result);
   }
 
+  /// \brief Starts sampled control (zero-order hold) from the state (q0, qd0) at t0: step() then advances the
+  /// simulation one control period at a time (docs/simulation.md, "Sampled control").
+  ///
+  /// Ends a stepping under way. The contacts at t0 (a joint on a limit moving or pushed into it) are found by the
+  /// first step(), with its torque.
+  /// \param t0 start time [s] (finite).
+  /// \param q0 initial joint positions (inside the limits, or on one).
+  /// \param qd0 initial joint velocities.
+  /// \throws ParameterError for a bad argument (naming "t0", "q0[j]", "qd0[j]").
+  void start(double t0, const Vector3d& q0, const Vector3d& qd0) { impl().start(t0, q0, qd0); }
+
+  /// \brief Advances the simulation by one control period of length \p dt with the motor torques held constant
+  /// (zero-order hold), from time() to time() + dt.
+  ///
+  /// The integrator goes on from where the last period left it: CVODE keeps its step size, order and history and
+  /// is given time() + dt as its new stop time (it starts again only after an end-stop event), the fixed-step
+  /// integrators continue with steps of SimulationOptions::fixed_step from time(), the last one landing on
+  /// time() + dt. The end-stop state (which joints rest on their stops) is kept, so a joint resting on a stop is
+  /// one hit, not one per period. At the start of the period a joint resting on a stop that the new torque no
+  /// longer presses onto it is released.
+  /// \param dt the period [s] (> 0).
+  /// \param motor_torques the motor torques M_D [N m] (motor side, finite), held over the period.
+  /// \return StepStatus::reached, StepStatus::hit (new entries in limit_events()), or StepStatus::stopped (a hit
+  ///         under LimitAction::stop: the state is the hit's; the next step() throws Error).
+  /// \throws ParameterError for a bad argument ("dt", "motor_torques[j]"), Error if start() was not called or the
+  ///         stepping ended (stopped at a limit, failed, or ended by run() or set_options()), SimulationError when
+  ///         the integration fails (the stepping is then over; partial() holds the events and statistics).
+  StepStatus step(double dt, const Vector3d& motor_torques) { return impl().step(dt, motor_torques); }
+
+  /// \brief The time reached by start() and step() [s]. \throws Error before start().
+  double time() const { return impl().stepping_state().t; }
+  /// \brief The joint positions reached by start() and step(). \throws Error before start().
+  const Vector3d& q() const { return impl().stepping_state().q; }
+  /// \brief The joint velocities reached by start() and step(). \throws Error before start().
+  const Vector3d& qd() const { return impl().stepping_state().qd; }
+  /// \brief Every end-stop hit since start(), in time order. \throws Error before start().
+  const std::vector<LimitEvent>& limit_events() const { return impl().stepping_state().limit_events; }
+  /// \brief The work done since start(), as SimulationResult::stats of a run. \throws Error before start().
+  const SimulationStats& stats() const { return impl().stepping_state().stats; }
+
   /// \brief A function called after every accepted internal step (not at end-stop events) with (t, q, qd);
   /// an empty function removes it. If it throws, the run ends with a SimulationError (Cause::step_callback_threw).
   /// \param cb the callback.
@@ -133,16 +177,17 @@ template <class Engine> class BasicSimulator {
   /// \brief The options in use.
   const SimulationOptions& options() const { return impl().opt; }
 
-  /// \brief Validates and applies new options; on a ParameterError the old ones stay. (Simulator: the CVODE memory
-  /// is rebuilt only when the method changes between BDF and Adams, or is first needed; otherwise the existing one
-  /// is reconfigured. FixedStepSimulator: a CVODE integrator is rejected, naming "integrator".)
-  /// \param options the new options.
+  /// \brief Validates and applies new options, ending a stepping; on a ParameterError the old ones stay. (Simulator:
+  /// the CVODE memory is rebuilt only when the method changes between BDF and Adams, or is first needed; otherwise the
+  /// existing one is reconfigured. FixedStepSimulator: a CVODE integrator is rejected, naming "integrator".) \param
+  /// options the new options.
   void set_options(const SimulationOptions& options) { impl().set_options(options); }
 
   /// \brief The simulated manipulator.
   const model_type& model() const { return impl().model; }
 
-  /// \brief Replaces the simulated manipulator (e.g. after a grasp changed the payload); nothing is reallocated.
+  /// \brief Replaces the simulated manipulator (e.g. after a grasp changed the payload); nothing is reallocated. A
+  /// stepping goes on with the new model from the next step().
   /// \param model the new model.
   void set_model(const model_type& model) { impl().model = model; }
 

@@ -169,10 +169,20 @@ template <class ModelT> class SimulationCore {
   double rhs_not_finite_t = 0;
   double good_t = 0;  // last good state
   Vector6 good_x = Vector6::Zero();
+  long steps_before = 0;  // steps of this run or stepping before the current call (max_steps counts per call)
+
+  // ---- state of the stepping (start(), step()) ------------------------------------------------------------------
+  enum class Stepping { off, running, stopped, failed };
+  Stepping stepping = Stepping::off;
+  SimulationResult stepped;                // t, q, qd reached, the events and statistics since start(); no samples
+  Vector3d held_motor = Vector3d::Zero();  // the motor torque of the current period
+  const MotorTorqueFunction held_motor_fn{
+      [this](double, const Vector3d&, const Vector3d&) -> Vector3d { return held_motor; }};
 
   /// Takes options already validated: the end-stop slots of the finite limits.
   void apply_options(const SimulationOptions& o) {
     opt = o;
+    stepping = Stepping::off;
     nroots = 0;
     for (int j = 0; j < 3; ++j) {
       if (std::isfinite(opt.limits[j].lower)) {
@@ -193,34 +203,12 @@ template <class ModelT> class SimulationCore {
   template <class Integrate>
   void simulate(const OutputTimes& times, const Vector3d& q0, const Vector3d& qd0, const MotorTorqueFunction& motor_fn,
                 SimulationResult& out, Integrate&& integrate) {
-    require_finite_vector(q0, "q0");
-    require_finite_vector(qd0, "qd0");
     if (!motor_fn) throw ParameterError("motor", "is an empty function");
-    for (int j = 0; j < 3; ++j) {
-      const std::string f = "q0[" + std::to_string(j) + "]";
-      if (q0(j) < opt.limits[j].lower)
-        throw ParameterError(f, "is below limits[" + std::to_string(j) + "].lower (" + format_number(q0(j)) + " < " +
-                                    format_number(opt.limits[j].lower) + ")");
-      if (q0(j) > opt.limits[j].upper)
-        throw ParameterError(f, "is above limits[" + std::to_string(j) + "].upper (" + format_number(q0(j)) + " > " +
-                                    format_number(opt.limits[j].upper) + ")");
-    }
+    reset_run(q0, qd0, out);
     out.samples.clear();
     if (times.size() < 10000000) out.samples.reserve(times.size() + 1);
-    out.limit_events.clear();
-    out.stats = SimulationStats{};
-    out.stopped_at_limit = false;
-
     motor = &motor_fn;
     MotorScope scope{*this};
-    held = HeldJoints{};
-    base = SimulationStats{};
-    rhs_calls = root_calls = 0;
-    failed = false;
-    failure_reason.clear();
-    failure_exception = nullptr;
-    rhs_not_finite = false;
-
     const double t = times[0];
     Vector6 x;
     x << q0, qd0;
@@ -231,6 +219,130 @@ template <class ModelT> class SimulationCore {
     if (s < 0) fail_callback(out);
     if (s > 0) return stop_at(t, x, out);
     integrate(times, t, x, out);
+  }
+
+  /// Checks the initial state (finite, inside the limits or on one) and resets the state of the run and \p out
+  /// (but its samples); ends any stepping.
+  void reset_run(const Vector3d& q0, const Vector3d& qd0, SimulationResult& out) {
+    require_finite_vector(q0, "q0");
+    require_finite_vector(qd0, "qd0");
+    for (int j = 0; j < 3; ++j) {
+      const std::string f = "q0[" + std::to_string(j) + "]";
+      if (q0(j) < opt.limits[j].lower)
+        throw ParameterError(f, "is below limits[" + std::to_string(j) + "].lower (" + format_number(q0(j)) + " < " +
+                                    format_number(opt.limits[j].lower) + ")");
+      if (q0(j) > opt.limits[j].upper)
+        throw ParameterError(f, "is above limits[" + std::to_string(j) + "].upper (" + format_number(q0(j)) + " > " +
+                                    format_number(opt.limits[j].upper) + ")");
+    }
+    stepping = Stepping::off;
+    out.limit_events.clear();
+    out.stats = SimulationStats{};
+    out.stopped_at_limit = false;
+    held = HeldJoints{};
+    base = SimulationStats{};
+    rhs_calls = root_calls = 0;
+    steps_before = 0;
+    failed = false;
+    failure_reason.clear();
+    failure_exception = nullptr;
+    rhs_not_finite = false;
+  }
+
+  // ---- sampled control: BasicSimulator::start() and step() -------------------------------------------------------
+
+  /// Starts stepping from (t0, q0, qd0) under the held motor torque; the contacts at t0 are found by the first step,
+  /// with its torque.
+  void start_stepping(double t0, const Vector3d& q0, const Vector3d& qd0) {
+    require_finite(t0, "t0");
+    reset_run(q0, qd0, stepped);
+    stepped.samples.clear();
+    motor = &held_motor_fn;
+    held_motor.setZero();
+    stepped.t = good_t = t0;
+    stepped.q = q0;
+    stepped.qd = qd0;
+    good_x << q0, qd0;
+    stepping = Stepping::running;
+  }
+
+  /// One period of sampled control: the motor torque \p u held from time() to time() + dt. \p advance(t, x, target,
+  /// restart) integrates from (t, x) to target (restart: the state or the held joints changed at t, so a solver
+  /// with a history starts again) and returns true if the run stopped at a limit, (t, x) then being the hit.
+  template <class Advance> StepStatus step_stepping(double dt, const Vector3d& u, Advance&& advance) {
+    require_stepping();
+    if (!(std::isfinite(dt) && dt > 0)) require_positive(dt, "dt");  // the messages are built only on failure
+    if (!u.allFinite()) require_finite_vector(u, "motor_torques");
+    const double target = stepped.t + dt;
+    if (!(target > stepped.t))
+      throw ParameterError("dt",
+                           "does not advance t = " + format_number(stepped.t) + " (got " + format_number(dt) + ")");
+    stepping = Stepping::failed;  // until this period is complete
+    held_motor = u;
+    steps_before = stats().steps;
+    const std::size_t events_before = stepped.limit_events.size();
+    double t = stepped.t;
+    Vector6 x, x_before;
+    x << stepped.q, stepped.qd;
+    x_before = x;
+    const HeldJoints held_before = held;
+    good_t = t;
+    good_x = x;
+    const int s = input_changed(t, x, stepped);
+    if (s < 0) fail_callback(stepped);
+    const bool stopped = s > 0 || advance(t, x, target, held != held_before || x != x_before);
+    stepped.t = stopped ? t : target;
+    stepped.q = x.template head<3>();
+    stepped.qd = x.template tail<3>();
+    stepped.stats = stats();
+    stepped.stopped_at_limit = stopped;
+    good_t = stepped.t;
+    good_x = x;
+    stepping = stopped ? Stepping::stopped : Stepping::running;
+    if (stopped) return StepStatus::stopped;
+    return stepped.limit_events.size() > events_before ? StepStatus::hit : StepStatus::reached;
+  }
+
+  /// Throws rpr::Error unless stepping is under way (start() called, not stopped at a limit, not failed).
+  void require_stepping() const {
+    switch (stepping) {
+      case Stepping::running:
+        return;
+      case Stepping::off:
+        throw Error("step: call start(t0, q0, qd0) first (run() and set_options() end the stepping)");
+      case Stepping::stopped: {
+        const LimitEvent& e = stepped.limit_events.back();
+        throw Error("step: stopped at a limit (LimitAction::stop): joint " + std::to_string(e.joint + 1) + " hit its " +
+                    (e.upper ? "upper" : "lower") + " limit at t = " + format_number(e.t) +
+                    "; call start() to go on from a new state");
+      }
+      case Stepping::failed:
+        break;
+    }
+    throw Error("step: the last step failed with a SimulationError; call start() to go on from a new state");
+  }
+
+  /// The state of the stepping (t, q, qd, events, statistics); rpr::Error before start().
+  const SimulationResult& stepping_state() const {
+    if (stepping == Stepping::off) throw Error("call start(t0, q0, qd0) first (run() and set_options() end it)");
+    return stepped;
+  }
+
+  /// At a change of the input at (t, x): a held joint whose stop no longer has to push is released, and a free joint
+  /// on a stop that moves or is pushed into it hits it (initial_contacts()). Returns as handle_hits().
+  int input_changed(double t, Vector6& x, SimulationResult& out) {
+    if (any_held(held)) {
+      RootValues g{};
+      if (root_values(t, x.data(), g.data()) != 0) return -1;
+      RootMask release{};
+      bool any = false;
+      for (int i = 0; i < nroots; ++i) {
+        const StopSide side = slot_upper[i] ? StopSide::upper : StopSide::lower;
+        any |= (release[i] = held[slot_joint[i]] == side && g[i] <= 0);
+      }
+      if (any && handle_hits(t, x, release, out) < 0) return -1;
+    }
+    return initial_contacts(t, x, out);
   }
 
   // ---- the model's right-hand side and end-stop functions (noexcept: called from C) -----------------------------

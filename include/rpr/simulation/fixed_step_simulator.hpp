@@ -31,8 +31,8 @@ namespace rpr {
 /// events, statistics and errors are those of rpr::Simulator with the same options, to the bit.
 ///
 /// The options default to SimulationOptions{} with integrator = rk4; a CVODE integrator (cvode_bdf, cvode_adams) is
-/// rejected with a ParameterError naming "integrator". The interface is BasicSimulator's: run(), options(),
-/// set_options(), model(), set_model(), set_step_callback().
+/// rejected with a ParameterError naming "integrator". The interface is BasicSimulator's: run(), start(), step(),
+/// time(), q(), qd(), limit_events(), stats(), options(), set_options(), model(), set_model(), set_step_callback().
 template <class ModelT> class FixedStepSimulator : public BasicSimulator<detail::FixedStepEngine<ModelT>> {
  public:
   using BasicSimulator<detail::FixedStepEngine<ModelT>>::BasicSimulator;
@@ -83,31 +83,34 @@ template <class ModelT> [[noreturn]] void fail_fixed_step(SimulationCore<ModelT>
          out);
 }
 
-/// \brief The fixed-step driver: integrates from (t, x) to the last output time with steps of opt.fixed_step,
-/// landing on every output time; an end-stop crossing inside a step is bracketed by bisection of the step length to
-/// opt.event_time_tolerance and handled at the right end of the bracket (where g <= 0).
-template <class ModelT>
-void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, double t, Vector6d x,
-                          SimulationResult& out) {
+/// \brief The fixed-step driver over one interval: integrates (t, x) to \p target with steps of opt.fixed_step from t,
+/// the last one shortened to land on target; an end-stop crossing inside a step is bracketed by bisection of the step
+/// length to opt.event_time_tolerance and handled at the right end of the bracket (where g <= 0), and the steps start
+/// again from there. \p at_target(t, x) is called on reaching target, before the hits there are handled (a run's
+/// sample).
+/// \param g the end-stop values at (t, x); kept up to date.
+/// \param t_end the end time the step limit's message names.
+/// \return true if the run stopped at a limit ((t, x): the hit), false at target.
+template <class ModelT, class AtTarget>
+bool advance_fixed_step(SimulationCore<ModelT>& c, double& t, Vector6d& x,
+                        typename SimulationCore<ModelT>::RootValues& g, double target, double t_end,
+                        SimulationResult& out, AtTarget&& at_target) {
   using RootValues = typename SimulationCore<ModelT>::RootValues;
   using RootMask = typename SimulationCore<ModelT>::RootMask;
   const double h = c.opt.fixed_step;
-  std::size_t k = 1;
-  RootValues g0{}, g1{}, gm{};
-  if (end_stop_values(c, t, x, g0) != 0) fail_fixed_step(c, out);
-  double grid0 = t;  // steps of h from here; restarts at every sample and event
+  RootValues g1{}, gm{};
+  double grid0 = t;  // steps of h from here; restarts at every event
   long n = 0;
-  while (k < times.size()) {
-    const double target = times[k];
+  for (;;) {
     double t1 = grid0 + static_cast<double>(n + 1) * h;
-    if (t1 >= target - 1e-6 * h) t1 = target;  // the last step before a sample lands on it
+    if (t1 >= target - 1e-6 * h) t1 = target;  // the last step before the target lands on it
     Vector6d x1;
     if (fixed_step(c, t, x, t1 - t, x1) != 0) fail_fixed_step(c, out);
     if (end_stop_values(c, t1, x1, g1) != 0) fail_fixed_step(c, out);
     RootMask hit{};
     bool any = false;
     double te = t1;
-    if (end_stops_crossed(g0, g1, c.nroots, nullptr)) {
+    if (end_stops_crossed(g, g1, c.nroots, nullptr)) {
       // Bisection of the step length: re-step from (t, x) until the first crossing is bracketed to
       // event_time_tolerance; the event is at the right end of the bracket (g <= 0 there).
       double lo = 0, hi = t1 - t;
@@ -115,7 +118,7 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
         const double mid = 0.5 * (lo + hi);
         Vector6d xm;
         if (fixed_step(c, t, x, mid, xm) != 0 || end_stop_values(c, t + mid, xm, gm) != 0) fail_fixed_step(c, out);
-        if (end_stops_crossed(g0, gm, c.nroots, nullptr)) {
+        if (end_stops_crossed(g, gm, c.nroots, nullptr)) {
           hi = mid;
           x1 = xm;
           g1 = gm;
@@ -124,7 +127,7 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
         }
       }
       if (hi < t1 - t) te = t + hi;
-      any = end_stops_crossed(g0, g1, c.nroots, &hit);
+      any = end_stops_crossed(g, g1, c.nroots, &hit);
     } else {
       c.good_t = t1;
       c.good_x = x1;
@@ -134,16 +137,12 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
     }
     t = te;
     x = x1;
-    if (k < times.size() && times[k] <= t) {  // only when the step ended on the sample time
-      c.emit(times[k], x, out);
-      ++k;
-      grid0 = t;
-      n = 0;
-    }
+    const bool reached = t >= target;  // only when the step ended on the target
+    if (reached) at_target(t, x);
     if (any) {
       const int s = c.handle_hits(t, x, hit, out);
       if (s < 0) c.fail_callback(out);
-      if (s > 0) return c.stop_at(t, x, out);
+      if (s > 0) return true;
       ++c.base.restarts;
       grid0 = t;
       n = 0;
@@ -151,11 +150,33 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
       c.good_x = x;
       if (end_stop_values(c, t, x, g1) != 0) fail_fixed_step(c, out);
     }
-    g0 = g1;
-    if (k < times.size() && c.base.steps >= c.opt.max_steps)
+    g = g1;
+    if (reached) return false;
+    if (c.base.steps - c.steps_before >= c.opt.max_steps) c.fail_too_much_work("RPR_TOO_MUCH_WORK", t_end, out);
+  }
+}
+
+/// \brief The fixed-step driver of a run: from (t, x) through every output time, sampling there.
+template <class ModelT>
+void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, double t, Vector6d x,
+                          SimulationResult& out) {
+  typename SimulationCore<ModelT>::RootValues g{};
+  if (end_stop_values(c, t, x, g) != 0) fail_fixed_step(c, out);
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    const auto sample = [&](double tk, const Vector6d& xk) { c.emit(tk, xk, out); };
+    if (advance_fixed_step(c, t, x, g, times[k], times.back(), out, sample)) return c.stop_at(t, x, out);
+    if (k + 1 < times.size() && c.base.steps >= c.opt.max_steps)
       c.fail_too_much_work("RPR_TOO_MUCH_WORK", times.back(), out);
   }
   c.finish(times.back(), x, out);
+}
+
+/// \brief The fixed-step driver of one period of sampled control: from (t, x) to \p target, no samples.
+/// \return true if the run stopped at a limit ((t, x): the hit).
+template <class ModelT> bool step_fixed_step(SimulationCore<ModelT>& c, double& t, Vector6d& x, double target) {
+  typename SimulationCore<ModelT>::RootValues g{};
+  if (end_stop_values(c, t, x, g) != 0) fail_fixed_step(c, c.stepped);
+  return advance_fixed_step(c, t, x, g, target, target, c.stepped, [](double, const Vector6d&) {});
 }
 
 /// \brief The engine of FixedStepSimulator: the simulation core driven by integrate_fixed_step().
@@ -189,6 +210,14 @@ template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
                    [this](const OutputTimes& ts, double t, const Vector6d& x, SimulationResult& r) {
                      integrate_fixed_step(*this, ts, t, x, r);
                    });
+  }
+
+  void start(double t0, const Vector3d& q0, const Vector3d& qd0) { this->start_stepping(t0, q0, qd0); }
+
+  StepStatus step(double dt, const Vector3d& motor_torques) {
+    return this->step_stepping(dt, motor_torques, [this](double& t, Vector6d& x, double target, bool /*restart*/) {
+      return step_fixed_step(*this, t, x, target);
+    });
   }
 };
 

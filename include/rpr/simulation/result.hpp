@@ -78,6 +78,18 @@ struct SimulationResult {
   bool stopped_at_limit = false;  ///< the run ended at a hit under LimitAction::stop
 };
 
+/// \brief How one period of sampled control (BasicSimulator::step) ended.
+///
+/// Marked [[nodiscard]]: a loop that ignores the status of step() gets a compiler warning, and a step() after
+/// StepStatus::stopped throws rpr::Error, so a stop at a limit cannot go unnoticed.
+enum class [[nodiscard]] StepStatus{
+    reached,  ///< the end of the period was reached without a new end-stop hit in it
+    hit,      ///< the end of the period was reached; joints hit their stops in it (LimitAction::bounce), each hit once
+              ///< in BasicSimulator::limit_events()
+    stopped,  ///< a joint hit its stop under LimitAction::stop: the state is the one at the hit, time() is the hit's
+              ///< time (at or before the end of the period); stepping is over until the next start()
+};
+
 /// \brief A simulation run that failed: the integrator gave up, a callback threw or returned a non-finite value, or
 /// the step limit was reached.
 ///

@@ -7,9 +7,9 @@
 /// core's (rpr/simulation/core.hpp); the fixed-step integrators are FixedStepSimulator's driver
 /// (rpr/simulation/fixed_step_simulator.hpp), so both simulators give the same results for them.
 ///
-/// Jacobian (BDF): analytic from rpr/algorithm/derivatives.hpp (forward_dynamics_derivatives) plus difference
-/// quotients of the motor-torque function for the control's dependence on the state; while a joint rests against a
-/// stop, or with SimulationOptions::analytic_jacobian = false, CVODE's dense difference quotients.
+/// Jacobian (BDF): A + B du/dx, A and B of the model's linearization (rpr/algorithm/linearization.hpp, on
+/// forward_dynamics_derivatives), du/dx by difference quotients of the motor-torque function; while a joint rests
+/// against a stop, or with SimulationOptions::analytic_jacobian = false, CVODE's dense difference quotients.
 #pragma once
 
 #include <algorithm>
@@ -37,8 +37,9 @@ namespace rpr {
 /// with the motor torques \f$M_D\f$ from a MotorTorqueFunction and the friction F of SimulationOptions::friction.
 ///
 /// One Simulator owns its SUNDIALS objects (context, vectors, dense matrix and linear solver or fixed-point solver,
-/// CVODE memory), created once by the constructor or set_options(); every run() restarts them with CVodeReInit, and
-/// nothing is allocated per step or per right-hand-side evaluation. The interface is BasicSimulator's: run(),
+/// CVODE memory), created once by the constructor or set_options(); every run() and start() restarts them with
+/// CVodeReInit, a step() goes on where the last one ended, and nothing is allocated per step or per right-hand-side
+/// evaluation. The interface is BasicSimulator's: run(), start(), step(), time(), q(), qd(), limit_events(), stats(),
 /// options(), set_options(), model(), set_model(), set_step_callback().
 template <class ModelT> class Simulator : public BasicSimulator<detail::CvodeEngine<ModelT>> {
  public:
@@ -103,6 +104,20 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
                    });
   }
 
+  void start(double t0, const Vector3d& q0, const Vector3d& qd0) {
+    solver_message.clear();
+    segment_live = false;
+    this->start_stepping(t0, q0, qd0);
+    cvode_fresh = cvode_stale = false;
+  }
+
+  StepStatus step(double dt, const Vector3d& motor_torques) {
+    return this->step_stepping(dt, motor_torques, [this](double& t, Vector6& x, double target, bool restart) {
+      if (!is_cvode(opt.integrator)) return step_fixed_step(*this, t, x, target);
+      return step_cvode(t, x, target, restart);
+    });
+  }
+
   /// Adds CVODE's counters of the current segment to base (they restart with the next CVodeReInit).
   void fold_solver_counters() override {
     if (!segment_live || !mem) return;
@@ -138,6 +153,8 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
   std::array<int, 6> rootsfound{};
   std::array<int, 6> rootdir{};
   std::string solver_message;  // CVODE's last error message
+  bool cvode_fresh = false;    // stepping: CVODE holds the state reached by the last period
+  bool cvode_stale = false;    // an event at the end of an interval changed the state after CVODE's last step
 
   // ---- options --------------------------------------------------------------------------------------------------
   void build_cvode(int method) {
@@ -233,15 +250,7 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
     std::size_t k = 1;
     reinit(t, x, t_last);
     void* m = mem.get();
-    for (;;) {
-      sunrealtype tret = t;
-      const int flag = CVode(m, t_last, y.get(), &tret, CV_ONE_STEP);
-      segment_live = true;
-      if (flag < 0) fail_cvode(flag, out);
-      // A callback failure CVODE recovered from (the fixed-point solver retries a failed right-hand side with a
-      // smaller step) still ends the run, at the last good state before this call.
-      if (failed) this->fail_callback(out);
-      const Vector6 xr = Eigen::Map<const Vector6>(N_VGetArrayPointer(y.get()));
+    const auto sample = [&](double tret, const Vector6& xr) {
       while (k < times.size() && times[k] <= tret) {
         const double tk = times[k];
         if (tk == tret) {
@@ -253,6 +262,71 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
         }
         ++k;
       }
+    };
+    if (advance_cvode(t, x, t_last, out, sample)) return this->stop_at(t, x, out);
+    this->finish(t_last, x, out);
+  }
+
+  /// One period of sampled control with CVODE: from (t, x) to \p target. CVODE goes on from where the last period
+  /// left it, with \p target as its new stop time; it starts again (CVodeReInit) only after an event changed the
+  /// state or the held joints (\p restart, or an event at the end of the last period), and at the first period.
+  /// \return true if the run stopped at a limit ((t, x): the hit).
+  bool step_cvode(double& t, Vector6& x, double target, bool restart) {
+    const bool continued = cvode_fresh && !restart;
+    if (!continued) {
+      if (cvode_fresh) {
+        fold_solver_counters();
+        ++base.restarts;
+      }
+      reinit(t, x, target);
+      cvode_fresh = true;
+    } else {
+      sun::check(CVodeSetStopTime(mem.get(), target), "CVodeSetStopTime");
+    }
+    cvode_stale = false;
+    const bool stopped = advance_cvode(
+        t, x, target, this->stepped, [](double, const Vector6&) {}, continued);
+    if (cvode_stale) {  // an event at the end of the period changed the state outside CVODE
+      cvode_stale = false;
+      cvode_fresh = false;
+      if (!stopped) {
+        fold_solver_counters();
+        ++base.restarts;
+      }
+    }
+    return stopped;
+  }
+
+  /// CVODE from its current state (t, x) to \p target, one step at a time (CV_ONE_STEP): \p sample(t, x) after every
+  /// step, the end-stop events found by its root finder (and penetrations found after a step) handled with a
+  /// CVodeReInit after each, or, for one at target, cvode_stale set. \return true if the run stopped at a limit
+  /// ((t, x): the hit), false at target ((t, x): the state there).
+  template <class Sample>
+  bool advance_cvode(double& t, Vector6& x, double target, SimulationResult& out, Sample&& sample,
+                     bool restart_on_first_failure = false) {
+    void* m = mem.get();
+    bool first = restart_on_first_failure;
+    for (;;) {
+      sunrealtype tret = t;
+      const int flag = CVode(m, target, y.get(), &tret, CV_ONE_STEP);
+      segment_live = true;
+      if (flag < 0 && first && !failed && (flag == CV_ERR_FAILURE || flag == CV_CONV_FAILURE)) {
+        // The motor torque jumped at the start of the period and CVODE's history (of the previous torque) could not
+        // take the step: start again from (t, x).
+        first = false;
+        solver_message.clear();
+        fold_solver_counters();
+        reinit(t, x, target);
+        ++base.restarts;
+        continue;
+      }
+      first = false;
+      if (flag < 0) fail_cvode(flag, out);
+      // A callback failure CVODE recovered from (the fixed-point solver retries a failed right-hand side with a
+      // smaller step) still ends the run, at the last good state before this call.
+      if (failed) this->fail_callback(out);
+      const Vector6 xr = Eigen::Map<const Vector6>(N_VGetArrayPointer(y.get()));
+      sample(tret, xr);
       x = xr;
       t = tret;
       RootMask hit{};
@@ -269,20 +343,25 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
       if (any) {
         const int s = this->handle_hits(t, x, hit, out);
         if (s < 0) this->fail_callback(out);
-        if (s > 0) return this->stop_at(t, x, out);
-        if (t < t_last) {
+        if (s > 0) return true;
+        if (t < target) {
           fold_solver_counters();
-          reinit(t, x, t_last);
+          reinit(t, x, target);
           ++base.restarts;
           good_t = t;
           good_x = x;
           continue;
         }
+        cvode_stale = true;
       }
-      if (flag == CV_TSTOP_RETURN || t >= t_last) return this->finish(t_last, x, out);
+      if (flag == CV_TSTOP_RETURN || t >= target) {
+        t = target;
+        return false;
+      }
       long nst = 0;
       CVodeGetNumSteps(m, &nst);
-      if (base.steps + nst >= opt.max_steps) this->fail_too_much_work(sun::flag_name(CV_TOO_MUCH_WORK), t_last, out);
+      if (base.steps + nst - this->steps_before >= opt.max_steps)
+        this->fail_too_much_work(sun::flag_name(CV_TOO_MUCH_WORK), target, out);
     }
   }
 
