@@ -33,6 +33,11 @@ else()
   message(STATUS "rpr: no SUNDIALS: the CVODE simulation tests (rpr_simulation_tests) are skipped")
 endif()
 
+# The ```cpp blocks of README.md and docs/*.md, compiled and run (tests/snippets); not again under the sanitizers.
+if(NOT RPR_SANITIZE)
+  add_subdirectory(snippets)
+endif()
+
 # The sampled-control example runs as a test: its loop must end without a stop or an error.
 if(TARGET sampled_control)
   add_test(NAME example.sampled_control COMMAND sampled_control)
