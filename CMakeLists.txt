@@ -106,6 +106,21 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/rprConfigVersion.cm
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/rprConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/rprConfigVersion.cmake
         DESTINATION ${RPR_CMAKE_DIR})
 
+# ---- the API reference: cmake --build build --target docs -> build/docs/html/index.html (docs/api.md) ------------
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  if(RPR_WARNINGS_AS_ERRORS)
+    set(RPR_DOXYGEN_WARN_AS_ERROR FAIL_ON_WARNINGS)
+  else()
+    set(RPR_DOXYGEN_WARN_AS_ERROR NO)
+  endif()
+  configure_file(cmake/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                    COMMENT "rpr: the API reference in ${CMAKE_CURRENT_BINARY_DIR}/docs/html/index.html" VERBATIM)
+else()
+  message(STATUS "rpr: Doxygen not found (Debian: doxygen): no target docs (the API reference)")
+endif()
+
 # ---- rpr's own programs -------------------------------------------------------------------------------------------
 # The command-line tool: executable target rpr_tool (the library target is called rpr), installed as bin/rpr.
 if(RPR_BUILD_TOOL)

@@ -42,7 +42,7 @@ std::string scheme_numbers();
 
 /// \brief Calls \p f with std::integral_constant<int, scheme>; every branch must return one type.
 /// \param scheme 1 .. kSchemeCount; anything else throws ParameterError("scheme").
-/// \param f a generic callable taking `auto n` (n() or decltype(n)::value is the scheme number).
+/// \param f a generic callable taking `auto n`; n() is the scheme number, a constant expression.
 template <typename F> decltype(auto) visit_scheme(int scheme, F&& f);
 
 /// \brief Calls \p f with Model<Scalar, scheme> built from \p parameters; the result of every branch must have one
