@@ -41,8 +41,7 @@ target_link_libraries(rpr INTERFACE Eigen3::Eigen Threads::Threads)
 # rpr::simulation adds rpr::Simulator with CVODE BDF and Adams (include/rpr/simulation/cvode).
 find_package(SUNDIALS CONFIG QUIET)
 if(SUNDIALS_FOUND AND SUNDIALS_VERSION VERSION_GREATER_EQUAL 6 AND SUNDIALS_VERSION VERSION_LESS 7)
-  message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found: building rpr::simulation (the CVODE simulator), its tests "
-                 "and example")
+  message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found: rpr::simulation (the CVODE simulator) is available")
   add_library(rpr_simulation INTERFACE)
   add_library(rpr::simulation ALIAS rpr_simulation)
   set_target_properties(rpr_simulation PROPERTIES EXPORT_NAME simulation)
@@ -52,10 +51,10 @@ if(SUNDIALS_FOUND AND SUNDIALS_VERSION VERSION_GREATER_EQUAL 6 AND SUNDIALS_VERS
 else()
   if(SUNDIALS_FOUND)
     message(STATUS "rpr: SUNDIALS ${SUNDIALS_VERSION} found, but rpr::simulation (the CVODE simulator) needs "
-                   "SUNDIALS 6.x: it is skipped, with its tests and example; rpr::rpr keeps the fixed-step simulator")
+                   "SUNDIALS 6.x: it is skipped; rpr::rpr keeps the fixed-step simulator")
   else()
-    message(STATUS "rpr: SUNDIALS not found (find_package(SUNDIALS CONFIG)): rpr::simulation (the CVODE simulator), "
-                   "its tests and example are skipped; rpr::rpr keeps the fixed-step simulator")
+    message(STATUS "rpr: SUNDIALS not found (find_package(SUNDIALS CONFIG)): rpr::simulation (the CVODE simulator) "
+                   "is skipped; rpr::rpr keeps the fixed-step simulator")
   endif()
   set(RPR_HAVE_SIMULATION OFF)
 endif()
@@ -124,6 +123,11 @@ endif()
 # ---- rpr's own programs -------------------------------------------------------------------------------------------
 # The command-line tool: executable target rpr_tool (the library target is called rpr), installed as bin/rpr.
 if(RPR_BUILD_TOOL)
+  # The install step copies the built tool: say so, rather than failing on a missing file, when it is not built yet.
+  install(CODE "if(NOT EXISTS \"$<TARGET_FILE:rpr_tool>\")
+    message(FATAL_ERROR \"rpr: bin/rpr is not built yet: run cmake --build first, or configure with \"
+                        \"-DRPR_BUILD_TOOL=OFF to install the headers and the CMake package only (README.md)\")
+  endif()")
   add_subdirectory(src)
 endif()
 if(RPR_BUILD_EXAMPLES)
@@ -144,3 +148,25 @@ if(RPR_BUILD_BENCH)
     endif()
   endif()
 endif()
+
+# What this configuration builds, and what cmake --install then installs.
+set(rpr_built "the header-only library rpr::rpr")
+if(RPR_HAVE_SIMULATION)
+  string(APPEND rpr_built " and rpr::simulation")
+endif()
+foreach(part IN ITEMS "TOOL;the tool bin/rpr" "TESTS;the tests" "EXAMPLES;the examples")
+  list(GET part 0 option)
+  list(GET part 1 what)
+  if(RPR_BUILD_${option})
+    string(APPEND rpr_built ", ${what}")
+  endif()
+endforeach()
+if(TARGET rpr_bench)
+  string(APPEND rpr_built ", rpr_bench")
+endif()
+if(RPR_BUILD_TOOL)
+  set(rpr_installs "the headers, the CMake package and bin/rpr (build first)")
+else()
+  set(rpr_installs "the headers and the CMake package (nothing to build first)")
+endif()
+message(STATUS "rpr: this configuration builds ${rpr_built}; cmake --install installs ${rpr_installs}")
