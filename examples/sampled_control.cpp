@@ -61,5 +61,6 @@ int main() {
   std::printf("largest error of joint 3 off the stop: %.3e rad\n", worst_free);
   std::printf("%zu end-stop event(s); CVODE: %ld steps, %ld restarts, %ld right-hand sides\n",
               plant.limit_events().size(), plant.stats().steps, plant.stats().restarts, plant.stats().rhs_evaluations);
-  return 0;
+  // One hit however long the joint rests on the stop, and off it again at the end.
+  return plant.limit_events().size() == 1 && plant.q()(2) < 0.7 ? 0 : 1;
 }

@@ -38,7 +38,7 @@ if(NOT RPR_SANITIZE)
   add_subdirectory(snippets)
 endif()
 
-# The sampled-control example runs as a test: its loop must end without a stop or an error.
+# The sampled-control example runs as a test: one hit of the stop, the joint off it again at the end.
 if(TARGET sampled_control)
   add_test(NAME example.sampled_control COMMAND sampled_control)
 endif()
