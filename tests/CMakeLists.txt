@@ -33,6 +33,16 @@ else()
   message(STATUS "rpr: no SUNDIALS: the CVODE simulation tests (rpr_simulation_tests) are skipped")
 endif()
 
+# The ```cpp blocks of README.md and docs/*.md, compiled and run (tests/snippets); not again under the sanitizers.
+if(NOT RPR_SANITIZE)
+  add_subdirectory(snippets)
+endif()
+
+# The sampled-control example runs as a test: one hit of the stop, the joint off it again at the end.
+if(TARGET sampled_control)
+  add_test(NAME example.sampled_control COMMAND sampled_control)
+endif()
+
 # The command-line tool (tests/tool).
 if(TARGET rpr_tool)
   add_subdirectory(tool)
