@@ -124,25 +124,44 @@ DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>&
 
 namespace detail {
 
+/// The entries of the second partials of M that are not zero by structure (indices from 1, as in docs/model.md):
+/// d^2 M / dq3^2 at (1,1), (1,3), (2,3); d^2 M11 / dq2 dq3 and d^2 M11 / dq2^2 (the scheme's M11 depends on q2).
+template <typename Scalar> struct MassMatrixSecondEntries {
+  Scalar f11, f13, f23;  ///< d^2 M / dq3^2
+  Scalar g11;            ///< d^2 M11 / dq2 dq3
+  Scalar h11;            ///< d^2 M11 / dq2^2
+};
+
+template <typename Scalar, int N>
+EIGEN_ALWAYS_INLINE MassMatrixSecondEntries<Scalar> mass_matrix_second_entries(const Model<Scalar, N>& model,
+                                                                               const Scalar& q2, const Scalar& s,
+                                                                               const Scalar& c) {
+  using Sch = Scheme<N>;
+  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  MassMatrixSecondEntries<Scalar> d;
+  // d^2/dq3^2 of c, s, cos 2q3, sin 2q3 are -c, -s, -4 cos 2q3, -4 sin 2q3.
+  d.f11 = Scalar(0);
+  if constexpr (Sch::m11_first_harmonic) d.f11 -= k.m11_c * c + k.m11_s * s;
+  if constexpr (Sch::m11_second_harmonic)
+    d.f11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
+  if constexpr (Sch::m11_depends_on_q2) d.f11 -= q2 * (k.m11_qc * c + k.m11_qs * s);
+  d.f13 = -(k.m13_c * c + k.m13_s * s);
+  d.f23 = Sch::has_m23 ? Scalar(-(k.m23_c * c + k.m23_s * s)) : Scalar(0);
+  d.g11 = Sch::m11_depends_on_q2 ? Scalar(k.m11_qs * c - k.m11_qc * s) : Scalar(0);
+  d.h11 = Sch::m11_depends_on_q2 ? Scalar(Scalar(2) * k.m11_qq) : Scalar(0);
+  return d;
+}
+
 template <typename Scalar, int N>
 MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar, N>& model, const Scalar& q2,
                                                              const Scalar& s, const Scalar& c) {
-  using Sch = Scheme<N>;
-  const FoldedCoefficients<Scalar>& k = model.coefficients();
+  const MassMatrixSecondEntries<Scalar> e = mass_matrix_second_entries(model, q2, s, c);
   MassMatrixSecondPartials<Scalar> d;
-  // d^2/dq3^2 of c, s, cos 2q3, sin 2q3 are -c, -s, -4 cos 2q3, -4 sin 2q3.
-  Scalar d11 = Scalar(0);
-  if constexpr (Sch::m11_first_harmonic) d11 -= k.m11_c * c + k.m11_s * s;
-  if constexpr (Sch::m11_second_harmonic)
-    d11 -= Scalar(4) * (k.m11_c2 * (c * c - s * s) + k.m11_s2 * Scalar(2) * s * c);
-  if constexpr (Sch::m11_depends_on_q2) {
-    d11 -= q2 * (k.m11_qc * c + k.m11_qs * s);
-    d.dq2dq2(0, 0) = Scalar(2) * k.m11_qq;
-    d.dq2dq3(0, 0) = k.m11_qs * c - k.m11_qc * s;
-  }
-  d.dq3dq3(0, 0) = d11;
-  d.dq3dq3(0, 2) = d.dq3dq3(2, 0) = -(k.m13_c * c + k.m13_s * s);
-  if constexpr (Sch::has_m23) d.dq3dq3(1, 2) = d.dq3dq3(2, 1) = -(k.m23_c * c + k.m23_s * s);
+  d.dq3dq3(0, 0) = e.f11;
+  d.dq3dq3(0, 2) = d.dq3dq3(2, 0) = e.f13;
+  d.dq3dq3(1, 2) = d.dq3dq3(2, 1) = e.f23;
+  d.dq2dq3(0, 0) = e.g11;
+  d.dq2dq2(0, 0) = e.h11;
   return d;
 }
 
@@ -180,37 +199,52 @@ template <typename Scalar> Scalar friction_sign_derivative(const Scalar& v, Fric
   return Scalar(0);
 }
 
-/// The partial derivatives of tau = M qdd + c(q, qd) + G(q) + F(qd) in q and qd, from precomputed pieces.
+/// \brief The partial derivatives of tau = M qdd + c(q, qd) + G(q) + F(qd) in q and qd, entry by entry, from the
+/// entries \p e of M and dM/dq at q.
+///
+/// With c of coriolis_vector, \f$c_1 = (d_{11}\dot q_1 + d_{13}\dot q_3)\dot q_3 + e_{11}\dot q_1\dot q_2\f$,
+/// \f$c_2 = d_{23}\dot q_3^2 - \tfrac12 e_{11}\dot q_1^2\f$, \f$c_3 = -\tfrac12 d_{11}\dot q_1^2\f$, and the second
+/// partials f = d^2M/dq3^2, g11 = d^2M11/dq2dq3, h11 = d^2M11/dq2^2 (d11 and e11 depend on q2 through g11, h11):
+/// the q1 column is dG/dq1 alone;
+/// \f[ \frac{\partial\tau}{\partial q_2} = \begin{bmatrix} e_{11}\ddot q_1 + g_{11}\dot q_1\dot q_3
+///     + h_{11}\dot q_1\dot q_2 \\ -\tfrac12 h_{11}\dot q_1^2 \\ -\tfrac12 g_{11}\dot q_1^2 \end{bmatrix}
+///     + \frac{\partial G}{\partial q_2},\qquad
+///     \frac{\partial\tau}{\partial q_3} = \frac{\partial M}{\partial q_3}\ddot q + \begin{bmatrix}
+///     (f_{11}\dot q_1 + f_{13}\dot q_3)\dot q_3 + g_{11}\dot q_1\dot q_2 \\ f_{23}\dot q_3^2
+///     - \tfrac12 g_{11}\dot q_1^2 \\ -\tfrac12 f_{11}\dot q_1^2 \end{bmatrix} + \frac{\partial G}{\partial q_3} \f]
+/// and \f$\partial c/\partial\dot q = 2C\f$. Terms outside the scheme's zero pattern are not formed.
 template <typename Scalar, int N>
-void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Vector3<Scalar>& q, const Vector3<Scalar>& qd,
-                                  const Vector3<Scalar>& qdd, FrictionSign mode, const JointTrig<Scalar>& t,
-                                  const MassMatrixPartials<Scalar>& d, Matrix3<Scalar>& d_dq, Matrix3<Scalar>& d_dqd) {
-  const MassMatrixSecondPartials<Scalar> dd = mass_matrix_second_partials(model, q(1), t.s3, t.c3);
-  // dc/dq_r = sum_p qd_p D_pr qd - e_p qd^T D_pr qd / 2, D_pr = d^2 M / dq_p dq_r, p, r in {2, 3}.
-  const Vector3<Scalar> w33 = dd.dq3dq3 * qd;
-  Vector3<Scalar> dc_dq3 = qd(2) * w33;
-  dc_dq3(2) -= Scalar(0.5) * qd.dot(w33);
-  d_dq = gravity_torque_jacobian(model, q(1), t);
-  if constexpr (Scheme<N>::m11_depends_on_q2) {
-    const Vector3<Scalar> w22 = dd.dq2dq2 * qd, w23 = dd.dq2dq3 * qd;
-    Vector3<Scalar> dc_dq2 = qd(1) * w22 + qd(2) * w23;
-    dc_dq2(1) -= Scalar(0.5) * qd.dot(w22);
-    dc_dq2(2) -= Scalar(0.5) * qd.dot(w23);
-    dc_dq3 += qd(1) * w23;
-    dc_dq3(1) -= Scalar(0.5) * qd.dot(w23);
-    d_dq.col(1) += d.dq2 * qdd + dc_dq2;
+EIGEN_ALWAYS_INLINE void inverse_dynamics_derivatives(const Model<Scalar, N>& model, const Scalar& q2,
+                                                      const Vector3<Scalar>& qd, const Vector3<Scalar>& qdd,
+                                                      FrictionSign mode, const JointTrig<Scalar>& t,
+                                                      const MassMatrixEntries<Scalar>& e, Matrix3<Scalar>& d_dq,
+                                                      Matrix3<Scalar>& d_dqd) {
+  using Sch = Scheme<N>;
+  const MassMatrixSecondEntries<Scalar> f = mass_matrix_second_entries(model, q2, t.s3, t.c3);
+  const Scalar half(0.5), two(2);
+  const Scalar v1 = qd(0), v2 = qd(1), v3 = qd(2);
+  const Scalar v1v1 = v1 * v1;
+  d_dq = gravity_torque_jacobian(model, q2, t);
+  // q3: dM/dq3 qdd + dc/dq3.
+  d_dq(0, 2) += e.d11 * qdd(0) + e.d13 * qdd(2) + (f.f11 * v1 + f.f13 * v3) * v3;
+  d_dq(1, 2) += e.d23 * qdd(2) + f.f23 * v3 * v3;
+  d_dq(2, 2) += e.d13 * qdd(0) + e.d23 * qdd(1) - half * f.f11 * v1v1;
+  if constexpr (Sch::m11_depends_on_q2) {
+    d_dq(0, 2) += f.g11 * v1 * v2;
+    d_dq(1, 2) -= half * f.g11 * v1v1;
+    // q2: dM/dq2 qdd + dc/dq2.
+    d_dq(0, 1) += e.e11 * qdd(0) + f.g11 * v1 * v3 + f.h11 * v1 * v2;
+    d_dq(1, 1) -= half * f.h11 * v1v1;
+    d_dq(2, 1) -= half * f.g11 * v1v1;
   }
-  d_dq.col(2) += d.dq3 * qdd + dc_dq3;
-  // dc/dqd = 2 C = sum_p qd_p D_p + (D_p qd) e_p^T - e_p (D_p qd)^T.
-  const Vector3<Scalar> v3 = d.dq3 * qd;
-  d_dqd = qd(2) * d.dq3;
-  d_dqd.col(2) += v3;
-  d_dqd.row(2) -= v3.transpose();
-  if constexpr (Scheme<N>::m11_depends_on_q2) {
-    const Vector3<Scalar> v2 = d.dq2 * qd;
-    d_dqd += qd(1) * d.dq2;
-    d_dqd.col(1) += v2;
-    d_dqd.row(1) -= v2.transpose();
+  // dc/dqd = 2 C.
+  d_dqd << e.d11 * v3, Scalar(0), e.d11 * v1 + two * e.d13 * v3,  //
+      Scalar(0), Scalar(0), two * e.d23 * v3,                     //
+      -(e.d11 * v1), Scalar(0), Scalar(0);
+  if constexpr (Sch::m11_depends_on_q2) {
+    d_dqd(0, 0) += e.e11 * v2;
+    d_dqd(0, 1) += e.e11 * v1;
+    d_dqd(1, 0) -= e.e11 * v1;
   }
   const FoldedCoefficients<Scalar>& k = model.coefficients();
   for (int j = 0; j < 3; ++j)
@@ -254,7 +288,7 @@ DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>&
   const JointTrig<Scalar> t(q);
   const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), t.s3, t.c3);
   DynamicsDerivatives<Scalar> out;
-  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(e), out.d_dq, out.d_dqd);
+  detail::inverse_dynamics_derivatives(model, q(1), qd, qdd, mode, t, e, out.d_dq, out.d_dqd);
   out.d_dthird = detail::to_matrix(e);
   return out;
 }
@@ -274,7 +308,7 @@ DynamicsDerivatives<Scalar> forward_dynamics_derivatives(const Model<Scalar, N>&
   out.d_dthird = inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(r.mass));
   const Vector3<Scalar> qdd = out.d_dthird * (tau - r.bias);  // the forward-dynamics solution
   Matrix3<Scalar> A_q, A_qd;
-  detail::inverse_dynamics_derivatives(model, q, qd, qdd, mode, t, detail::to_partials(r.mass), A_q, A_qd);
+  detail::inverse_dynamics_derivatives(model, q(1), qd, qdd, mode, t, r.mass, A_q, A_qd);
   out.d_dq = -(out.d_dthird * A_q);
   out.d_dqd = -(out.d_dthird * A_qd);
   return out;
