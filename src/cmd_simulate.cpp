@@ -59,6 +59,8 @@ rpr::Integrator integrator_of(const std::string& name) {
   if (name == "cvode_adams") return rpr::Integrator::cvode_adams;
   if (name == "rk4") return rpr::Integrator::rk4;
   if (name == "semi_implicit_euler") return rpr::Integrator::semi_implicit_euler;
+  if (name == "dopri5") return rpr::Integrator::dopri5;
+  if (name == "dop853") return rpr::Integrator::dop853;
   return rpr::Integrator::cvode_bdf;
 }
 
@@ -199,8 +201,9 @@ void add_simulate_command(CLI::App& app, Action& action) {
                   "qdd_ref + Kp e + Kd de))");
   opt->kp_option = cmd->add_option("--kp", opt->kp, "Position gains of --track a,b,c [1/s^2] (default 400,400,400)");
   opt->kd_option = cmd->add_option("--kd", opt->kd, "Velocity gains of --track a,b,c [1/s] (default 40,40,40)");
-  cmd->add_option("--integrator", opt->integrator, "cvode_bdf (default), cvode_adams, rk4 or semi_implicit_euler")
-      ->check(CLI::IsMember({"cvode_bdf", "cvode_adams", "rk4", "semi_implicit_euler"}));
+  cmd->add_option("--integrator", opt->integrator,
+                  "cvode_bdf (default), cvode_adams, dopri5, dop853, rk4 or semi_implicit_euler")
+      ->check(CLI::IsMember({"cvode_bdf", "cvode_adams", "dopri5", "dop853", "rk4", "semi_implicit_euler"}));
   cmd->add_option("--friction", opt->friction,
                   "Coulomb friction sign: smooth (default; the model's friction_regularisation) or exact")
       ->check(CLI::IsMember({"smooth", "exact"}));

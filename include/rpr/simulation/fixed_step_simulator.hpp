@@ -11,6 +11,7 @@
 
 #include "rpr/core/errors.hpp"
 #include "rpr/core/types.hpp"
+#include "rpr/simulation/adaptive_step.hpp"
 #include "rpr/simulation/basic_simulator.hpp"
 #include "rpr/simulation/core.hpp"
 #include "rpr/simulation/fixed_step.hpp"
@@ -158,6 +159,19 @@ void integrate_fixed_step(SimulationCore<ModelT>& c, const OutputTimes& times, d
   c.finish(times.back(), x, out);
 }
 
+/// \brief The driver of the explicit integrators of the options: fixed steps (rk4, semi_implicit_euler) or adaptive
+/// ones (dopri5, dop853).
+template <class ModelT>
+void integrate_explicit(SimulationCore<ModelT>& c, const OutputTimes& times, double t, const Vector6d& x,
+                        SimulationResult& out) {
+  if (c.opt.integrator == Integrator::dopri5)
+    integrate_adaptive<DormandPrince54>(c, times, t, x, out);
+  else if (c.opt.integrator == Integrator::dop853)
+    integrate_adaptive<DormandPrince853>(c, times, t, x, out);
+  else
+    integrate_fixed_step(c, times, t, x, out);
+}
+
 /// \brief The engine of FixedStepSimulator: the simulation core driven by integrate_fixed_step().
 template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
  public:
@@ -178,8 +192,8 @@ template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
     if (is_cvode(o.integrator))
       throw ParameterError("integrator", integrator_name(o.integrator) +
                                              " needs SUNDIALS: use rpr::Simulator (rpr/simulation.hpp, CMake target "
-                                             "rpr::simulation); rpr::FixedStepSimulator runs rk4 and "
-                                             "semi_implicit_euler");
+                                             "rpr::simulation); rpr::FixedStepSimulator runs rk4, "
+                                             "semi_implicit_euler, dopri5 and dop853");
     this->apply_options(o);
   }
 
@@ -187,7 +201,7 @@ template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
            SimulationResult& out) {
     this->simulate(times, q0, qd0, motor_fn, out,
                    [this](const OutputTimes& ts, double t, const Vector6d& x, SimulationResult& r) {
-                     integrate_fixed_step(*this, ts, t, x, r);
+                     integrate_explicit(*this, ts, t, x, r);
                    });
   }
 };

@@ -16,13 +16,15 @@
 
 namespace rpr {
 
-/// \brief The time integrator of a simulation: rpr::Simulator runs all four, rpr::FixedStepSimulator (no SUNDIALS)
-/// the fixed-step ones, rk4 and semi_implicit_euler.
+/// \brief The time integrator of a simulation: rpr::Simulator runs them all, rpr::FixedStepSimulator (no SUNDIALS)
+/// the explicit ones: rk4, semi_implicit_euler, dopri5 and dop853.
 enum class Integrator {
   cvode_bdf,            ///< CVODE, variable-order BDF (orders 1-5), Newton iteration with a dense linear solver
   cvode_adams,          ///< CVODE, variable-order Adams-Moulton (orders 1-12), fixed-point (functional) iteration
   rk4,                  ///< classic fourth-order Runge-Kutta, fixed step SimulationOptions::fixed_step
   semi_implicit_euler,  ///< semi-implicit (symplectic) Euler, first order, fixed step SimulationOptions::fixed_step
+  dopri5,  ///< Dormand-Prince 5(4), adaptive steps under rtol and atol, dense output of order 4 (smooth motion)
+  dop853,  ///< Dormand-Prince 8(5,3), adaptive steps under rtol and atol, dense output of order 7 (tight tolerances)
 };
 
 /// \brief What a joint does when it reaches one of its limits (its end stop).
@@ -89,6 +91,10 @@ inline std::string integrator_name(Integrator i) {
       return "rk4";
     case Integrator::semi_implicit_euler:
       return "semi_implicit_euler";
+    case Integrator::dopri5:
+      return "dopri5";
+    case Integrator::dop853:
+      return "dop853";
   }
   return "unknown";
 }
@@ -111,6 +117,8 @@ inline void validate(const SimulationOptions& o) {
     case Integrator::cvode_adams:
     case Integrator::rk4:
     case Integrator::semi_implicit_euler:
+    case Integrator::dopri5:
+    case Integrator::dop853:
       break;
     default:
       throw ParameterError("integrator", "is not one of the Integrator values");

@@ -99,7 +99,7 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
                      if (is_cvode(opt.integrator))
                        run_cvode(ts, t, x, r);
                      else
-                       integrate_fixed_step(*this, ts, t, x, r);
+                       integrate_explicit(*this, ts, t, x, r);
                    });
   }
 
