@@ -6,9 +6,10 @@
 //   rpr/simulation/schemeN/rk4/error_of_cvode_M_rtolR RK4 at the largest step (dividing 10 s evenly) whose final-state
 //                                                     error is at most that of the CVODE run M at r
 // Free motion (2 s), e = 1e-6, 1e-10:
-//   rpr/free_motion/schemeN/errE                      rpr's fastest way to a final-state error <= e (one of the three
+//   rpr/free_motion/schemeN/errE                      rpr's fastest way to a final-state error <= e (one of the five
 //                                                     below, chosen by timing them at set-up)
-//   rpr/free_motion/schemeN/errE/{rk4,cvode_adams,cvode_bdf}  each method at its cheapest setting reaching e
+//   rpr/free_motion/schemeN/errE/{rk4,cvode_adams,cvode_bdf,dopri5,dop853}  each method at its cheapest setting
+//                                                     reaching e
 //   mujoco/rk4_free_motion/schemeN/errE               (with -DRPR_BENCH_MUJOCO=ON) bench/mujoco_bench.cpp
 //
 // Every iteration is one whole simulation from the initial state (the Simulator and its result are built once; a
@@ -201,19 +202,21 @@ double loosest_rtol(CaseRunner& r, rpr::Integrator method, double target) {
 
 /// rpr's cheapest setting of each method for one error target of the free-motion case, and the fastest of them.
 struct FreeMotionChoice {
-  std::array<Setting, 3> settings;  // rk4, cvode_adams, cvode_bdf
-  std::array<double, 3> seconds{};  // CPU time of one run at set-up (infinity: the method does not reach it)
+  std::array<Setting, 5> settings;  // in the order of kMethods
+  std::array<double, 5> seconds{};  // CPU time of one run at set-up (infinity: the method does not reach it)
   int fastest = 0;
 };
 
-const char* const kMethods[3] = {"rk4", "cvode_adams", "cvode_bdf"};
-const rpr::Integrator kIntegrators[3] = {rpr::Integrator::rk4, rpr::Integrator::cvode_adams,
-                                         rpr::Integrator::cvode_bdf};
+constexpr int kMethodCount = 5;
+const char* const kMethods[kMethodCount] = {"rk4", "cvode_adams", "cvode_bdf", "dopri5", "dop853"};
+const rpr::Integrator kIntegrators[kMethodCount] = {rpr::Integrator::rk4, rpr::Integrator::cvode_adams,
+                                                    rpr::Integrator::cvode_bdf, rpr::Integrator::dopri5,
+                                                    rpr::Integrator::dop853};
 
 FreeMotionChoice choose(CaseRunner& r, double target) {
   FreeMotionChoice c;
-  std::array<bool, 3> reached{};
-  for (int m = 0; m < 3; ++m) {
+  std::array<bool, kMethodCount> reached{};
+  for (int m = 0; m < kMethodCount; ++m) {
     Setting s{kIntegrators[m], 0, 0};
     if (m == 0) {
       s.steps = smallest_rk4_steps([&](long n) { return r.error(Setting{rpr::Integrator::rk4, 0, n}); }, target);
@@ -352,7 +355,7 @@ void register_simulation_benchmarks(int scheme) {
                                    simulate(st, s.free_runner(), c.settings[static_cast<std::size_t>(c.fastest)]);
                                  })
         ->Unit(benchmark::kMicrosecond);
-    for (int m = 0; m < 3; ++m) {
+    for (int m = 0; m < kMethodCount; ++m) {
       benchmark::RegisterBenchmark((base + "/" + kMethods[m]).c_str(),
                                    [scheme, target, m](benchmark::State& st) {
                                      SchemeState& s = scheme_state(scheme);

@@ -366,6 +366,19 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
     CHECK(sim.rows[k][7] == 0);
   }
   CHECK(sim.rows.back()[0] == 0.5);
+  // The same fall with each adaptive Runge-Kutta method: its rows from the dense output, on the analytic parabola.
+  for (const char* integrator : {"dopri5", "dop853"}) {
+    INFO(integrator);
+    expect_success(dir, "simulate " + minimal + " --duration 0.5 --integrator " + integrator + " --out rk.csv");
+    const rpr_tool::CsvTable rk = rpr_tool::read_csv((dir / "rk.csv").string());
+    REQUIRE(rk.rows.size() == 51);
+    for (std::size_t k = 0; k < rk.rows.size(); ++k) {
+      const double t = 0.01 * static_cast<double>(k);
+      CHECK(rk.rows[k][0] == Approx(t).margin(1e-12));
+      CHECK(rk.rows[k][2] == Approx(-9.81 * t * t / 2).margin(1e-7));
+      CHECK(rk.rows[k][5] == Approx(-9.81 * t).margin(1e-7));
+    }
+  }
   // Constant torques are applied as given; --dt-out sets the rows.
   expect_success(dir, "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
   const rpr_tool::CsvTable c = rpr_tool::read_csv((dir / "c.csv").string());
@@ -397,6 +410,12 @@ TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate repro
       CHECK(sim.rows.size() == 101);
       CHECK(sim.rows.back()[0] == 1.0);  // the duration defaults to the motor CSV's last time
       CHECK(max_position_error(sim, traj) < 1e-4);
+      if (frictionless) {  // an explicit adaptive method on the same non-stiff problem
+        expect_success(dir, "simulate --model " + model + " --q0 " + from +
+                                " --motor-csv loads.csv --integrator dop853 --rtol 1e-10 --atol 1e-12 --dt-out 0.01 "
+                                "--out sim853.csv");
+        CHECK(max_position_error(rpr_tool::read_csv((dir / "sim853.csv").string()), traj) < 1e-4);
+      }
     }
   }
 }
@@ -439,7 +458,7 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
        "rpr simulate: give at most one of --torque, --motor-csv and --track" + see},
       {"simulate --scheme 1 --duration 1 --kp 1,1,1 --out s.csv", "rpr simulate: --kp and --kd go with --track" + see},
       {"simulate --scheme 1 --duration 1 --integrator euler --out s.csv",
-       "rpr simulate: --integrator: euler not in {cvode_bdf,cvode_adams,rk4,semi_implicit_euler}" + see},
+       "rpr simulate: --integrator: euler not in {cvode_bdf,cvode_adams,dopri5,dop853,rk4,semi_implicit_euler}" + see},
   };
   for (const auto& c : usage) expect_failure(dir, c.first, 2, c.second);
   expect_failure(dir, "simulate --scheme 1 --motor-csv motors.csv --out s.csv", 1,
