@@ -61,8 +61,7 @@ TEMPLATE_TEST_CASE("Coriolis matrix is the Christoffel form and dM/dt - 2C is sk
     rpr::Matrix3d C_ref = rpr::Matrix3d::Zero();
     for (int kk = 0; kk < 3; ++kk)
       for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i)
-          C_ref(kk, j) += 0.5 * (dM[i](kk, j) + dM[j](kk, i) - dM[kk](i, j)) * x.qd(i);
+        for (int i = 0; i < 3; ++i) C_ref(kk, j) += 0.5 * (dM[i](kk, j) + dM[j](kk, i) - dM[kk](i, j)) * x.qd(i);
     const rpr::Matrix3d C = to_double(rpr::coriolis_matrix(model, cast<S>(x.q), cast<S>(x.qd)));
     CHECK(rel_error(C, C_ref) < tolerance<S>());
     const rpr::Matrix3d K = Mdot - 2.0 * C;
@@ -81,9 +80,9 @@ TEMPLATE_TEST_CASE("dM/dt - 2C skew-symmetry also holds with dM/dt by central di
   for (const auto& [k, p, x] : random_samples(rng)) {
     const rpr::Model<double, N> model(p);
     const double h = 1e-6;
-    const rpr::Matrix3d Mdot =
-        (rpr::mass_matrix(model, rpr::Vector3d(x.q + h * x.qd)) - rpr::mass_matrix(model, rpr::Vector3d(x.q - h * x.qd))) /
-        (2 * h);
+    const rpr::Matrix3d Mdot = (rpr::mass_matrix(model, rpr::Vector3d(x.q + h * x.qd)) -
+                                rpr::mass_matrix(model, rpr::Vector3d(x.q - h * x.qd))) /
+                               (2 * h);
     const rpr::Matrix3d K = Mdot - 2.0 * rpr::coriolis_matrix(model, x.q, x.qd);
     CHECK((K + K.transpose()).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, Mdot.norm()));
   }
@@ -238,4 +237,31 @@ TEMPLATE_TEST_CASE("gravity may point anywhere: G turns with the base", "[dynami
   // Tilted, it does.
   model.set_gravity(rpr::Vector3d(1.5, -0.5, -9.6));
   CHECK(std::abs(rpr::gravity_torque(model, x.q)(0)) > 1e-6);
+}
+
+TEMPLATE_TEST_CASE("vertical gravity: the q1-free evaluation gives the general one's results", "[dynamics][gravity]",
+                   RPR_DOUBLE_CASES) {
+  // Gravity along z0 takes a path that forms no sine or cosine of q1; a tilt of 1e-300 takes the general path and
+  // changes the exact results by far less than a rounding.
+  constexpr int N = TestType::scheme;
+  std::mt19937 rng(109 + N);
+  rpr::Parametersd p = random_parameters(rng);
+  p.gravity = rpr::Vector3d(0, 0, -9.81);
+  const rpr::Model<double, N> vertical(p);
+  p.gravity.x() = 1e-300;
+  const rpr::Model<double, N> tilted(p);
+  for (int k = 0; k < 20; ++k) {
+    const State x = random_state(rng);
+    CHECK(rel_error(rpr::gravity_torque(vertical, x.q), rpr::gravity_torque(tilted, x.q)) < 1e-15);
+    CHECK(rel_error(rpr::inverse_dynamics(vertical, x.q, x.qd, x.qdd),
+                    rpr::inverse_dynamics(tilted, x.q, x.qd, x.qdd)) < 1e-15);
+    const rpr::Vector3d tau = rpr::inverse_dynamics(tilted, x.q, x.qd, x.qdd);
+    CHECK(rel_error(rpr::forward_dynamics(vertical, x.q, x.qd, tau), rpr::forward_dynamics(tilted, x.q, x.qd, tau)) <
+          1e-13);
+  }
+  // An angle q1 that is not finite gives NaN on both paths, as sin q1 and cos q1 do.
+  const rpr::Vector3d q(std::numeric_limits<double>::infinity(), 0.3, 0.4), qd(0.1, 0.2, 0.3);
+  CHECK_FALSE(rpr::gravity_torque(vertical, q).allFinite());
+  CHECK_FALSE(rpr::gravity_torque(tilted, q).allFinite());
+  CHECK_FALSE(rpr::inverse_dynamics(vertical, q, qd, qd).allFinite());
 }

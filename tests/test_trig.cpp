@@ -1,10 +1,10 @@
 // The two-lane sin/cos of rpr/math/trig.hpp against std::sin and std::cos: every result within 1e-15 relative, on
 // random angles of every size the fast path takes and on the hard cases (near multiples of pi/2, at the limits of its
 // domain); std where the fast path does not apply; std for one angle and for every scalar but double.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -67,10 +67,10 @@ TEST_CASE("sin_cos2 agrees with std::sin and std::cos", "[trig]") {
     double s[4], c[4];
     rpr::detail::sin_cos2(x[i], y, s[0], c[0], s[1], c[1]);
     rpr::detail::sin_cos2(y, x[i], s[2], c[2], s[3], c[3]);
-    const double e = std::max({rel_diff(s[0], std::sin(x[i])), rel_diff(c[0], std::cos(x[i])),
-                               rel_diff(s[3], std::sin(x[i])), rel_diff(c[3], std::cos(x[i])),
-                               rel_diff(s[1], std::sin(y)), rel_diff(c[1], std::cos(y)),
-                               rel_diff(s[2], std::sin(y)), rel_diff(c[2], std::cos(y))});
+    const double e =
+        std::max({rel_diff(s[0], std::sin(x[i])), rel_diff(c[0], std::cos(x[i])), rel_diff(s[3], std::sin(x[i])),
+                  rel_diff(c[3], std::cos(x[i])), rel_diff(s[1], std::sin(y)), rel_diff(c[1], std::cos(y)),
+                  rel_diff(s[2], std::sin(y)), rel_diff(c[2], std::cos(y))});
     if (!(e <= worst)) {  // also catches a NaN
       worst = e;
       worst_x = x[i];
@@ -82,6 +82,23 @@ TEST_CASE("sin_cos2 agrees with std::sin and std::cos", "[trig]") {
   // It is the fast path that was tested: it takes all but the angles next to a multiple of pi/2 (a third of the
   // list) and those beyond 2^19.
   CHECK(fast > x.size() / 2);
+}
+
+TEST_CASE("sin_cos1 of a double is the first lane of sin_cos2, to the bit", "[trig]") {
+  // sin_cos2 is compared with std above; one angle alone must take the same path and give the same bits, NaN and
+  // the angles the fast path declines included.
+  std::vector<double> x = angles();
+  for (double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -0.0})
+    x.push_back(v);
+  for (const double v : x) {
+    double s1, c1, s, c, s2, c2;
+    rpr::detail::sin_cos1(v, s1, c1);
+    rpr::detail::sin_cos2(v, 0.25, s, c, s2, c2);
+    const bool bits = (std::isnan(v) && std::isnan(s1) && std::isnan(c1)) ||
+                      (std::memcmp(&s1, &s, sizeof s) == 0 && std::memcmp(&c1, &c, sizeof c) == 0);
+    INFO("x = " << v);
+    CHECK(bits);
+  }
 }
 
 TEST_CASE("sin_cos2: signed zero, and std where the fast path declines", "[trig]") {

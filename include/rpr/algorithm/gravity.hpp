@@ -61,6 +61,21 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const ModelT& model, const Sc
   return G;
 }
 
+/// Whether g0 is along z0 (g0x = g0y = 0): then q1 does not enter M, C, G or F, and the per-state functions of a
+/// floating-point model skip sin q1 and cos q1. (Not for autodiff scalars, whose zero components of g0 may still
+/// carry derivatives: they keep the general path.)
+template <typename Scalar, int N> EIGEN_ALWAYS_INLINE bool gravity_is_vertical(const Model<Scalar, N>& model) {
+  return model.gravity().x() == Scalar(0) && model.gravity().y() == Scalar(0);
+}
+
+/// g_C for a vertical gravity: (z, z, g0z) with z = 0 (q1 - q1), zero, or NaN where q1 is inf or NaN as sin q1 and
+/// cos q1 would make it, so that the results stay those of the general path.
+template <typename Scalar, int N>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> vertical_column_gravity(const Model<Scalar, N>& model, const Scalar& q1) {
+  const Scalar z = Scalar(0) * (q1 - q1);
+  return Vector3<Scalar>(z, z, model.gravity()(2));
+}
+
 /// G with the gravity vector turned into the column frame by q1's sine and cosine.
 template <typename Scalar, int N>
 EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Scalar& q2,
@@ -73,6 +88,14 @@ EIGEN_ALWAYS_INLINE Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model
 template <typename Scalar, int N, typename Q>
 Vector3<Scalar> gravity_torque(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
   const auto& q = detail::vector3_arg<Scalar>(q_arg);
+  if constexpr (std::is_floating_point<Scalar>::value) {
+    if (detail::gravity_is_vertical(model)) {  // q1 does not enter (see detail::vertical_column_gravity)
+      Scalar s3, c3;
+      detail::sin_cos1(q(2), s3, c3);
+      return detail::gravity_torque(model, q(1), s3, c3, detail::vertical_column_gravity(model, q(0)),
+                                    std::true_type{});
+    }
+  }
   return detail::gravity_torque(model, q(1), JointTrig<Scalar>(q));
 }
 

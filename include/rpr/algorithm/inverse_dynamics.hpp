@@ -64,10 +64,19 @@ EIGEN_ALWAYS_INLINE MassAndBias<Scalar> mass_and_bias(const ModelT& model, const
   return r;
 }
 
-/// M and the bias forces of one state, gravity turned into the column frame by q1.
+/// M and the bias forces of one state, gravity turned into the column frame by q1; for a floating-point model with a
+/// vertical gravity (gravity_is_vertical) q1 does not enter and only q3's sine and cosine are formed.
 template <typename Scalar, int N>
 EIGEN_ALWAYS_INLINE MassAndBias<Scalar> mass_and_bias(const Model<Scalar, N>& model, const Vector3<Scalar>& q,
                                                       const Vector3<Scalar>& qd, FrictionSign mode) {
+  if constexpr (std::is_floating_point<Scalar>::value) {
+    if (gravity_is_vertical(model)) {
+      Scalar s3, c3;
+      sin_cos1(q(2), s3, c3);
+      const auto column_gravity = [&] { return vertical_column_gravity(model, q(0)); };
+      return mass_and_bias(model, q(1), s3, c3, column_gravity, qd, mode, std::true_type{});
+    }
+  }
   const JointTrig<Scalar> t(q);
   const auto column_gravity = [&] { return base_to_column(t.s1, t.c1, model.gravity()); };
   return mass_and_bias(model, q(1), t.s3, t.c3, column_gravity, qd, mode);

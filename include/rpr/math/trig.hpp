@@ -13,10 +13,13 @@
 /// which go to std::sin and std::cos: |x| > 2^19, NaN and infinities, and angles within |x| 2^-15 of a non-zero
 /// multiple of pi/2 (there the two-part reduction would lose digits to cancellation).
 ///
-/// One angle alone (sin_cos()) stays with std::sin and std::cos: on one lane the fast path is no faster than glibc
-/// when glibc's branches are predicted. float, Eigen::AutoDiffScalar and every other scalar use std::sin and
-/// std::cos (or the scalar's own, found by argument-dependent lookup); so does double when compiled with
-/// -ffast-math, which may reorder the error terms of the reduction.
+/// One angle alone: sin_cos1() takes a double angle through the first lane of the same fast path, for the terms that
+/// need only q3 (the mass matrix and its inverse, the Coriolis terms, and all of a state's terms when gravity is
+/// along the base axis z0, where q1 does not enter): on one lane it costs about what glibc costs with its branches
+/// predicted, and it does not mispredict when the angles do not repeat. sin_cos() is the generic entry of one angle and
+/// stays with std::sin and std::cos. float, Eigen::AutoDiffScalar and every other scalar use std::sin and std::cos (or
+/// the scalar's own, found by argument-dependent lookup); so does double when compiled with -ffast-math, which may
+/// reorder the error terms of the reduction.
 ///
 /// The lanes are a GCC/Clang vector type where available (its arithmetic is built in, so it is inlined whatever the
 /// size of the caller), Eigen::Array2d otherwise.
@@ -116,6 +119,30 @@ EIGEN_ALWAYS_INLINE void sin_cos2(const double& a, const double& b, double& sa, 
     apply_quadrant(fn[1], sy[1], cy[1], sb, cb);
   else
     sin_cos_std(b, sb, cb);
+#endif
+}
+
+/// \brief sin and cos of one angle: sin_cos() for any scalar.
+template <typename Scalar> void sin_cos1(const Scalar& x, Scalar& s, Scalar& c) { sin_cos(x, s, c); }
+
+/// \brief sin and cos of one double angle through the fast path (its first lane), std::sin and std::cos for the
+/// angles the fast path does not take.
+EIGEN_ALWAYS_INLINE void sin_cos1(const double& x, double& s, double& c) {
+#if defined(__FAST_MATH__)
+  sin_cos(x, s, c);
+#else
+  if (!(std::abs(x) <= kFastTrigLimit)) {  // rare, or NaN
+    sin_cos_std(x, s, c);
+    return;
+  }
+  const Lanes2 v = {x, x};
+  Lanes2 fn, y0, y1, sy, cy;
+  reduce_pio2(v, fn, y0, y1);
+  fdlibm_sin_cos(y0, y1, sy, cy);
+  if (reduction_is_accurate(x, y0[0]))
+    apply_quadrant(fn[0], sy[0], cy[0], s, c);
+  else
+    sin_cos_std(x, s, c);
 #endif
 }
 
