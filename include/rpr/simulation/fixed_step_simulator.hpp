@@ -11,6 +11,7 @@
 
 #include "rpr/core/errors.hpp"
 #include "rpr/core/types.hpp"
+#include "rpr/simulation/adaptive_step.hpp"
 #include "rpr/simulation/basic_simulator.hpp"
 #include "rpr/simulation/core.hpp"
 #include "rpr/simulation/fixed_step.hpp"
@@ -20,13 +21,14 @@
 namespace rpr {
 
 /// \brief Integrates the forward dynamics of a manipulator of type \p ModelT (rpr::Model<double, N>, N = 1, 2, 3)
-/// from an initial state under a motor-torque function, with joint end stops, on Integrator::rk4 or
-/// Integrator::semi_implicit_euler; needs no SUNDIALS (CMake target rpr::rpr).
+/// from an initial state under a motor-torque function, with joint end stops, on the explicit integrators: fixed steps
+/// (Integrator::rk4, Integrator::semi_implicit_euler) or adaptive ones (Integrator::dopri5, Integrator::dop853); needs
+/// no SUNDIALS (CMake target rpr::rpr).
 ///
 /// The state is \f$x = (q, \dot q)\f$ and the right-hand side
 /// \f[ \dot x = \begin{bmatrix} \dot q \\ \ddot q \end{bmatrix},\qquad
 ///     \ddot q = M(q)^{-1}\left(n \circ M_D(t, q, \dot q) - C(q,\dot q)\dot q - G(q) - F(\dot q)\right) \f]
-/// advanced by steps of SimulationOptions::fixed_step; the last step before a sample time lands on it, and an
+/// advanced, on a fixed-step integrator, by steps of SimulationOptions::fixed_step; the last step before a sample time lands on it, and an
 /// end-stop event is located by bisection of the step to SimulationOptions::event_time_tolerance. Its samples,
 /// events, statistics and errors are those of rpr::Simulator with the same options, to the bit.
 ///
@@ -179,7 +181,28 @@ template <class ModelT> bool step_fixed_step(SimulationCore<ModelT>& c, double& 
   return advance_fixed_step(c, t, x, g, target, target, c.stepped, [](double, const Vector6d&) {});
 }
 
-/// \brief The engine of FixedStepSimulator: the simulation core driven by integrate_fixed_step().
+/// \brief The driver of the explicit integrators of the options: fixed steps (rk4, semi_implicit_euler) or adaptive
+/// ones (dopri5, dop853).
+template <class ModelT>
+void integrate_explicit(SimulationCore<ModelT>& c, const OutputTimes& times, double t, const Vector6d& x,
+                        SimulationResult& out) {
+  if (c.opt.integrator == Integrator::dopri5)
+    integrate_adaptive<DormandPrince54>(c, times, t, x, out);
+  else if (c.opt.integrator == Integrator::dop853)
+    integrate_adaptive<DormandPrince853>(c, times, t, x, out);
+  else
+    integrate_fixed_step(c, times, t, x, out);
+}
+
+/// \brief One period of sampled control on the explicit integrator of the options, from (t, x) to \p target.
+/// \return true if the run stopped at a limit ((t, x): the hit).
+template <class ModelT> bool step_explicit(SimulationCore<ModelT>& c, double& t, Vector6d& x, double target) {
+  if (c.opt.integrator == Integrator::dopri5) return step_adaptive<DormandPrince54>(c, t, x, target);
+  if (c.opt.integrator == Integrator::dop853) return step_adaptive<DormandPrince853>(c, t, x, target);
+  return step_fixed_step(c, t, x, target);
+}
+
+/// \brief The engine of FixedStepSimulator: the simulation core driven by integrate_explicit() and step_explicit().
 template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
  public:
   static constexpr const char* simulator_name = "rpr::FixedStepSimulator";
@@ -199,8 +222,8 @@ template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
     if (is_cvode(o.integrator))
       throw ParameterError("integrator", integrator_name(o.integrator) +
                                              " needs SUNDIALS: use rpr::Simulator (rpr/simulation.hpp, CMake target "
-                                             "rpr::simulation); rpr::FixedStepSimulator runs rk4 and "
-                                             "semi_implicit_euler");
+                                             "rpr::simulation); rpr::FixedStepSimulator runs rk4, "
+                                             "semi_implicit_euler, dopri5 and dop853");
     this->apply_options(o);
   }
 
@@ -208,7 +231,7 @@ template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
            SimulationResult& out) {
     this->simulate(times, q0, qd0, motor_fn, out,
                    [this](const OutputTimes& ts, double t, const Vector6d& x, SimulationResult& r) {
-                     integrate_fixed_step(*this, ts, t, x, r);
+                     integrate_explicit(*this, ts, t, x, r);
                    });
   }
 
@@ -216,7 +239,7 @@ template <class ModelT> class FixedStepEngine : public SimulationCore<ModelT> {
 
   StepStatus step(double dt, const Vector3d& motor_torques) {
     return this->step_stepping(dt, motor_torques, [this](double& t, Vector6d& x, double target, bool /*restart*/) {
-      return step_fixed_step(*this, t, x, target);
+      return step_explicit(*this, t, x, target);
     });
   }
 };

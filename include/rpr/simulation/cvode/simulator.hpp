@@ -52,8 +52,8 @@ template <class ModelT> class Simulator : public BasicSimulator<detail::CvodeEng
 
 namespace detail {
 
-/// \brief The engine of Simulator: the simulation core, its SUNDIALS objects and the CVODE driver; the fixed-step
-/// integrators go to integrate_fixed_step(). Everything the C callbacks reach, at a stable address (CVODE's user
+/// \brief The engine of Simulator: the simulation core, its SUNDIALS objects and the CVODE driver; the explicit
+/// integrators go to integrate_explicit() and step_explicit(). Everything the C callbacks reach, at a stable address (CVODE's user
 /// data).
 template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
  public:
@@ -100,7 +100,7 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
                      if (is_cvode(opt.integrator))
                        run_cvode(ts, t, x, r);
                      else
-                       integrate_fixed_step(*this, ts, t, x, r);
+                       integrate_explicit(*this, ts, t, x, r);
                    });
   }
 
@@ -113,7 +113,7 @@ template <class ModelT> class CvodeEngine : public SimulationCore<ModelT> {
 
   StepStatus step(double dt, const Vector3d& motor_torques) {
     return this->step_stepping(dt, motor_torques, [this](double& t, Vector6& x, double target, bool restart) {
-      if (!is_cvode(opt.integrator)) return step_fixed_step(*this, t, x, target);
+      if (!is_cvode(opt.integrator)) return step_explicit(*this, t, x, target);
       return step_cvode(t, x, target, restart);
     });
   }
