@@ -1,0 +1,89 @@
+// The model as the Python module holds it: rpr::Model<double, N> of any registered scheme, chosen at run time; the
+// argument conversions every binding shares (friction sign, threads); the module's parts, bound in one file each.
+#pragma once
+
+#include <nanobind/nanobind.h>
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <variant>
+
+#include "py_arrays.hpp"
+#include "rpr/rpr.hpp"
+
+namespace rpr_py {
+
+namespace nb = nanobind;
+
+namespace detail {
+template <std::size_t... I>
+auto model_variant(std::index_sequence<I...>) -> std::variant<rpr::Model<double, static_cast<int>(I) + 1>...>;
+}  // namespace detail
+
+/// rpr::Model<double, N> for N = 1 .. rpr::kSchemeCount: the schemes of the registry (rpr/schemes/registry.hpp).
+using AnyModel = decltype(detail::model_variant(std::make_index_sequence<rpr::kSchemeCount>{}));
+
+/// \brief rpr.Model: one manipulator of any scheme, validated and folded once (rpr::Model).
+class PyModel {
+ public:
+  /// \brief Validates \p parameters and folds them for scheme \p scheme (rpr::ParameterError names the field).
+  PyModel(int scheme, const rpr::Parametersd& parameters)
+      : model_(rpr::visit_scheme(scheme, [&](auto n) {
+          return AnyModel(std::in_place_type<rpr::Model<double, decltype(n)::value>>, parameters);
+        })) {}
+
+  /// \brief Calls \p f with the rpr::Model<double, N> held.
+  template <typename F> decltype(auto) visit(F&& f) const { return std::visit(std::forward<F>(f), model_); }
+  template <typename F> decltype(auto) visit_mutable(F&& f) { return std::visit(std::forward<F>(f), model_); }
+
+  int scheme() const {
+    return visit([](const auto& m) { return std::decay_t<decltype(m)>::scheme; });
+  }
+  const rpr::Parametersd& parameters() const {
+    return visit([](const auto& m) -> const rpr::Parametersd& { return m.parameters(); });
+  }
+
+ private:
+  AnyModel model_;
+};
+
+/// \brief The friction sign named by \p name: "exact" or "smooth" (rpr::FrictionSign).
+rpr::FrictionSign friction_sign(const std::string& name);
+
+/// \brief The number of threads asked for: n >= 1, or 0 for one per core.
+unsigned thread_count(int threads);
+
+/// \brief The Python names of the library's enumerations: "out_of_reach", "link3_along_slide", ...
+const char* ik_status_name(rpr::IkStatus s);
+const char* singularity_name(rpr::Singularity s);
+
+/// \brief Raises rpr.ParameterError with \p message and \p field (throws nb::python_error): for a message that is
+/// not "<field>: <reason>", such as one that starts with a file name.
+[[noreturn]] void raise_parameter_error(const std::string& message, const std::string& field);
+
+/// \brief A result of shape (states..., dims...) with \p f(model, i, out) writing state i's entries (C order) at
+/// out, for every state, without the GIL, over \p threads threads (thread_count); \p f gets the rpr::Model<double, N>.
+template <typename F>
+Array evaluate(const PyModel& model, const States& states, std::initializer_list<std::size_t> dims, int threads,
+               const F& f) {
+  const unsigned n_threads = thread_count(threads);
+  Output out = new_output(states, dims);
+  std::size_t width = 1;
+  for (const std::size_t d : dims) width *= d;
+  model.visit([&](const auto& m) {
+    for_each_state(states.size, n_threads, [&](std::size_t i) { f(m, i, out.data + i * width); });
+  });
+  return out.array;
+}
+
+/// \brief A float for one state, the array of shape (N,) for a batch: the result of a scalar function.
+nb::object scalar_or_array(const Array& a, const States& states);
+
+void bind_errors(nb::module_& m);
+void bind_model(nb::module_& m);
+void bind_dynamics(nb::module_& m);
+void bind_kinematics(nb::module_& m);
+void bind_simulation(nb::module_& m);
+
+}  // namespace rpr_py
