@@ -4,6 +4,7 @@
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/variant.h>
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
@@ -138,8 +139,9 @@ Array of_vector(const PyModel& model, const ArrayLike& arg, const char* name, in
 
 /// The three 3x3 matrices of rpr::DynamicsDerivatives for every state, as a tuple of arrays.
 template <typename F>
-nb::tuple derivatives(const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, const ArrayLike& x_arg,
-                      const char* third, int threads, const F& f) {
+nb::typed<nb::tuple, Array, Array, Array> derivatives(const PyModel& model, const ArrayLike& q_arg,
+                                                      const ArrayLike& qd_arg, const ArrayLike& x_arg,
+                                                      const char* third, int threads, const F& f) {
   VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), x = vector_array(x_arg, third);
   const States s = join_states({{"q", &q}, {"qd", &qd}, {third, &x}});
   const unsigned n_threads = thread_count(threads);
@@ -152,7 +154,7 @@ nb::tuple derivatives(const PyModel& model, const ArrayLike& q_arg, const ArrayL
       store(d.d_dthird, d_dx.data + 9 * i);
     });
   });
-  return nb::make_tuple(d_dq.array, d_dqd.array, d_dx.array);
+  return nb::typed<nb::tuple, Array, Array, Array>(nb::make_tuple(d_dq.array, d_dqd.array, d_dx.array));
 }
 
 template <typename M> constexpr std::size_t base_parameter_count(const M&) {
@@ -368,7 +370,7 @@ void bind_dynamics(nb::module_& m) {
             store(p.dq3, dq3.data + 9 * i);
           });
         });
-        return nb::make_tuple(dq2.array, dq3.array);
+        return nb::typed<nb::tuple, Array, Array>(nb::make_tuple(dq2.array, dq3.array));
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The partial derivatives dM/dq2 and dM/dq3 of the mass matrix (dM/dq1 = 0; dM/dq2 is zero but in scheme 3) "

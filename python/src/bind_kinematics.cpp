@@ -5,6 +5,7 @@
 #include <nanobind/stl/array.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/variant.h>
 #include <nanobind/stl/vector.h>
 
 #include <array>
@@ -39,8 +40,8 @@ nb::object string_array(const std::vector<const char*>& names) {
   return nb::module_::import_("numpy").attr("array")(l, "str");
 }
 
-nb::dict reach_dict(const rpr::Reach& r) {
-  nb::dict d;
+Dict reach_dict(const rpr::Reach& r) {
+  Dict d;
   d["bounded"] = r.bounded == rpr::Reach::Coordinate::radius ? "radius" : "height";
   d["lower"] = r.lower;
   d["upper"] = r.upper;
@@ -119,7 +120,7 @@ void bind_kinematics(nb::module_& m) {
                 store((*fields[f])[link].transpose(), out[f].data + 9 * i + 3 * link);
           });
         });
-        nb::dict d;
+        Dict d;
         const char* names[5] = {"com_position", "com_velocity", "com_acceleration", "angular_velocity",
                                 "angular_acceleration"};
         for (int f = 0; f < 5; ++f) d[names[f]] = out[f].array;
@@ -188,7 +189,7 @@ void bind_kinematics(nb::module_& m) {
             solutions[i] = rpr::inverse_kinematics(mdl, target.vector3(i), l, q1_on_axis);
           });
         });
-        nb::dict d;
+        Dict d;
         if (!s.batch) {
           const rpr::IkSolutions<double>& sol = solutions[0];
           Output q = new_output(States{static_cast<std::size_t>(sol.count), true}, {3});
@@ -273,7 +274,7 @@ void bind_kinematics(nb::module_& m) {
             nearest[i] = singularity_name(c.nearest);
           });
         });
-        nb::dict d;
+        Dict d;
         d["det"] = scalar_or_array(det.array, s);
         d["sigma_min"] = scalar_or_array(sigma_min.array, s);
         d["nearest"] = s.batch ? string_array(nearest) : nb::object(nb::str(nearest[0]));
@@ -309,7 +310,7 @@ void bind_kinematics(nb::module_& m) {
             singularity[i] = singularity_name(r.singularity);
           });
         });
-        nb::dict d;
+        Dict d;
         d["qd"] = qd.array;
         if (s.batch) {
           nb::list flags;

@@ -194,8 +194,7 @@ void bind_model(nb::module_& m) {
       .def(
           "to_dict",
           [](const PyModel& self) {
-            return nb::typed<nb::dict, nb::str, nb::any>(
-                nb::borrow<nb::dict>(to_python(rpr_tool::model_to_json(description(self)))));
+            return Dict(nb::borrow<nb::dict>(to_python(rpr_tool::model_to_json(description(self)))));
           },
           "The model in the layout of the model file, every optional key present (defaults filled in): "
           "Model.from_json(model.to_dict()) gives the same model.")

@@ -5,10 +5,12 @@
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/variant.h>
 
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "py_arrays.hpp"
@@ -34,8 +36,8 @@ template <class ModelT> using SimulatorOf = rpr::FixedStepSimulator<ModelT>;
 /// rpr.SimulationResult: the samples as arrays, the statistics and the end-stop events of one run.
 struct PySimulationResult {
   Array t, q, qd, motor_torque;
-  nb::dict stats;
-  nb::list limit_events;
+  nb::typed<nb::dict, nb::str, int> stats;
+  nb::typed<nb::list, Dict> limit_events;
   bool stopped_at_limit = false;
 };
 
@@ -70,7 +72,7 @@ PySimulationResult to_python(const rpr::SimulationResult& r) {
   out.stats["root_evaluations"] = st.root_evaluations;
   out.stats["restarts"] = st.restarts;
   for (const rpr::LimitEvent& e : r.limit_events) {
-    nb::dict d;
+    Dict d;
     d["joint"] = e.joint;
     d["upper"] = e.upper;
     d["t"] = e.t;
@@ -135,6 +137,9 @@ rpr::LimitAction limit_action(const std::string& name) {
   throw rpr::ParameterError("on_limit", "must be \"stop\" or \"bounce\" (got \"" + name + "\")");
 }
 
+/// The motor argument of simulate: a Python function motor(t, q, qd) -> M_D, or constant motor torques.
+using MotorArg = std::optional<std::variant<nb::typed<nb::callable, ArrayLike(double, Array, Array)>, ArrayLike>>;
+
 /// The motor-torque function: none (zero), constant motor torques (shape (3,)), or a Python callable (t, q, qd)
 /// returning them.
 rpr::MotorTorqueFunction motor_function(const nb::object& motor) {
@@ -148,7 +153,7 @@ rpr::MotorTorqueFunction motor_function(const nb::object& motor) {
 
 PySimulationResult simulate(const PyModel& model, const ArrayLike& q0_arg, const ArrayLike& qd0_arg,
                             std::optional<double> t_end, double dt_out, double t0,
-                            const std::optional<ArrayLike>& times_arg, const nb::object& motor,
+                            const std::optional<ArrayLike>& times_arg, const MotorArg& motor_arg,
                             const std::optional<std::string>& integrator, double rtol, const ArrayLike& atol,
                             long max_steps, double initial_step, double max_step, double fixed_step,
                             bool analytic_jacobian, const std::string& friction, const std::optional<ArrayLike>& limits,
@@ -188,6 +193,9 @@ PySimulationResult simulate(const PyModel& model, const ArrayLike& q0_arg, const
     throw rpr::ParameterError("t_end", "missing: give t_end (with dt_out) or times");
   }
 
+  const nb::object motor = !motor_arg                                      ? nb::none()
+                           : std::holds_alternative<ArrayLike>(*motor_arg) ? std::get<ArrayLike>(*motor_arg).object
+                                                                           : nb::object(std::get<0>(*motor_arg));
   const bool python_motor = !motor.is_none() && PyCallable_Check(motor.ptr());
   const rpr::MotorTorqueFunction motor_fn = motor_function(motor);
   rpr::SimulationResult result;

@@ -2,6 +2,7 @@
 // the library's exceptions, and the module's parts.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/variant.h>
 
 #include <algorithm>
 #include <string>
@@ -95,9 +96,9 @@ Output new_output(const States& states, std::initializer_list<std::size_t> dims)
   return Output{Array(data, ndim, shape, owner), data};
 }
 
-nb::object scalar_or_array(const Array& a, const States& states) {
-  if (states.batch) return nb::cast(a);
-  return nb::float_(a.data()[0]);
+std::variant<double, Array> scalar_or_array(const Array& a, const States& states) {
+  if (states.batch) return a;
+  return a.data()[0];
 }
 
 std::string state_prefix(const char* name, const States& states, std::size_t i) {

@@ -44,6 +44,9 @@ namespace rpr_py {
 /// A float64 result array (NumPy, C order).
 using Array = nb::ndarray<nb::numpy, double>;
 
+/// A dict of results by name (dict[str, Any] in the stubs).
+using Dict = nb::typed<nb::dict, nb::str, nb::any>;
+
 /// \brief A float64 view of an argument of shape (K,) or (N, K), in elements: entry k of state i is
 /// data[i * state_stride + k * entry_stride]. A (K,) argument is one state (batch false); next to batch arguments it
 /// stands for every state (state_stride 0).

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nanobind/nanobind.h>
+#include <nanobind/stl/variant.h>
 
 #include <cstddef>
 #include <string>
@@ -78,7 +79,7 @@ Array evaluate(const PyModel& model, const States& states, std::initializer_list
 }
 
 /// \brief A float for one state, the array of shape (N,) for a batch: the result of a scalar function.
-nb::object scalar_or_array(const Array& a, const States& states);
+std::variant<double, Array> scalar_or_array(const Array& a, const States& states);
 
 void bind_errors(nb::module_& m);
 void bind_model(nb::module_& m);
