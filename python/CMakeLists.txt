@@ -32,7 +32,9 @@ nanobind_add_module(_rpr NOMINSIZE NB_STATIC
   src/bind_kinematics.cpp
   src/bind_simulation.cpp)
 target_include_directories(_rpr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-target_link_libraries(_rpr PRIVATE rpr::rpr rpr_project_flags nlohmann_json::nlohmann_json)
+# rpr_native_flags: -march=native with -DRPR_NATIVE=ON (pip install . -Ccmake.define.RPR_NATIVE=ON), for a module
+# used on the machine that builds it; the default build runs on any x86-64 (SSE2).
+target_link_libraries(_rpr PRIVATE rpr::rpr rpr_project_flags rpr_native_flags nlohmann_json::nlohmann_json)
 if(TARGET rpr::simulation)
   message(STATUS "rpr python: SUNDIALS found: rpr.simulate runs CVODE BDF and Adams as well as rk4 and "
                  "semi_implicit_euler (rpr.has_cvode is True)")

@@ -1,20 +1,21 @@
-// The dynamics: inverse and forward dynamics (batches by the library's batch functions), M, C, G, F, motor torques,
+// The dynamics: inverse and forward dynamics (batches on the library's batch kernels), M, C, G, F, motor torques,
 // energies, derivatives and the regressor, for one state or a batch.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
-#include <nanobind/stl/variant.h>
 #include <nanobind/stl/vector.h>
 
-#include <algorithm>
+#include <array>
 #include <chrono>
 #include <ctime>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "py_arrays.hpp"
+#include "py_docs.hpp"
 #include "py_model.hpp"
 
 namespace rpr_py {
@@ -22,139 +23,130 @@ namespace rpr_py {
 namespace {
 
 using namespace nb::literals;
+using rpr::detail::BatchMap;
+using rpr::simd::Lanes;
 
-/// States per block of the batch path: 9 input and 3 output arrays of this many doubles stay in the L1 cache.
-constexpr std::size_t kBlock = 256;
+/// Entry \p j of the kWidth states from \p i on of a strided argument, as lanes (Eigen's strided packet loads).
+EIGEN_ALWAYS_INLINE Lanes gather(const VectorArray& v, std::size_t i, int j) {
+  const double* p = v.data + static_cast<std::ptrdiff_t>(i) * v.state_stride + j * v.entry_stride;
+  Lanes l;
+  for (int k = 0; k < Lanes::P; ++k)
+    l.v[k] = Eigen::internal::pgather<double, rpr::simd::Packet>(p + k * Lanes::S * v.state_stride, v.state_stride);
+  return l;
+}
 
-/// Inverse or forward dynamics of many states through the library's batch functions (rpr::inverse_dynamics_batch,
-/// rpr::forward_dynamics_batch), which read structure of arrays: the states are copied into blocks of kBlock states
-/// per joint, \p batch(k, in, out) evaluates a block of k states, and the results are copied back in C order. Without
-/// the GIL; the threads split the states as the batch functions split theirs.
-template <typename Batch>
-void in_blocks(const States& states, unsigned threads, const VectorArray* const (&args)[3], double* out,
-               const Batch& batch) {
-  nb::gil_scoped_release release;
-  rpr::detail::run_chunks(states.size, threads, [&](std::size_t begin, std::size_t end) {
-    double in[3][3][kBlock], result[3][kBlock];
-    for (std::size_t i0 = begin; i0 < end; i0 += kBlock) {
-      const std::size_t k = std::min(kBlock, end - i0);
-      for (int a = 0; a < 3; ++a) {
-        const VectorArray& v = *args[a];
-        if (v.state_stride == 3 && v.entry_stride == 1) {  // C order, the common case: a plain transpose
-          const double* p = v.data + 3 * i0;
-          for (std::size_t s = 0; s < k; ++s)
-            for (int j = 0; j < 3; ++j) in[a][j][s] = p[3 * s + j];
-        } else {
-          for (std::size_t s = 0; s < k; ++s)
-            for (int j = 0; j < 3; ++j) in[a][j][s] = v.at(i0 + s, j);
-        }
-      }
-      batch(k, in, result);
-      double* o = out + 3 * i0;
-      for (std::size_t s = 0; s < k; ++s)
-        for (int j = 0; j < 3; ++j) o[3 * s + j] = result[j][s];
+/// The lanes into entry \p j of kWidth states of a C-ordered (N, 3) result, from state \p i on.
+EIGEN_ALWAYS_INLINE void scatter(const Lanes& l, double* out, std::size_t i, int j) {
+  for (int k = 0; k < Lanes::P; ++k)
+    Eigen::internal::pscatter<double, rpr::simd::Packet>(out + 3 * (i + k * Lanes::S) + j, l.v[k], 3);
+}
+
+/// Runs the library's batch kernel \p kernel (rpr::detail::LaneKernel: inverse or forward dynamics of kWidth states
+/// on the lanes, rpr/batch/batch.hpp) over the states [begin, end) of arguments of any strides, read by strided
+/// packet loads, into a C-ordered (N, 3) result. rpr::inverse_dynamics_batch reads structure of arrays only: a NumPy
+/// (N, 3) array in C order would have to be copied into that layout first, which costs about a third of the time of
+/// the whole batch; read in place, it costs a few per cent.
+template <typename Kernel>
+void run_packets(const VectorArray* const (&in)[3], double* out, std::size_t begin, std::size_t end,
+                 const Kernel& kernel) {
+  constexpr std::size_t W = rpr::simd::kWidth;
+  rpr::Vector3<Lanes> x[3], y;
+  std::size_t i = begin;
+  for (; i + W <= end; i += W) {
+    for (int a = 0; a < 3; ++a)
+      for (int j = 0; j < 3; ++j) x[a](j) = gather(*in[a], i, j);
+    kernel(x[0], x[1], x[2], y);
+    for (int j = 0; j < 3; ++j) scatter(y(j), out, i, j);
+  }
+  if (i == end) return;
+  // The last states, followed by zeros (a harmless state) up to one full packet.
+  double last[3][3][W] = {}, result[3][W];
+  for (std::size_t s = i; s < end; ++s)
+    for (int a = 0; a < 3; ++a)
+      for (int j = 0; j < 3; ++j) last[a][j][s - i] = in[a]->at(s, j);
+  for (int a = 0; a < 3; ++a)
+    for (int j = 0; j < 3; ++j) x[a](j) = Lanes::load(last[a][j]);
+  kernel(x[0], x[1], x[2], y);
+  for (int j = 0; j < 3; ++j) y(j).store(result[j]);
+  for (std::size_t s = i; s < end; ++s)
+    for (int j = 0; j < 3; ++j) out[3 * s + j] = result[j][s - i];
+}
+
+/// Inverse or forward dynamics of a batch on the library's kernels, chosen as its batch functions choose them: for
+/// the friction sign, and without sin q1, cos q1 where the gravity is along z0; the states split over threads as
+/// the batch functions split theirs (rpr::detail::run_chunks).
+template <BatchMap Map, int N>
+void dynamics_batch(const rpr::Model<double, N>& model, const VectorArray* const (&in)[3], double* out,
+                    std::size_t size, rpr::FrictionSign friction, unsigned threads) {
+  const rpr::detail::LaneModel<N> lanes(model);
+  const auto run = [&](auto mode, auto vertical) {
+    const rpr::detail::LaneKernel<Map, N, decltype(mode), decltype(vertical)::value> kernel{lanes};
+    rpr::detail::run_chunks(size, threads, [&](std::size_t b, std::size_t e) { run_packets(in, out, b, e, kernel); });
+  };
+  const auto with_friction = [&](auto vertical) {
+    if (friction == rpr::FrictionSign::smooth)
+      run(rpr::FrictionSignConstant<rpr::FrictionSign::smooth>{}, vertical);
+    else
+      run(rpr::FrictionSignConstant<rpr::FrictionSign::exact>{}, vertical);
+  };
+  if (model.gravity().x() == 0.0 && model.gravity().y() == 0.0)
+    with_friction(std::true_type{});
+  else
+    with_friction(std::false_type{});
+}
+
+/// Inverse dynamics (the third argument qdd) or forward dynamics (tau) of one state, by the per-state function, or
+/// of a batch, by the batch kernels.
+template <BatchMap Map>
+Array dynamics(const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& third,
+               const char* third_name, const std::string& friction, int threads) {
+  const StateArgs<3> a({{"q", q}, {"qd", qd}, {third_name, third}});
+  const rpr::FrictionSign mode = friction_sign(friction);
+  const unsigned n_threads = thread_count(threads);
+  Output out = new_output(a.states, {3});
+  model.visit([&](const auto& m) {
+    if (!a.states.batch) {
+      const auto one = [mode](const auto& mdl, const rpr::Vector3d& x, const rpr::Vector3d& v, const rpr::Vector3d& w) {
+        if constexpr (Map == BatchMap::inverse_dynamics)
+          return rpr::inverse_dynamics(mdl, x, v, w, mode);
+        else
+          return rpr::forward_dynamics(mdl, x, v, w, mode);
+      };
+      store(a.apply(one, m, 0), out.data);
+      return;
     }
-  });
-}
-
-using Block = double[3][3][kBlock];
-using BlockResult = double[3][kBlock];
-
-Array inverse_dynamics(const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, const ArrayLike& qdd_arg,
-                       const std::string& friction, int threads) {
-  VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), qdd = vector_array(qdd_arg, "qdd");
-  const States s = join_states({{"q", &q}, {"qd", &qd}, {"qdd", &qdd}});
-  const rpr::FrictionSign mode = friction_sign(friction);
-  if (!s.batch)
-    return evaluate(model, s, {3}, threads, [&](const auto& m, std::size_t, double* out) {
-      store(rpr::inverse_dynamics(m, q.vector3(0), qd.vector3(0), qdd.vector3(0), mode), out);
-    });
-  const unsigned n_threads = thread_count(threads);
-  Output out = new_output(s, {3});
-  model.visit([&](const auto& m) {
-    in_blocks(s, n_threads, {&q, &qd, &qdd}, out.data, [&](std::size_t k, const Block& in, BlockResult& result) {
-      rpr::StateBatch b;
-      b.size = k;
-      b.q = {in[0][0], in[0][1], in[0][2]};
-      b.qd = {in[1][0], in[1][1], in[1][2]};
-      b.qdd = {in[2][0], in[2][1], in[2][2]};
-      rpr::inverse_dynamics_batch(m, b, rpr::TorqueBatch{{result[0], result[1], result[2]}}, {mode, 1});
-    });
+    nb::gil_scoped_release release;
+    dynamics_batch<Map>(m, {&a.arrays[0], &a.arrays[1], &a.arrays[2]}, out.data, a.states.size, mode, n_threads);
   });
   return out.array;
 }
 
-Array forward_dynamics(const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, const ArrayLike& tau_arg,
-                       const std::string& friction, int threads) {
-  VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), tau = vector_array(tau_arg, "tau");
-  const States s = join_states({{"q", &q}, {"qd", &qd}, {"tau", &tau}});
-  const rpr::FrictionSign mode = friction_sign(friction);
-  if (!s.batch)
-    return evaluate(model, s, {3}, threads, [&](const auto& m, std::size_t, double* out) {
-      store(rpr::forward_dynamics(m, q.vector3(0), qd.vector3(0), tau.vector3(0), mode), out);
-    });
+/// \p f(model, x_1, ..., x_K), M 3x3 matrices, for every state of the arguments \p args: M arrays of shape
+/// (states..., 3, 3).
+template <std::size_t M, std::size_t K, typename F>
+std::array<Output, M> matrices_of_states(const PyModel& model, const Arg (&args)[K], int threads, const F& f) {
+  const StateArgs<K> a(args);
   const unsigned n_threads = thread_count(threads);
-  Output out = new_output(s, {3});
-  model.visit([&](const auto& m) {
-    in_blocks(s, n_threads, {&q, &qd, &tau}, out.data, [&](std::size_t k, const Block& in, BlockResult& result) {
-      rpr::ForceBatch b;
-      b.size = k;
-      b.q = {in[0][0], in[0][1], in[0][2]};
-      b.qd = {in[1][0], in[1][1], in[1][2]};
-      b.tau = {in[2][0], in[2][1], in[2][2]};
-      rpr::forward_dynamics_batch(m, b, rpr::AccelerationBatch{{result[0], result[1], result[2]}}, {mode, 1});
+  std::array<Output, M> out;
+  for (Output& o : out) o = new_output(a.states, {3, 3});
+  model.visit([&](const auto& mdl) {
+    for_each_state(a.states.size, n_threads, [&](std::size_t i) {
+      const std::array<rpr::Matrix3d, M> r = a.apply(f, mdl, i);
+      for (std::size_t k = 0; k < M; ++k) store(r[k], out[k].data + 9 * i);
     });
   });
-  return out.array;
+  return out;
 }
 
-/// A function of q alone, as a (dims...) result per state.
-template <typename F>
-Array of_q(const PyModel& model, const ArrayLike& q_arg, std::initializer_list<std::size_t> dims, int threads,
-           const F& f) {
-  VectorArray q = vector_array(q_arg, "q");
-  const States s = join_states({{"q", &q}});
-  return evaluate(model, s, dims, threads,
-                  [&](const auto& m, std::size_t i, double* out) { store(f(m, q.vector3(i)), out); });
-}
-
-/// A function of (q, qd) (the second argument named \p second), as a (dims...) result per state.
-template <typename F>
-Array of_q_qd(const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, const char* second,
-              std::initializer_list<std::size_t> dims, int threads, const F& f) {
-  VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, second);
-  const States s = join_states({{"q", &q}, {second, &qd}});
-  return evaluate(model, s, dims, threads,
-                  [&](const auto& m, std::size_t i, double* out) { store(f(m, q.vector3(i), qd.vector3(i)), out); });
-}
-
-/// A function of one 3-vector per state that is not q (qd, tau, motor torques), named \p name.
-template <typename F>
-Array of_vector(const PyModel& model, const ArrayLike& arg, const char* name, int threads, const F& f) {
-  VectorArray v = vector_array(arg, name);
-  const States s = join_states({{name, &v}});
-  return evaluate(model, s, {3}, threads,
-                  [&](const auto& m, std::size_t i, double* out) { store(f(m, v.vector3(i)), out); });
-}
-
-/// The three 3x3 matrices of rpr::DynamicsDerivatives for every state, as a tuple of arrays.
-template <typename F>
-nb::typed<nb::tuple, Array, Array, Array> derivatives(const PyModel& model, const ArrayLike& q_arg,
-                                                      const ArrayLike& qd_arg, const ArrayLike& x_arg,
-                                                      const char* third, int threads, const F& f) {
-  VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), x = vector_array(x_arg, third);
-  const States s = join_states({{"q", &q}, {"qd", &qd}, {third, &x}});
-  const unsigned n_threads = thread_count(threads);
-  Output d_dq = new_output(s, {3, 3}), d_dqd = new_output(s, {3, 3}), d_dx = new_output(s, {3, 3});
-  model.visit([&](const auto& m) {
-    for_each_state(s.size, n_threads, [&](std::size_t i) {
-      const rpr::DynamicsDerivatives<double> d = f(m, q.vector3(i), qd.vector3(i), x.vector3(i));
-      store(d.d_dq, d_dq.data + 9 * i);
-      store(d.d_dqd, d_dqd.data + 9 * i);
-      store(d.d_dthird, d_dx.data + 9 * i);
-    });
+/// The three derivatives of rpr::DynamicsDerivatives (d/dq, d/dqd, d/d of the third argument), for every state.
+template <std::size_t K, typename F>
+nb::typed<nb::tuple, Array, Array, Array> derivatives(const PyModel& model, const Arg (&args)[K], int threads,
+                                                      const F& f) {
+  const std::array<Output, 3> d = matrices_of_states<3>(model, args, threads, [&](const auto& mdl, const auto&... x) {
+    const rpr::DynamicsDerivatives<double> r = f(mdl, x...);
+    return std::array<rpr::Matrix3d, 3>{r.d_dq, r.d_dqd, r.d_dthird};
   });
-  return nb::typed<nb::tuple, Array, Array, Array>(nb::make_tuple(d_dq.array, d_dqd.array, d_dx.array));
+  return nb::typed<nb::tuple, Array, Array, Array>(nb::make_tuple(d[0].array, d[1].array, d[2].array));
 }
 
 template <typename M> constexpr std::size_t base_parameter_count(const M&) {
@@ -174,25 +166,28 @@ double thread_cpu_seconds() {
 using SoA = nb::ndarray<const double, nb::shape<3, -1>, nb::c_contig, nb::device::cpu>;
 
 /// The C++ side of bench/python_batch_bench.py: rpr::inverse_dynamics_batch on states given as structure of arrays,
-/// as a C++ caller gives them, \p repeats times; per repeat the thread's CPU time and the wall time [s].
-std::vector<std::pair<double, double>> time_inverse_dynamics_batch(const PyModel& model, const SoA& q, const SoA& qd,
-                                                                   const SoA& qdd, int repeats,
-                                                                   const std::string& friction) {
+/// as a C++ caller gives them, \p repeats times, one thread; per repeat the thread's CPU time and the wall time [s],
+/// and tau (shape (3, N)).
+std::pair<std::vector<std::pair<double, double>>, Array> time_inverse_dynamics_batch(const PyModel& model, const SoA& q,
+                                                                                     const SoA& qd, const SoA& qdd,
+                                                                                     int repeats,
+                                                                                     const std::string& friction) {
   const std::size_t n = q.shape(1);
-  if (qd.shape(1) != n || qdd.shape(1) != n) throw rpr::ParameterError("qd", "q, qd, qdd must have one size");
+  if (qd.shape(1) != n) throw rpr::ParameterError("qd", "must have the size of q");
+  if (qdd.shape(1) != n) throw rpr::ParameterError("qdd", "must have the size of q");
   const rpr::FrictionSign mode = friction_sign(friction);
-  std::vector<double> tau(3 * n);
+  Output tau = new_output(States{3, true}, {n});
   std::vector<std::pair<double, double>> times;
   nb::gil_scoped_release release;
   model.visit([&](const auto& m) {
     rpr::StateBatch b;
     b.size = n;
-    for (int j = 0; j < 3; ++j) {
+    for (std::size_t j = 0; j < 3; ++j) {
       b.q[j] = q.data() + j * n;
       b.qd[j] = qd.data() + j * n;
       b.qdd[j] = qdd.data() + j * n;
     }
-    const rpr::TorqueBatch out{{tau.data(), tau.data() + n, tau.data() + 2 * n}};
+    const rpr::TorqueBatch out{{tau.data, tau.data + n, tau.data + 2 * n}};
     for (int r = 0; r < repeats; ++r) {
       const double cpu0 = thread_cpu_seconds();
       const auto wall0 = std::chrono::steady_clock::now();
@@ -201,46 +196,41 @@ std::vector<std::pair<double, double>> time_inverse_dynamics_batch(const PyModel
       times.emplace_back(thread_cpu_seconds() - cpu0, wall.count());
     }
   });
-  return times;
+  return {times, tau.array};
 }
-
-// The argument descriptions the docstrings share.
-#define RPR_PY_ARGS_MODEL "    model: the manipulator (rpr.Model).\n"
-#define RPR_PY_ARGS_Q "    q: joint positions (q1 [rad], q2 [m], q3 [rad]), shape (3,) or (N, 3).\n"
-#define RPR_PY_ARGS_QD "    qd: joint velocities, shape (3,) or (N, 3).\n"
-#define RPR_PY_ARGS_QDD "    qdd: joint accelerations, shape (3,) or (N, 3).\n"
-#define RPR_PY_ARGS_TAU                                                                                               \
-  "    tau: joint-side generalized forces (torques for joints 1, 3 [N m], force for joint 2 [N]), shape (3,) or (N, " \
-  "3).\n"
-#define RPR_PY_ARGS_FRICTION \
-  "    friction: the sign of Coulomb friction: \"exact\" (sgn 0 = 0) or \"smooth\" (v / sqrt(v^2 + v_eps^2)).\n"
-#define RPR_PY_ARGS_THREADS "    threads: threads for a batch (0: one per core).\n"
-#define RPR_PY_BATCH \
-  "\nA (3,) argument next to (N, 3) ones stands for all N states. Results are float64, shape (N, ...) for a batch.\n"
 
 }  // namespace
 
 void bind_dynamics(nb::module_& m) {
+  using rpr::Vector3d;
   m.def(
-      "inverse_dynamics", &inverse_dynamics, "model"_a, "q"_a, "qd"_a, "qdd"_a, "friction"_a = "exact", "threads"_a = 1,
+      "inverse_dynamics",
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& qdd,
+         const std::string& friction,
+         int threads) { return dynamics<BatchMap::inverse_dynamics>(model, q, qd, qdd, "qdd", friction, threads); },
+      "model"_a, "q"_a, "qd"_a, "qdd"_a, "friction"_a = "exact", "threads"_a = 1,
       "Joint-side generalized forces for a motion (torques for joints 1 and 3 [N m], force for joint 2 [N]):\n\n"
       "    tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd)\n\n"
-      "with M including the reflected rotor inertias I_rho n^2 (rpr::inverse_dynamics). A batch runs the "
-      "vectorised batch code (rpr::inverse_dynamics_batch), equal to the single-state results to rounding.\n\n"
+      "with M including the reflected rotor inertias I_rho n^2 (rpr::inverse_dynamics). A batch runs the library's "
+      "vectorised batch kernels (rpr::inverse_dynamics_batch), equal to the single-state results to rounding.\n\n"
       "Args:\n" RPR_PY_ARGS_MODEL RPR_PY_ARGS_Q RPR_PY_ARGS_QD RPR_PY_ARGS_QDD RPR_PY_ARGS_FRICTION RPR_PY_ARGS_THREADS
       "\nReturns:\n    tau, shape (3,) or (N, 3).\n" RPR_PY_BATCH);
   m.def(
-      "forward_dynamics", &forward_dynamics, "model"_a, "q"_a, "qd"_a, "tau"_a, "friction"_a = "exact", "threads"_a = 1,
+      "forward_dynamics",
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& tau,
+         const std::string& friction,
+         int threads) { return dynamics<BatchMap::forward_dynamics>(model, q, qd, tau, "tau", friction, threads); },
+      "model"_a, "q"_a, "qd"_a, "tau"_a, "friction"_a = "exact", "threads"_a = 1,
       "Joint accelerations produced by joint-side generalized forces, by a closed-form 3x3 solve:\n\n"
       "    qdd = M(q)^-1 (tau - C(q, qd) qd - G(q) - F(qd))\n\n"
-      "(rpr::forward_dynamics; a batch runs rpr::forward_dynamics_batch).\n\n"
+      "(rpr::forward_dynamics; a batch runs the kernels of rpr::forward_dynamics_batch).\n\n"
       "Args:\n" RPR_PY_ARGS_MODEL RPR_PY_ARGS_Q RPR_PY_ARGS_QD RPR_PY_ARGS_TAU RPR_PY_ARGS_FRICTION RPR_PY_ARGS_THREADS
       "\nReturns:\n    qdd, shape (3,) or (N, 3).\n" RPR_PY_BATCH);
   m.def(
       "mass_matrix",
       [](const PyModel& model, const ArrayLike& q, int threads) {
-        return of_q(model, q, {3, 3}, threads,
-                    [](const auto& mdl, const rpr::Vector3d& x) { return rpr::mass_matrix(mdl, x); });
+        return map_states(model, {{"q", q}}, {3, 3}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::mass_matrix(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The joint-space mass matrix, the Hessian of the kinetic energy in qd, with the reflected rotor inertias:\n\n"
@@ -250,8 +240,8 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "inverse_mass_matrix",
       [](const PyModel& model, const ArrayLike& q, int threads) {
-        return of_q(model, q, {3, 3}, threads,
-                    [](const auto& mdl, const rpr::Vector3d& x) { return rpr::inverse_mass_matrix(mdl, x); });
+        return map_states(model, {{"q", q}}, {3, 3}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::inverse_mass_matrix(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "M(q)^-1 = adj M(q) / det M(q), in closed form with the scheme's zero pattern (rpr::inverse_mass_matrix).\n\n"
@@ -259,10 +249,9 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "coriolis_matrix",
       [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, int threads) {
-        return of_q_qd(model, q, qd, "qd", {3, 3}, threads,
-                       [](const auto& mdl, const rpr::Vector3d& x, const rpr::Vector3d& v) {
-                         return rpr::coriolis_matrix(mdl, x, v);
-                       });
+        return map_states(
+            model, {{"q", q}, {"qd", qd}}, {3, 3}, threads,
+            [](const auto& mdl, const Vector3d& x, const Vector3d& v) { return rpr::coriolis_matrix(mdl, x, v); });
       },
       "model"_a, "q"_a, "qd"_a, "threads"_a = 1,
       "The Coriolis matrix in Christoffel form, so that dM/dt - 2 C is skew-symmetric:\n\n"
@@ -272,10 +261,9 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "coriolis_vector",
       [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, int threads) {
-        return of_q_qd(model, q, qd, "qd", {3}, threads,
-                       [](const auto& mdl, const rpr::Vector3d& x, const rpr::Vector3d& v) {
-                         return rpr::coriolis_vector(mdl, x, v);
-                       });
+        return map_states(
+            model, {{"q", q}, {"qd", qd}}, {3}, threads,
+            [](const auto& mdl, const Vector3d& x, const Vector3d& v) { return rpr::coriolis_vector(mdl, x, v); });
       },
       "model"_a, "q"_a, "qd"_a, "threads"_a = 1,
       "The Coriolis and centrifugal generalized forces C(q, qd) qd = dM/dt qd - d/dq (qd^T M qd) / 2 "
@@ -284,8 +272,8 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "gravity_torque",
       [](const PyModel& model, const ArrayLike& q, int threads) {
-        return of_q(model, q, {3}, threads,
-                    [](const auto& mdl, const rpr::Vector3d& x) { return rpr::gravity_torque(mdl, x); });
+        return map_states(model, {{"q", q}}, {3}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::gravity_torque(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The gravity and load vector, the generalized forces of the weights of the links and the payload:\n\n"
@@ -296,9 +284,8 @@ void bind_dynamics(nb::module_& m) {
       "friction_torque",
       [](const PyModel& model, const ArrayLike& qd, const std::string& friction, int threads) {
         const rpr::FrictionSign mode = friction_sign(friction);
-        return of_vector(model, qd, "qd", threads, [mode](const auto& mdl, const rpr::Vector3d& v) {
-          return rpr::friction_torque(mdl, v, mode);
-        });
+        return map_states(model, {{"qd", qd}}, {3}, threads,
+                          [mode](const auto& mdl, const Vector3d& v) { return rpr::friction_torque(mdl, v, mode); });
       },
       "model"_a, "qd"_a, "friction"_a = "exact", "threads"_a = 1,
       "Motor-side viscous and Coulomb friction seen at the joints:\n\n"
@@ -308,8 +295,8 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "motor_torques",
       [](const PyModel& model, const ArrayLike& tau, int threads) {
-        return of_vector(model, tau, "tau", threads,
-                         [](const auto& mdl, const rpr::Vector3d& t) { return rpr::motor_torques(mdl, t); });
+        return map_states(model, {{"tau", tau}}, {3}, threads,
+                          [](const auto& mdl, const Vector3d& t) { return rpr::motor_torques(mdl, t); });
       },
       "model"_a, "tau"_a, "threads"_a = 1,
       "Motor torques from joint-side generalized forces, M_jD = tau_j / n_j (rpr::motor_torques).\n\n"
@@ -318,8 +305,8 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "joint_torques",
       [](const PyModel& model, const ArrayLike& motor, int threads) {
-        return of_vector(model, motor, "motor", threads,
-                         [](const auto& mdl, const rpr::Vector3d& t) { return rpr::joint_torques(mdl, t); });
+        return map_states(model, {{"motor", motor}}, {3}, threads,
+                          [](const auto& mdl, const Vector3d& t) { return rpr::joint_torques(mdl, t); });
       },
       "model"_a, "motor"_a, "threads"_a = 1,
       "Joint-side generalized forces from motor torques, tau_j = n_j M_jD (rpr::joint_torques).\n\n"
@@ -327,14 +314,11 @@ void bind_dynamics(nb::module_& m) {
       "\nReturns:\n    tau, shape (3,) or (N, 3).\n");
   m.def(
       "kinetic_energy",
-      [](const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd");
-        const States s = join_states({{"q", &q}, {"qd", &qd}});
-        return scalar_or_array(evaluate(model, s, {}, threads,
-                                        [&](const auto& mdl, std::size_t i, double* out) {
-                                          *out = rpr::kinetic_energy(mdl, q.vector3(i), qd.vector3(i));
-                                        }),
-                               s);
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, int threads) {
+        const Array a = map_states(
+            model, {{"q", q}, {"qd", qd}}, {}, threads,
+            [](const auto& mdl, const Vector3d& x, const Vector3d& v) { return rpr::kinetic_energy(mdl, x, v); });
+        return scalar_or_array(a, States{a.ndim() ? a.shape(0) : 1, a.ndim() == 1});
       },
       "model"_a, "q"_a, "qd"_a, "threads"_a = 1,
       "Kinetic energy of the links, the payload and the rotors, T = qd^T M(q) qd / 2 [J] (rpr::kinetic_energy).\n\n"
@@ -342,14 +326,10 @@ void bind_dynamics(nb::module_& m) {
       "\nReturns:\n    a float for one state, shape (N,) for a batch.\n");
   m.def(
       "potential_energy",
-      [](const PyModel& model, const ArrayLike& q_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q");
-        const States s = join_states({{"q", &q}});
-        return scalar_or_array(evaluate(model, s, {}, threads,
-                                        [&](const auto& mdl, std::size_t i, double* out) {
-                                          *out = rpr::potential_energy(mdl, q.vector3(i));
-                                        }),
-                               s);
+      [](const PyModel& model, const ArrayLike& q, int threads) {
+        const Array a = map_states(model, {{"q", q}}, {}, threads,
+                                   [](const auto& mdl, const Vector3d& x) { return rpr::potential_energy(mdl, x); });
+        return scalar_or_array(a, States{a.ndim() ? a.shape(0) : 1, a.ndim() == 1});
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "Potential energy of the links and the payload in the gravity field, zero at the base origin:\n\n"
@@ -358,19 +338,13 @@ void bind_dynamics(nb::module_& m) {
       "\nReturns:\n    a float for one state, shape (N,) for a batch.\n");
   m.def(
       "mass_matrix_partials",
-      [](const PyModel& model, const ArrayLike& q_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q");
-        const States s = join_states({{"q", &q}});
-        const unsigned n_threads = thread_count(threads);
-        Output dq2 = new_output(s, {3, 3}), dq3 = new_output(s, {3, 3});
-        model.visit([&](const auto& mdl) {
-          for_each_state(s.size, n_threads, [&](std::size_t i) {
-            const rpr::MassMatrixPartials<double> p = rpr::mass_matrix_partials(mdl, q.vector3(i));
-            store(p.dq2, dq2.data + 9 * i);
-            store(p.dq3, dq3.data + 9 * i);
-          });
-        });
-        return nb::typed<nb::tuple, Array, Array>(nb::make_tuple(dq2.array, dq3.array));
+      [](const PyModel& model, const ArrayLike& q, int threads) {
+        const std::array<Output, 2> d =
+            matrices_of_states<2>(model, {{"q", q}}, threads, [](const auto& mdl, const Vector3d& x) {
+              const rpr::MassMatrixPartials<double> p = rpr::mass_matrix_partials(mdl, x);
+              return std::array<rpr::Matrix3d, 2>{p.dq2, p.dq3};
+            });
+        return nb::typed<nb::tuple, Array, Array>(nb::make_tuple(d[0].array, d[1].array));
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The partial derivatives dM/dq2 and dM/dq3 of the mass matrix (dM/dq1 = 0; dM/dq2 is zero but in scheme 3) "
@@ -379,8 +353,8 @@ void bind_dynamics(nb::module_& m) {
   m.def(
       "gravity_torque_jacobian",
       [](const PyModel& model, const ArrayLike& q, int threads) {
-        return of_q(model, q, {3, 3}, threads,
-                    [](const auto& mdl, const rpr::Vector3d& x) { return rpr::gravity_torque_jacobian(mdl, x); });
+        return map_states(model, {{"q", q}}, {3, 3}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::gravity_torque_jacobian(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The Jacobian of the gravity vector, dG/dq = d^2 V/dq^2, the Hessian of the potential energy (symmetric) "
@@ -391,11 +365,10 @@ void bind_dynamics(nb::module_& m) {
       [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& qdd,
          const std::string& friction, int threads) {
         const rpr::FrictionSign mode = friction_sign(friction);
-        return derivatives(
-            model, q, qd, qdd, "qdd", threads,
-            [mode](const auto& mdl, const rpr::Vector3d& x, const rpr::Vector3d& v, const rpr::Vector3d& a) {
-              return rpr::inverse_dynamics_derivatives(mdl, x, v, a, mode);
-            });
+        return derivatives(model, {{"q", q}, {"qd", qd}, {"qdd", qdd}}, threads,
+                           [mode](const auto& mdl, const Vector3d& x, const Vector3d& v, const Vector3d& a) {
+                             return rpr::inverse_dynamics_derivatives(mdl, x, v, a, mode);
+                           });
       },
       "model"_a, "q"_a, "qd"_a, "qdd"_a, "friction"_a = "exact", "threads"_a = 1,
       "Partial derivatives of inverse dynamics in closed form (rpr::inverse_dynamics_derivatives):\n\n"
@@ -409,11 +382,10 @@ void bind_dynamics(nb::module_& m) {
       [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& tau,
          const std::string& friction, int threads) {
         const rpr::FrictionSign mode = friction_sign(friction);
-        return derivatives(
-            model, q, qd, tau, "tau", threads,
-            [mode](const auto& mdl, const rpr::Vector3d& x, const rpr::Vector3d& v, const rpr::Vector3d& t) {
-              return rpr::forward_dynamics_derivatives(mdl, x, v, t, mode);
-            });
+        return derivatives(model, {{"q", q}, {"qd", qd}, {"tau", tau}}, threads,
+                           [mode](const auto& mdl, const Vector3d& x, const Vector3d& v, const Vector3d& t) {
+                             return rpr::forward_dynamics_derivatives(mdl, x, v, t, mode);
+                           });
       },
       "model"_a, "q"_a, "qd"_a, "tau"_a, "friction"_a = "exact", "threads"_a = 1,
       "Partial derivatives of forward dynamics in closed form (rpr::forward_dynamics_derivatives): at "
@@ -423,15 +395,14 @@ void bind_dynamics(nb::module_& m) {
       "\nReturns:\n    (dqdd/dq, dqdd/dqd, dqdd/dtau), each shape (3, 3) or (N, 3, 3).\n");
   m.def(
       "regressor",
-      [](const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, const ArrayLike& qdd_arg,
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& qdd,
          const std::string& friction, int threads) {
-        VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), qdd = vector_array(qdd_arg, "qdd");
-        const States s = join_states({{"q", &q}, {"qd", &qd}, {"qdd", &qdd}});
         const rpr::FrictionSign mode = friction_sign(friction);
         const std::size_t p = model.visit([](const auto& mdl) { return base_parameter_count(mdl); });
-        return evaluate(model, s, {3, p}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          store(rpr::regressor(mdl, q.vector3(i), qd.vector3(i), qdd.vector3(i), mode), out);
-        });
+        return map_states(model, {{"q", q}, {"qd", qd}, {"qdd", qdd}}, {3, p}, threads,
+                          [mode](const auto& mdl, const Vector3d& x, const Vector3d& v, const Vector3d& a) {
+                            return rpr::regressor(mdl, x, v, a, mode);
+                          });
       },
       "model"_a, "q"_a, "qd"_a, "qdd"_a, "friction"_a = "exact", "threads"_a = 1,
       "The regressor of inverse dynamics in the base parameters (rpr::regressor, docs/identification.md):\n\n"
@@ -483,8 +454,8 @@ void bind_dynamics(nb::module_& m) {
   m.def("_time_inverse_dynamics_batch", &time_inverse_dynamics_batch, "model"_a, "q"_a, "qd"_a, "qdd"_a,
         "repeats"_a = 10, "friction"_a = "exact",
         "rpr::inverse_dynamics_batch timed in C++ on states as structure of arrays (q, qd, qdd of shape (3, N), C "
-        "order), one thread: for each of the repeats the thread's CPU time and the wall time [s]. For "
-        "bench/python_batch_bench.py.");
+        "order), one thread: for each of the repeats the thread's CPU time and the wall time [s], and tau (shape "
+        "(3, N)). For bench/python_batch_bench.py.");
 }
 
 }  // namespace rpr_py

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "py_arrays.hpp"
+#include "py_docs.hpp"
 #include "py_model.hpp"
 
 namespace rpr_py {
@@ -50,26 +51,15 @@ Dict reach_dict(const rpr::Reach& r) {
   return d;
 }
 
-#define RPR_PY_ARGS_MODEL "    model: the manipulator (rpr.Model).\n"
-#define RPR_PY_ARGS_Q "    q: joint positions (q1 [rad], q2 [m], q3 [rad]), shape (3,) or (N, 3).\n"
-#define RPR_PY_ARGS_QD "    qd: joint velocities, shape (3,) or (N, 3).\n"
-#define RPR_PY_ARGS_THREADS "    threads: threads for a batch (0: one per core).\n"
-#define RPR_PY_ARGS_LIMITS                                                                                            \
-  "    lower, upper: joint limits (q1, q2, q3), shape (3,), or None for none (infinite entries: no limit); an angle " \
-  "is inside if some q + 2 pi k is.\n"
-
 }  // namespace
 
 void bind_kinematics(nb::module_& m) {
+  using rpr::Vector3d;
   m.def(
       "link_frames",
-      [](const PyModel& model, const ArrayLike& q_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q");
-        const States s = join_states({{"q", &q}});
-        return evaluate(model, s, {3, 4, 4}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          const std::array<rpr::Matrix4d, 3> a = rpr::link_frames(mdl, q.vector3(i));
-          for (int k = 0; k < 3; ++k) store(a[k], out + 16 * k);
-        });
+      [](const PyModel& model, const ArrayLike& q, int threads) {
+        return map_states(model, {{"q", q}}, {3, 4, 4}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::link_frames(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The link frames A_01, A_02, A_03 of docs/model.md: 4x4 homogeneous transforms of frame i in the base frame "
@@ -77,24 +67,18 @@ void bind_kinematics(nb::module_& m) {
       "\nReturns:\n    shape (3, 4, 4) or (N, 3, 4, 4); [..., i, :, :] is A_0,i+1.\n");
   m.def(
       "gripper_pose",
-      [](const PyModel& model, const ArrayLike& q_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q");
-        const States s = join_states({{"q", &q}});
-        return evaluate(model, s, {4, 4}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          store(rpr::gripper_pose(mdl, q.vector3(i)), out);
-        });
+      [](const PyModel& model, const ArrayLike& q, int threads) {
+        return map_states(model, {{"q", q}}, {4, 4}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::gripper_pose(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The gripper pose A_03: frame 3, origin at the gripper point O3, z3 along link 3 (rpr::gripper_pose).\n\n"
       "Args:\n" RPR_PY_ARGS_MODEL RPR_PY_ARGS_Q RPR_PY_ARGS_THREADS "\nReturns:\n    shape (4, 4) or (N, 4, 4).\n");
   m.def(
       "gripper_position",
-      [](const PyModel& model, const ArrayLike& q_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q");
-        const States s = join_states({{"q", &q}});
-        return evaluate(model, s, {3}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          store(rpr::gripper_position(mdl, q.vector3(i)), out);
-        });
+      [](const PyModel& model, const ArrayLike& q, int threads) {
+        return map_states(model, {{"q", q}}, {3}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::gripper_position(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The gripper point O3 in the base frame [m]:\n\n"
@@ -103,27 +87,25 @@ void bind_kinematics(nb::module_& m) {
       "\nReturns:\n    shape (3,) or (N, 3).\n");
   m.def(
       "link_kinematics",
-      [](const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, const ArrayLike& qdd_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), qdd = vector_array(qdd_arg, "qdd");
-        const States s = join_states({{"q", &q}, {"qd", &qd}, {"qdd", &qdd}});
-        const unsigned n_threads = thread_count(threads);
-        Output out[5] = {new_output(s, {3, 3}), new_output(s, {3, 3}), new_output(s, {3, 3}), new_output(s, {3, 3}),
-                         new_output(s, {3, 3})};
-        model.visit([&](const auto& mdl) {
-          for_each_state(s.size, n_threads, [&](std::size_t i) {
-            const rpr::LinkKinematics<double> k =
-                rpr::link_kinematics(mdl, q.vector3(i), qd.vector3(i), qdd.vector3(i));
-            const std::array<rpr::Vector3d, 3>* fields[5] = {&k.com_position, &k.com_velocity, &k.com_acceleration,
-                                                             &k.angular_velocity, &k.angular_acceleration};
-            for (int f = 0; f < 5; ++f)
-              for (int link = 0; link < 3; ++link)
-                store((*fields[f])[link].transpose(), out[f].data + 9 * i + 3 * link);
-          });
-        });
-        Dict d;
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& qdd, int threads) {
+        // The five fields stacked as (states..., 5, 3, 3), then one array each.
+        const Array all = map_states(model, {{"q", q}, {"qd", qd}, {"qdd", qdd}}, {5, 3, 3}, threads,
+                                     [](const auto& mdl, const Vector3d& x, const Vector3d& v, const Vector3d& a) {
+                                       const rpr::LinkKinematics<double> k = rpr::link_kinematics(mdl, x, v, a);
+                                       const std::array<Vector3d, 3>* fields[5] = {
+                                           &k.com_position, &k.com_velocity, &k.com_acceleration, &k.angular_velocity,
+                                           &k.angular_acceleration};
+                                       std::array<rpr::Matrix3d, 5> out;
+                                       for (int f = 0; f < 5; ++f)
+                                         for (int link = 0; link < 3; ++link)
+                                           out[f].row(link) = (*fields[f])[link].transpose();
+                                       return out;
+                                     });
+        const nb::object fields = nb::module_::import_("numpy").attr("moveaxis")(nb::cast(all), -3, 0);
         const char* names[5] = {"com_position", "com_velocity", "com_acceleration", "angular_velocity",
                                 "angular_acceleration"};
-        for (int f = 0; f < 5; ++f) d[names[f]] = out[f].array;
+        Dict d;
+        for (int f = 0; f < 5; ++f) d[names[f]] = fields[nb::int_(f)].attr("copy")();
         return d;
       },
       "model"_a, "q"_a, "qd"_a, "qdd"_a, "threads"_a = 1,
@@ -137,12 +119,9 @@ void bind_kinematics(nb::module_& m) {
       "angular_acceleration, each of shape (3, 3) or (N, 3, 3): [..., i, :] belongs to link i+1.\n");
   m.def(
       "gripper_jacobian",
-      [](const PyModel& model, const ArrayLike& q_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q");
-        const States s = join_states({{"q", &q}});
-        return evaluate(model, s, {6, 3}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          store(rpr::gripper_jacobian(mdl, q.vector3(i)), out);
-        });
+      [](const PyModel& model, const ArrayLike& q, int threads) {
+        return map_states(model, {{"q", q}}, {6, 3}, threads,
+                          [](const auto& mdl, const Vector3d& x) { return rpr::gripper_jacobian(mdl, x); });
       },
       "model"_a, "q"_a, "threads"_a = 1,
       "The geometric Jacobian of the gripper point O3 in the base frame, rows [linear velocity; angular velocity]: "
@@ -150,12 +129,10 @@ void bind_kinematics(nb::module_& m) {
       "Args:\n" RPR_PY_ARGS_MODEL RPR_PY_ARGS_Q RPR_PY_ARGS_THREADS "\nReturns:\n    J, shape (6, 3) or (N, 6, 3).\n");
   m.def(
       "gripper_velocity",
-      [](const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd");
-        const States s = join_states({{"q", &q}, {"qd", &qd}});
-        return evaluate(model, s, {6}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          store(rpr::gripper_velocity(mdl, q.vector3(i), qd.vector3(i)), out);
-        });
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, int threads) {
+        return map_states(
+            model, {{"q", q}, {"qd", qd}}, {6}, threads,
+            [](const auto& mdl, const Vector3d& x, const Vector3d& v) { return rpr::gripper_velocity(mdl, x, v); });
       },
       "model"_a, "q"_a, "qd"_a, "threads"_a = 1,
       "The gripper twist (linear velocity of O3; angular velocity), base frame: J(q) qd (rpr::gripper_velocity).\n\n"
@@ -163,12 +140,11 @@ void bind_kinematics(nb::module_& m) {
       "\nReturns:\n    shape (6,) or (N, 6).\n");
   m.def(
       "gripper_jacobian_dot_times_qd",
-      [](const PyModel& model, const ArrayLike& q_arg, const ArrayLike& qd_arg, int threads) {
-        VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd");
-        const States s = join_states({{"q", &q}, {"qd", &qd}});
-        return evaluate(model, s, {6}, threads, [&](const auto& mdl, std::size_t i, double* out) {
-          store(rpr::gripper_jacobian_dot_times_qd(mdl, q.vector3(i), qd.vector3(i)), out);
-        });
+      [](const PyModel& model, const ArrayLike& q, const ArrayLike& qd, int threads) {
+        return map_states(model, {{"q", q}, {"qd", qd}}, {6}, threads,
+                          [](const auto& mdl, const Vector3d& x, const Vector3d& v) {
+                            return rpr::gripper_jacobian_dot_times_qd(mdl, x, v);
+                          });
       },
       "model"_a, "q"_a, "qd"_a, "threads"_a = 1,
       "The velocity-product part of the gripper acceleration, Jdot(q, qd) qd, so that the gripper acceleration is "

@@ -86,21 +86,14 @@ PySimulationResult to_python(const rpr::SimulationResult& r) {
 
 const char* cause_name(rpr::SimulationError::Cause c) {
   using Cause = rpr::SimulationError::Cause;
-  switch (c) {
-    case Cause::solver:
-      return "solver";
-    case Cause::too_much_work:
-      return "too_much_work";
-    case Cause::motor_callback_threw:
-      return "motor_callback_threw";
-    case Cause::motor_callback_non_finite:
-      return "motor_callback_non_finite";
-    case Cause::step_callback_threw:
-      return "step_callback_threw";
-    case Cause::non_finite_state:
-      return "non_finite_state";
-  }
-  return "";
+  static constexpr std::pair<Cause, const char*> names[] = {
+      {Cause::solver, "solver"},
+      {Cause::too_much_work, "too_much_work"},
+      {Cause::motor_callback_threw, "motor_callback_threw"},
+      {Cause::motor_callback_non_finite, "motor_callback_non_finite"},
+      {Cause::step_callback_threw, "step_callback_threw"},
+      {Cause::non_finite_state, "non_finite_state"}};
+  return name_of(c, names);
 }
 
 /// Raises rpr.SimulationError for \p e (with the partial result); an exception of the motor-torque function itself

@@ -65,10 +65,11 @@ std::vector<double> number_list(const ArrayLike& arg, const char* name) {
   return out;
 }
 
-States join_states(std::initializer_list<std::pair<const char*, VectorArray*>> arguments) {
+States join_states(const std::pair<const char*, VectorArray*>* arguments, std::size_t count) {
   States s;
   const char* first_batch = nullptr;
-  for (const auto& [name, v] : arguments) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& [name, v] = arguments[k];
     if (!v->batch) continue;
     if (first_batch == nullptr) {
       first_batch = name;
@@ -78,10 +79,8 @@ States join_states(std::initializer_list<std::pair<const char*, VectorArray*>> a
                                 std::to_string(v->size) + " states, " + first_batch + " has " + std::to_string(s.size));
     }
   }
-  for (const auto& argument : arguments) {
-    VectorArray& v = *argument.second;
-    if (!v.batch) v.state_stride = 0;  // one state for all
-  }
+  for (std::size_t k = 0; k < count; ++k)
+    if (!arguments[k].second->batch) arguments[k].second->state_stride = 0;  // one state for all
   return s;
 }
 
@@ -130,31 +129,23 @@ void raise_error(const char* name, const char* what, const char* extra = nullptr
 }  // namespace
 
 const char* ik_status_name(rpr::IkStatus s) {
-  switch (s) {
-    case rpr::IkStatus::ok:
-      return "ok";
-    case rpr::IkStatus::singular_axis:
-      return "singular_axis";
-    case rpr::IkStatus::out_of_reach:
-      return "out_of_reach";
-    case rpr::IkStatus::outside_joint_limits:
-      return "outside_joint_limits";
-  }
-  return "";
+  using rpr::IkStatus;
+  static constexpr std::pair<IkStatus, const char*> names[] = {
+      {IkStatus::ok, "ok"},
+      {IkStatus::singular_axis, "singular_axis"},
+      {IkStatus::out_of_reach, "out_of_reach"},
+      {IkStatus::outside_joint_limits, "outside_joint_limits"}};
+  return name_of(s, names);
 }
 
 const char* singularity_name(rpr::Singularity s) {
-  switch (s) {
-    case rpr::Singularity::none:
-      return "none";
-    case rpr::Singularity::gripper_on_joint1_axis:
-      return "gripper_on_joint1_axis";
-    case rpr::Singularity::link3_along_slide:
-      return "link3_along_slide";
-    case rpr::Singularity::elbow_stretched_or_folded:
-      return "elbow_stretched_or_folded";
-  }
-  return "";
+  using rpr::Singularity;
+  static constexpr std::pair<Singularity, const char*> names[] = {
+      {Singularity::none, "none"},
+      {Singularity::gripper_on_joint1_axis, "gripper_on_joint1_axis"},
+      {Singularity::link3_along_slide, "link3_along_slide"},
+      {Singularity::elbow_stretched_or_folded, "elbow_stretched_or_folded"}};
+  return name_of(s, names);
 }
 
 void raise_parameter_error(const std::string& message, const std::string& field) {

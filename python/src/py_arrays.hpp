@@ -6,11 +6,13 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 
+#include <array>
 #include <cstddef>
 #include <exception>
 #include <initializer_list>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rpr/rpr.hpp"
@@ -89,7 +91,10 @@ struct States {
 
 /// \brief The states of several arguments together: all (K,), or (N, K) with one N, where a (K,) argument stands for
 /// all N states. A different N throws rpr::ParameterError naming the argument, e.g. "qd: 5 states, q has 4".
-States join_states(std::initializer_list<std::pair<const char*, VectorArray*>> arguments);
+States join_states(const std::pair<const char*, VectorArray*>* arguments, std::size_t count);
+inline States join_states(std::initializer_list<std::pair<const char*, VectorArray*>> arguments) {
+  return join_states(arguments.begin(), arguments.size());
+}
 
 /// \brief A new C-ordered float64 array: shape (size, dims...) for a batch, (dims...) for one state.
 struct Output {
@@ -98,10 +103,22 @@ struct Output {
 };
 Output new_output(const States& states, std::initializer_list<std::size_t> dims);
 
-/// \brief Writes \p m to \p out row by row (C order).
+/// \brief Writes \p m to \p out row by row (C order); a vector as one row.
 template <typename Derived> void store(const Eigen::MatrixBase<Derived>& m, double* out) {
+  if (m.cols() == 1) {
+    for (Eigen::Index r = 0; r < m.rows(); ++r) *out++ = m(r, 0);
+    return;
+  }
   for (Eigen::Index r = 0; r < m.rows(); ++r)
     for (Eigen::Index c = 0; c < m.cols(); ++c) *out++ = m(r, c);
+}
+inline void store(double x, double* out) { *out = x; }
+/// \brief Writes the matrices of \p a one after the other.
+template <typename M, std::size_t K> void store(const std::array<M, K>& a, double* out) {
+  for (const M& m : a) {
+    store(m, out);
+    out += m.size();
+  }
 }
 
 /// \brief Calls \p f(i) for every state i < size with the GIL released, the states split over \p threads threads

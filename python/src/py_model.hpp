@@ -5,6 +5,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/variant.h>
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -55,6 +56,13 @@ rpr::FrictionSign friction_sign(const std::string& name);
 /// \brief The number of threads asked for: n >= 1, or 0 for one per core.
 unsigned thread_count(int threads);
 
+/// \brief The name of \p value in \p table (values and their names), "" where it has none.
+template <typename E, std::size_t K> const char* name_of(E value, const std::pair<E, const char*> (&table)[K]) {
+  for (const auto& entry : table)
+    if (entry.first == value) return entry.second;
+  return "";
+}
+
 /// \brief The Python names of the library's enumerations: "out_of_reach", "link3_along_slide", ...
 const char* ik_status_name(rpr::IkStatus s);
 const char* singularity_name(rpr::Singularity s);
@@ -76,6 +84,48 @@ Array evaluate(const PyModel& model, const States& states, std::initializer_list
     for_each_state(states.size, n_threads, [&](std::size_t i) { f(m, i, out.data + i * width); });
   });
   return out.array;
+}
+
+/// \brief A state argument and its name, for map_states.
+struct Arg {
+  const char* name;
+  const ArrayLike& value;
+};
+
+/// \brief The K state arguments of one call, read and joined (vector_array, join_states).
+template <std::size_t K> struct StateArgs {
+  std::array<VectorArray, K> arrays;
+  States states;
+
+  explicit StateArgs(const Arg (&args)[K]) {
+    std::array<std::pair<const char*, VectorArray*>, K> named;
+    for (std::size_t k = 0; k < K; ++k) {
+      arrays[k] = vector_array(args[k].value, args[k].name);
+      named[k] = {args[k].name, &arrays[k]};
+    }
+    states = join_states(named.data(), K);
+  }
+
+  /// \brief f(model, argument 1 of state i, ..., argument K of state i).
+  template <typename F, typename M> decltype(auto) apply(const F& f, const M& model, std::size_t i) const {
+    return apply(f, model, i, std::make_index_sequence<K>{});
+  }
+
+ private:
+  template <typename F, typename M, std::size_t... J>
+  decltype(auto) apply(const F& f, const M& model, std::size_t i, std::index_sequence<J...>) const {
+    return f(model, arrays[J].vector3(i)...);
+  }
+};
+
+/// \brief f(model, x_1, ..., x_K) for every state of the arguments \p args (3-vectors), stored as a result of shape
+/// (states..., dims...): the form of every function of the states with one result.
+template <std::size_t K, typename F>
+Array map_states(const PyModel& model, const Arg (&args)[K], std::initializer_list<std::size_t> dims, int threads,
+                 const F& f) {
+  const StateArgs<K> a(args);
+  return evaluate(model, a.states, dims, threads,
+                  [&](const auto& m, std::size_t i, double* out) { store(a.apply(f, m, i), out); });
 }
 
 /// \brief A float for one state, the array of shape (N,) for a batch: the result of a scalar function.

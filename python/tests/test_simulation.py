@@ -20,6 +20,14 @@ def frictionless(scheme):
     return rpr.Model.from_json(d)
 
 
+def slide_acceleration(m):
+    """The free fall of scheme 2's vertical slide, rotor inertia included: a = g m / (m + I_rho2 n2^2)."""
+    d = m.to_dict()
+    mass = d["links"][1]["mass"] + d["links"][2]["mass"] + d["payload"]["mass"]
+    n2, rotor = d["drives"][1]["gear_ratio"], d["drives"][1]["rotor_inertia"]
+    return 9.81 * mass / (mass + rotor * n2 * n2)
+
+
 def total_energy(m, q, qd):
     return rpr.kinetic_energy(m, q, qd) + rpr.potential_energy(m, q)
 
@@ -40,10 +48,7 @@ def test_without_torque_and_friction_the_energy_is_conserved(scheme):
 
 def test_scheme_2_slide_falls_with_the_analytic_acceleration():
     m = frictionless(2)
-    d = m.to_dict()
-    mass = d["links"][1]["mass"] + d["links"][2]["mass"] + d["payload"]["mass"]
-    n2, rotor = d["drives"][1]["gear_ratio"], d["drives"][1]["rotor_inertia"]
-    a = 9.81 * mass / (mass + rotor * n2 * n2)
+    a = slide_acceleration(m)
     for integrator in INTEGRATORS[:3]:
         r = rpr.simulate(m, Q0, QD0, 2.0, dt_out=0.05, integrator=integrator, fixed_step=1e-3)
         q2 = Q0[1] + QD0[1] * r.t - 0.5 * a * r.t ** 2
@@ -53,10 +58,7 @@ def test_scheme_2_slide_falls_with_the_analytic_acceleration():
 
 def test_an_end_stop_hit_is_located_at_its_analytic_time():
     m = frictionless(2)
-    d = m.to_dict()
-    mass = d["links"][1]["mass"] + d["links"][2]["mass"] + d["payload"]["mass"]
-    n2, rotor = d["drives"][1]["gear_ratio"], d["drives"][1]["rotor_inertia"]
-    a = 9.81 * mass / (mass + rotor * n2 * n2)
+    a = slide_acceleration(m)
     lower, q20, v0 = -0.3, 0.1, 0.2
     t_hit = (v0 + np.sqrt(v0 * v0 + 2 * a * (q20 - lower))) / a
     limits = [[-np.inf, np.inf], [lower, 1.0], [-np.inf, np.inf]]
