@@ -166,3 +166,15 @@ def test_non_finite_inputs_give_non_finite_outputs():
     q[3, 2] = np.nan
     tau = rpr.inverse_dynamics(m, q, qd, qdd)
     assert np.any(np.isnan(tau[3])) and np.all(np.isfinite(np.delete(tau, 3, axis=0)))
+
+
+def test_batches_are_the_library_batch_results_to_the_bit(example):
+    """The batch path reads NumPy's (N, 3) arrays in place with the kernels of rpr::inverse_dynamics_batch: the same
+    numbers as that function on the states as structure of arrays (for the tilted gravity of the fixture and for
+    vertical gravity, where the kernels skip q1)."""
+    q, qd, qdd = random_states(1001, seed=example.scheme)
+    soa = [np.ascontiguousarray(x.T) for x in (q, qd, qdd)]
+    for model in (example, rpr.Model.example(example.scheme)):
+        for friction in ("exact", "smooth"):
+            _, tau = rpr._rpr._time_inverse_dynamics_batch(model, *soa, repeats=1, friction=friction)
+            assert np.array_equal(rpr.inverse_dynamics(model, q, qd, qdd, friction=friction), tau.T)
