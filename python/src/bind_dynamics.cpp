@@ -26,12 +26,15 @@ using namespace nb::literals;
 using rpr::detail::BatchMap;
 using rpr::simd::Lanes;
 
-/// Entry \p j of the kWidth states from \p i on of a strided argument, as lanes (Eigen's strided packet loads).
-EIGEN_ALWAYS_INLINE Lanes gather(const VectorArray& v, std::size_t i, int j) {
-  const double* p = v.data + static_cast<std::ptrdiff_t>(i) * v.state_stride + j * v.entry_stride;
+/// Entry \p j of the kWidth states from \p i on of a strided argument, as lanes (Eigen's strided packet loads). With
+/// \p COrder the argument is a C-ordered (N, 3) array and its strides are constants, which makes the loads cheaper
+/// (the stride of a gather is then known to the compiler: measured 10-25 % of the whole batch with AVX-512).
+template <bool COrder> EIGEN_ALWAYS_INLINE Lanes gather(const VectorArray& v, std::size_t i, int j) {
+  const std::ptrdiff_t state = COrder ? 3 : v.state_stride, entry = COrder ? 1 : v.entry_stride;
+  const double* p = v.data + static_cast<std::ptrdiff_t>(i) * state + j * entry;
   Lanes l;
   for (int k = 0; k < Lanes::P; ++k)
-    l.v[k] = Eigen::internal::pgather<double, rpr::simd::Packet>(p + k * Lanes::S * v.state_stride, v.state_stride);
+    l.v[k] = Eigen::internal::pgather<double, rpr::simd::Packet>(p + k * Lanes::S * state, state);
   return l;
 }
 
@@ -46,7 +49,7 @@ EIGEN_ALWAYS_INLINE void scatter(const Lanes& l, double* out, std::size_t i, int
 /// packet loads, into a C-ordered (N, 3) result. rpr::inverse_dynamics_batch reads structure of arrays only: a NumPy
 /// (N, 3) array in C order would have to be copied into that layout first, which costs about a third of the time of
 /// the whole batch; read in place, it costs a few per cent.
-template <typename Kernel>
+template <bool COrder, typename Kernel>
 void run_packets(const VectorArray* const (&in)[3], double* out, std::size_t begin, std::size_t end,
                  const Kernel& kernel) {
   constexpr std::size_t W = rpr::simd::kWidth;
@@ -54,7 +57,7 @@ void run_packets(const VectorArray* const (&in)[3], double* out, std::size_t beg
   std::size_t i = begin;
   for (; i + W <= end; i += W) {
     for (int a = 0; a < 3; ++a)
-      for (int j = 0; j < 3; ++j) x[a](j) = gather(*in[a], i, j);
+      for (int j = 0; j < 3; ++j) x[a](j) = gather<COrder>(*in[a], i, j);
     kernel(x[0], x[1], x[2], y);
     for (int j = 0; j < 3; ++j) scatter(y(j), out, i, j);
   }
@@ -79,9 +82,13 @@ template <BatchMap Map, int N>
 void dynamics_batch(const rpr::Model<double, N>& model, const VectorArray* const (&in)[3], double* out,
                     std::size_t size, rpr::FrictionSign friction, unsigned threads) {
   const rpr::detail::LaneModel<N> lanes(model);
+  bool c_order = true;
+  for (const VectorArray* v : in) c_order = c_order && v->state_stride == 3 && v->entry_stride == 1;
   const auto run = [&](auto mode, auto vertical) {
     const rpr::detail::LaneKernel<Map, N, decltype(mode), decltype(vertical)::value> kernel{lanes};
-    rpr::detail::run_chunks(size, threads, [&](std::size_t b, std::size_t e) { run_packets(in, out, b, e, kernel); });
+    rpr::detail::run_chunks(size, threads, [&](std::size_t b, std::size_t e) {
+      c_order ? run_packets<true>(in, out, b, e, kernel) : run_packets<false>(in, out, b, e, kernel);
+    });
   };
   const auto with_friction = [&](auto vertical) {
     if (friction == rpr::FrictionSign::smooth)

@@ -12,7 +12,7 @@ N = 37  # not a multiple of the batch code's packet width
 
 def single_and_batch_cases():
     """(name, function of (model, q, qd, qdd) for one state or a batch): every function of the states."""
-    tau = lambda m, q: rpr.inverse_dynamics(m, q, 0.5 * q, -q)  # noqa: E731
+    tau = lambda m, q: np.asarray(q) * [30.0, 400.0, -8.0]  # noqa: E731  (the same for one state and a batch)
     return [
         ("inverse_dynamics", lambda m, q, qd, qdd: rpr.inverse_dynamics(m, q, qd, qdd)),
         ("inverse_dynamics smooth", lambda m, q, qd, qdd: rpr.inverse_dynamics(m, q, qd, qdd, friction="smooth")),
