@@ -23,12 +23,11 @@
 
 #include <array>
 #include <cmath>
+#include <pinocchio/config.hpp>
 #include <stdexcept>
 #include <string>
 
 #include "model_frames.hpp"
-
-#include <pinocchio/config.hpp>
 #if PINOCCHIO_MAJOR_VERSION >= 4
 #include <pinocchio/multibody.hpp>
 #else
@@ -38,22 +37,20 @@
 namespace rpr_bench {
 
 /// Constant parts C_1, C_2, C_3 of the A_i of docs/model.md (C_i = A_i at q_i = 0; bench/model_frames.hpp).
-inline std::array<pinocchio::SE3, 3> constant_parts(int scheme, const std::array<double, 3>& lengths)
-{
-    const std::array<Placement, 3> c = model_frames(scheme, lengths);
-    return {pinocchio::SE3(c[0].R, c[0].p), pinocchio::SE3(c[1].R, c[1].p), pinocchio::SE3(c[2].R, c[2].p)};
+inline std::array<pinocchio::SE3, 3> constant_parts(int scheme, const std::array<double, 3>& lengths) {
+  const std::array<Placement, 3> c = model_frames(scheme, lengths);
+  return {pinocchio::SE3(c[0].R, c[0].p), pinocchio::SE3(c[1].R, c[1].p), pinocchio::SE3(c[2].R, c[2].p)};
 }
 
 /// Spatial inertia of a body given in its own frame:
 /// b = {mass, com x, y, z (relative to the frame origin), Ixx, Iyy, Izz, Ixy, Ixz, Iyz (tensor entries
 /// about the COM, frame axes; tensor [[Ixx,Ixy,Ixz],[Ixy,Iyy,Iyz],[Ixz,Iyz,Izz]])}.
-inline pinocchio::Inertia body_inertia(const std::array<double, 10>& b)
-{
-    Eigen::Matrix3d I;
-    I << b[4], b[7], b[8], //
-        b[7], b[5], b[9],  //
-        b[8], b[9], b[6];
-    return pinocchio::Inertia(b[0], Eigen::Vector3d(b[1], b[2], b[3]), I);
+inline pinocchio::Inertia body_inertia(const std::array<double, 10>& b) {
+  Eigen::Matrix3d I;
+  I << b[4], b[7], b[8],  //
+      b[7], b[5], b[9],   //
+      b[8], b[9], b[6];
+  return pinocchio::Inertia(b[0], Eigen::Vector3d(b[1], b[2], b[3]), I);
 }
 
 /// Pinocchio model of one rpr model.
@@ -62,46 +59,44 @@ inline pinocchio::Inertia body_inertia(const std::array<double, 10>& b)
 inline pinocchio::Model build_pinocchio_model(int scheme, const std::array<double, 3>& lengths,
                                               const std::array<double, 3>& gravity,
                                               const std::array<std::array<double, 10>, 4>& bodies,
-                                              const std::array<double, 3>& armature)
-{
-    const std::array<pinocchio::SE3, 3> C = constant_parts(scheme, lengths);
-    pinocchio::Model model;
-    model.name = "rpr_scheme" + std::to_string(scheme);
+                                              const std::array<double, 3>& armature) {
+  const std::array<pinocchio::SE3, 3> C = constant_parts(scheme, lengths);
+  pinocchio::Model model;
+  model.name = "rpr_scheme" + std::to_string(scheme);
 
-    pinocchio::JointIndex parent = 0;
-    pinocchio::FrameIndex parent_frame = 0; // "universe"
-    pinocchio::SE3 placement = pinocchio::SE3::Identity();
-    for (int i = 0; i < 3; ++i) {
-        const std::string jname = "joint" + std::to_string(i + 1);
-        pinocchio::JointIndex jid;
-        if (i == 1)
-            jid = model.addJoint(parent, pinocchio::JointModelPZ(), placement, jname);
-        else
-            jid = model.addJoint(parent, pinocchio::JointModelRZ(), placement, jname);
-        pinocchio::Inertia Y = body_inertia(bodies[i]);
-        if (i == 2) Y += body_inertia(bodies[3]); // payload: rigid body fixed in frame 3
-        model.appendBodyToJoint(jid, Y, C[i]);
-        parent_frame = model.addBodyFrame("link" + std::to_string(i + 1), jid, C[i], static_cast<int>(parent_frame));
-        parent = jid;
-        placement = C[i];
-    }
-    model.addFrame(pinocchio::Frame("gripper", parent, parent_frame, C[2], pinocchio::OP_FRAME));
-    model.gravity.linear(Eigen::Vector3d(gravity[0], gravity[1], gravity[2]));
-    model.armature = Eigen::Vector3d(armature[0], armature[1], armature[2]);
-    return model;
+  pinocchio::JointIndex parent = 0;
+  pinocchio::FrameIndex parent_frame = 0;  // "universe"
+  pinocchio::SE3 placement = pinocchio::SE3::Identity();
+  for (int i = 0; i < 3; ++i) {
+    const std::string jname = "joint" + std::to_string(i + 1);
+    pinocchio::JointIndex jid;
+    if (i == 1)
+      jid = model.addJoint(parent, pinocchio::JointModelPZ(), placement, jname);
+    else
+      jid = model.addJoint(parent, pinocchio::JointModelRZ(), placement, jname);
+    pinocchio::Inertia Y = body_inertia(bodies[i]);
+    if (i == 2) Y += body_inertia(bodies[3]);  // payload: rigid body fixed in frame 3
+    model.appendBodyToJoint(jid, Y, C[i]);
+    parent_frame = model.addBodyFrame("link" + std::to_string(i + 1), jid, C[i], static_cast<int>(parent_frame));
+    parent = jid;
+    placement = C[i];
+  }
+  model.addFrame(pinocchio::Frame("gripper", parent, parent_frame, C[2], pinocchio::OP_FRAME));
+  model.gravity.linear(Eigen::Vector3d(gravity[0], gravity[1], gravity[2]));
+  model.armature = Eigen::Vector3d(armature[0], armature[1], armature[2]);
+  return model;
 }
 
 /// The joint-side friction of docs/model.md, F_j = n_j^2 b_j qd_j + |n_j| tau_c_j sgn(qd_j), sgn exact (sgn 0 = 0).
 inline Eigen::Vector3d friction(const std::array<double, 3>& gear_ratio, const std::array<double, 3>& viscous,
-                                const std::array<double, 3>& coulomb, const Eigen::Vector3d& qd)
-{
-    Eigen::Vector3d F;
-    for (int j = 0; j < 3; ++j) {
-        const double n = gear_ratio[j];
-        const double sgn = qd[j] > 0 ? 1.0 : (qd[j] < 0 ? -1.0 : 0.0);
-        F[j] = n * n * viscous[j] * qd[j] + std::abs(n) * coulomb[j] * sgn;
-    }
-    return F;
+                                const std::array<double, 3>& coulomb, const Eigen::Vector3d& qd) {
+  Eigen::Vector3d F;
+  for (int j = 0; j < 3; ++j) {
+    const double n = gear_ratio[j];
+    const double sgn = qd[j] > 0 ? 1.0 : (qd[j] < 0 ? -1.0 : 0.0);
+    F[j] = n * n * viscous[j] * qd[j] + std::abs(n) * coulomb[j] * sgn;
+  }
+  return F;
 }
 
-} // namespace rpr_bench
+}  // namespace rpr_bench
