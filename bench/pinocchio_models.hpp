@@ -15,7 +15,8 @@
 // The payload (fixed in frame 3) is added to link 3's inertia. armature_j = I_rho_j * n_j^2
 // (reflected rotor inertia); Pinocchio >= 3 uses model.armature in crba, rnea, aba and
 // computeKineticEnergy. The friction F(qd) of docs/model.md is not part of the Pinocchio model: add
-// rpr_bench::friction() yourself (the python generator does the same).
+// rpr_bench::friction() yourself (the python generator does the same), and rpr_bench::friction_derivative() to
+// derivatives in qd.
 //
 // Header-only; depends on Pinocchio (>= 3; tested with 4.1.0 from PyPI), Eigen and bench/model_frames.hpp only.
 // Build hints: see tools/README.md.
@@ -97,6 +98,14 @@ inline Eigen::Vector3d friction(const std::array<double, 3>& gear_ratio, const s
     F[j] = n * n * viscous[j] * qd[j] + std::abs(n) * coulomb[j] * sgn;
   }
   return F;
+}
+
+/// The diagonal of dF/dqd of friction(): n_j^2 b_j. The exact sign contributes nothing (its derivative is taken as 0,
+/// also at qd_j = 0, where it jumps), as in rpr's derivatives with the exact sign.
+inline Eigen::Vector3d friction_derivative(const std::array<double, 3>& gear_ratio,
+                                           const std::array<double, 3>& viscous) {
+  return {gear_ratio[0] * gear_ratio[0] * viscous[0], gear_ratio[1] * gear_ratio[1] * viscous[1],
+          gear_ratio[2] * gear_ratio[2] * viscous[2]};
 }
 
 }  // namespace rpr_bench

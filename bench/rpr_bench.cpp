@@ -1,6 +1,6 @@
 // rpr_bench: per-call cost of rpr's dynamics on the realistic example models (rpr::example_parameters(N)), and,
-// when built with -DRPR_BENCH_PINOCCHIO=ON, of Pinocchio's RNEA, ABA and CRBA on identical models
-// (bench/pinocchio_bench.cpp), after a start-up check that both libraries give the same results.
+// when built with -DRPR_BENCH_PINOCCHIO=ON, of Pinocchio's RNEA, ABA, CRBA and the derivatives of RNEA and ABA on
+// identical models (bench/pinocchio_bench.cpp), after a start-up check that both libraries give the same results.
 //
 // Benchmarks (N = 1, 2, 3):
 //   rpr/inverse_dynamics/schemeN             inverse_dynamics(q, qd, qdd), friction included (exact sgn)
@@ -12,7 +12,10 @@
 //                                            three centres of mass, angular velocities and accelerations of the links
 //   rpr/inverse_dynamics_trajectory/schemeN  inverse dynamics along a 100 000-sample trajectory, keeping the peak
 //                                            and the sum of squares of every joint force (drive sizing); items = states
+//   rpr/inverse_dynamics_derivatives/schemeN inverse_dynamics_derivatives(q, qd, qdd): d tau/d q, d tau/d qd, M
+//   rpr/forward_dynamics_derivatives/schemeN forward_dynamics_derivatives(q, qd, tau): d qdd/d q, d qdd/d qd, M^-1
 //   pinocchio/{rnea,aba,crba}/schemeN        see bench/pinocchio_bench.cpp
+//   pinocchio/{rnea,aba}_derivatives/schemeN computeRNEADerivatives, computeABADerivatives; ditto
 //   rpr/batch_{inverse,forward}_dynamics/..., rpr/scalar_loop_{inverse,forward}_dynamics/...
 //                                            batches of 10 000 states against the per-state loop; items = states;
 //                                            see bench/batch_bench.cpp
@@ -121,6 +124,53 @@ template <typename A, typename B> double relative(const A& a, const B& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
 }
 
+#ifdef RPR_BENCH_PINOCCHIO
+/// Records one line of the start-up check in the run's context under \p key, or aborts the program if a difference
+/// exceeds the limit.
+void record_check(const std::string& key, int scheme, double worst, const char* line) {
+  if (!(worst <= 1e-9)) {
+    std::fprintf(stderr, "rpr_bench: rpr and Pinocchio disagree on scheme %d (%s, limit 1e-9): %s\n", scheme,
+                 key.c_str(), line);
+    std::exit(EXIT_FAILURE);
+  }
+  benchmark::AddCustomContext(key, line);
+}
+
+/// Start-up check: both libraries on every state of the table, the dynamics and their derivatives; each difference
+/// relative to the size of Pinocchio's result (max |a - b| / max |b|, one vector or matrix at a time).
+template <int N>
+void check_against_pinocchio(const rpr::Model<double, N>& m, const std::vector<State>& s,
+                             const rpr_bench::PinocchioCase& pin) {
+  const std::vector<rpr_bench::PinocchioResult> ref = rpr_bench::pinocchio_evaluate(pin);
+  double tau = 0, qdd = 0, M = 0;
+  double id_q = 0, id_qd = 0, id_qdd = 0, fd_q = 0, fd_qd = 0, fd_tau = 0;
+  for (std::size_t i = 0; i < kStates; ++i) {
+    const rpr_bench::PinocchioResult& r = ref[i];
+    tau = std::max(tau, relative(rpr::inverse_dynamics(m, s[i].q, s[i].qd, s[i].qdd), r.tau));
+    qdd = std::max(qdd, relative(rpr::forward_dynamics(m, s[i].q, s[i].qd, s[i].tau), r.qdd));
+    M = std::max(M, relative(rpr::mass_matrix(m, s[i].q), r.M));
+    const rpr::DynamicsDerivatives<double> id = rpr::inverse_dynamics_derivatives(m, s[i].q, s[i].qd, s[i].qdd);
+    id_q = std::max(id_q, relative(id.d_dq, r.dtau_dq));
+    id_qd = std::max(id_qd, relative(id.d_dqd, r.dtau_dqd));
+    id_qdd = std::max(id_qdd, relative(id.d_dthird, r.dtau_dqdd));
+    const rpr::DynamicsDerivatives<double> fd = rpr::forward_dynamics_derivatives(m, s[i].q, s[i].qd, s[i].tau);
+    fd_q = std::max(fd_q, relative(fd.d_dq, r.dqdd_dq));
+    fd_qd = std::max(fd_qd, relative(fd.d_dqd, r.dqdd_dqd));
+    fd_tau = std::max(fd_tau, relative(fd.d_dthird, r.dqdd_dtau));
+  }
+  char line[300];
+  std::snprintf(line, sizeof line, "max relative difference over %zu states: tau %.1e, qdd %.1e, M %.1e", kStates, tau,
+                qdd, M);
+  record_check("check_rpr_vs_pinocchio_scheme" + std::to_string(N), N, std::max({tau, qdd, M}), line);
+  std::snprintf(line, sizeof line,
+                "max relative difference over %zu states: d tau/d q %.1e, d tau/d qd %.1e, M %.1e; d qdd/d q %.1e, "
+                "d qdd/d qd %.1e, M^-1 %.1e",
+                kStates, id_q, id_qd, id_qdd, fd_q, fd_qd, fd_tau);
+  record_check("check_rpr_vs_pinocchio_derivatives_scheme" + std::to_string(N), N,
+               std::max({id_q, id_qd, id_qdd, fd_q, fd_qd, fd_tau}), line);
+}
+#endif
+
 template <int N> void register_scheme() {
   static const Case<N> c;  // lives as long as the benchmarks
   const auto& m = c.model;
@@ -128,24 +178,7 @@ template <int N> void register_scheme() {
   const std::string scheme = "/scheme" + std::to_string(N);
 #ifdef RPR_BENCH_PINOCCHIO
   const std::shared_ptr<rpr_bench::PinocchioCase> pin = rpr_bench::make_pinocchio_case(N, c.parameters, s);
-  {
-    // Start-up check: both libraries on every state of the table.
-    const std::vector<rpr_bench::PinocchioResult> ref = rpr_bench::pinocchio_evaluate(*pin);
-    double tau_err = 0, qdd_err = 0, m_err = 0;
-    for (std::size_t i = 0; i < kStates; ++i) {
-      tau_err = std::max(tau_err, relative(rpr::inverse_dynamics(m, s[i].q, s[i].qd, s[i].qdd), ref[i].tau));
-      qdd_err = std::max(qdd_err, relative(rpr::forward_dynamics(m, s[i].q, s[i].qd, s[i].tau), ref[i].qdd));
-      m_err = std::max(m_err, relative(rpr::mass_matrix(m, s[i].q), ref[i].M));
-    }
-    char line[200];
-    std::snprintf(line, sizeof line, "max relative difference over %zu states: tau %.1e, qdd %.1e, M %.1e", kStates,
-                  tau_err, qdd_err, m_err);
-    if (!(tau_err <= 1e-9 && qdd_err <= 1e-9 && m_err <= 1e-9)) {
-      std::fprintf(stderr, "rpr_bench: rpr and Pinocchio disagree on scheme %d (limit 1e-9): %s\n", N, line);
-      std::exit(EXIT_FAILURE);
-    }
-    benchmark::AddCustomContext("check_rpr_vs_pinocchio_scheme" + std::to_string(N), line);
-  }
+  check_against_pinocchio(m, s, *pin);
 #endif
   // Pairs that are compared run next to each other, so that a change of load on the machine affects both alike.
   add("rpr/inverse_dynamics" + scheme, s, [&m](const State& x) { return rpr::inverse_dynamics(m, x.q, x.qd, x.qdd); });
@@ -159,6 +192,16 @@ template <int N> void register_scheme() {
   add("rpr/mass_matrix" + scheme, s, [&m](const State& x) { return rpr::mass_matrix(m, x.q); });
 #ifdef RPR_BENCH_PINOCCHIO
   with_stats(rpr_bench::register_pinocchio_benchmark(pin, "crba"));
+#endif
+  add("rpr/inverse_dynamics_derivatives" + scheme, s,
+      [&m](const State& x) { return rpr::inverse_dynamics_derivatives(m, x.q, x.qd, x.qdd); });
+#ifdef RPR_BENCH_PINOCCHIO
+  with_stats(rpr_bench::register_pinocchio_benchmark(pin, "rnea_derivatives"));
+#endif
+  add("rpr/forward_dynamics_derivatives" + scheme, s,
+      [&m](const State& x) { return rpr::forward_dynamics_derivatives(m, x.q, x.qd, x.tau); });
+#ifdef RPR_BENCH_PINOCCHIO
+  with_stats(rpr_bench::register_pinocchio_benchmark(pin, "aba_derivatives"));
 #endif
   add("rpr/coriolis_matrix" + scheme, s, [&m](const State& x) { return rpr::coriolis_matrix(m, x.q, x.qd); });
   add("rpr/gravity" + scheme, s, [&m](const State& x) { return rpr::gravity_torque(m, x.q); });

@@ -25,8 +25,11 @@ COMPARISONS = (
     ("inverse_dynamics", "rnea", 20.0),
     ("forward_dynamics", "aba", 40.0),
     ("mass_matrix", "crba", 8.0),
+    ("inverse_dynamics_derivatives", "rnea_derivatives", 30.0),
+    ("forward_dynamics_derivatives", "aba_derivatives", 30.0),
 )
-RPR_ONLY = ("inverse_dynamics", "forward_dynamics", "mass_matrix", "coriolis_matrix", "gravity", "kinematics")
+RPR_ONLY = ("inverse_dynamics", "forward_dynamics", "mass_matrix", "coriolis_matrix", "gravity", "kinematics",
+            "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
 STAT_FUNCTIONS = {"median": statistics.median, "mean": statistics.mean, "min": min}
 
 
@@ -186,6 +189,12 @@ def free_motion_tables(t, extra):
     print()
 
 
+def pin_label(name):
+    """RNEA, ABA, CRBA; RNEA derivatives, ..."""
+    head, _, tail = name.partition("_")
+    return head.upper() + (" " + tail if tail else "")
+
+
 def fmt(ns):
     return f"{ns:.1f}" if ns < 1000 else f"{ns:.0f}"
 
@@ -223,7 +232,7 @@ def main():
                 if a is None or b is None:
                     continue
                 ratio = b[0] / a[0]
-                print(f"| {n} | {rpr_name} | {fmt(a[0])} | {pin_name.upper()} | {fmt(b[0])} | {ratio:.1f} | "
+                print(f"| {n} | {rpr_name} | {fmt(a[0])} | {pin_label(pin_name)} | {fmt(b[0])} | {ratio:.1f} | "
                       f"{goal:g} | {'yes' if ratio >= goal else 'no'} |")
         print()
 
