@@ -16,6 +16,7 @@ option(RPR_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in rpr's own ta
 option(RPR_SANITIZE "Build rpr's own targets with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RPR_BUILD_BENCH "Build the benchmark executable rpr_bench if Google Benchmark is found" ON)
 option(RPR_BENCH_PINOCCHIO "Also benchmark Pinocchio in rpr_bench (needs Pinocchio's CMake package; slow to compile)" OFF)
+option(RPR_BENCH_PINOCCHIO_CODEGEN "Also benchmark Pinocchio's generated code (CppADCodeGen) in rpr_bench (needs RPR_BENCH_PINOCCHIO; build with -j1)" OFF)
 option(RPR_BENCH_MUJOCO "Also benchmark MuJoCo's simulation in rpr_bench (needs PyPI's mujoco wheel; see docs/benchmarks.md)" OFF)
 option(RPR_NATIVE "Build rpr's benchmarks and examples with -march=native (the library itself never requires it)" OFF)
 

@@ -22,6 +22,33 @@ if(RPR_BENCH_PINOCCHIO)
   target_compile_definitions(rpr_bench PRIVATE RPR_BENCH_PINOCCHIO)
 endif()
 
+if(RPR_BENCH_PINOCCHIO_CODEGEN)
+  # Pinocchio's RNEA, ABA and CRBA generated with CppADCodeGen (PyPI: cmeel-cppad and cmeel-cppadcodegen next to pin;
+  # header-only, in the same prefix as Pinocchio). rpr_bench generates and compiles their C code at start-up with
+  # RPR_BENCH_CODEGEN_CC into bench/pinocchio_codegen/ of the build tree and loads it with dlopen.
+  # pinocchio_codegen_bench.cpp alone takes minutes and several GB of memory to compile: build with -j1.
+  if(NOT RPR_BENCH_PINOCCHIO)
+    message(FATAL_ERROR "RPR_BENCH_PINOCCHIO_CODEGEN needs RPR_BENCH_PINOCCHIO=ON")
+  endif()
+  find_path(RPR_CPPADCG_INCLUDE_DIR cppad/cg.hpp DOC "Directory holding CppADCodeGen's cppad/cg.hpp")
+  if(NOT RPR_CPPADCG_INCLUDE_DIR)
+    message(FATAL_ERROR "RPR_BENCH_PINOCCHIO_CODEGEN: no cppad/cg.hpp (pip install cmeel-cppad cmeel-cppadcodegen, "
+                        "-DCMAKE_PREFIX_PATH=$(python3 -m cmeel cmake)), or set RPR_CPPADCG_INCLUDE_DIR")
+  endif()
+  find_program(RPR_BENCH_CODEGEN_CC NAMES gcc DOC "C compiler for Pinocchio's generated code (Pinocchio's default: gcc)")
+  if(NOT RPR_BENCH_CODEGEN_CC)
+    message(FATAL_ERROR "RPR_BENCH_PINOCCHIO_CODEGEN: no gcc to compile the generated code (set RPR_BENCH_CODEGEN_CC)")
+  endif()
+  message(STATUS "rpr: rpr_bench compares with Pinocchio's generated code (CppADCodeGen in ${RPR_CPPADCG_INCLUDE_DIR}, "
+                 "compiled by ${RPR_BENCH_CODEGEN_CC})")
+  target_sources(rpr_bench PRIVATE pinocchio_codegen_bench.cpp)
+  set_source_files_properties(pinocchio_codegen_bench.cpp PROPERTIES COMPILE_DEFINITIONS
+    "RPR_BENCH_CODEGEN_DIR=\"${CMAKE_CURRENT_BINARY_DIR}/pinocchio_codegen\";RPR_BENCH_CODEGEN_CC=\"${RPR_BENCH_CODEGEN_CC}\"")
+  target_include_directories(rpr_bench SYSTEM PRIVATE "${RPR_CPPADCG_INCLUDE_DIR}")
+  target_link_libraries(rpr_bench PRIVATE ${CMAKE_DL_LIBS})
+  target_compile_definitions(rpr_bench PRIVATE RPR_BENCH_PINOCCHIO_CODEGEN)
+endif()
+
 # The simulation benchmarks (tracking and free motion) need rpr::simulation, i.e. SUNDIALS 6.
 if(TARGET rpr::simulation)
   target_sources(rpr_bench PRIVATE simulation_bench.cpp)

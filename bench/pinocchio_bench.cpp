@@ -22,22 +22,9 @@
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
-#include "pinocchio_models.hpp"
+#include "pinocchio_case.hpp"
 
 namespace rpr_bench {
-
-struct PinocchioCase {
-  int scheme;
-  pinocchio::Model model;
-  std::array<double, 3> gear_ratio, viscous, coulomb;
-  std::vector<State> states;
-
-  Eigen::Vector3d friction(const Eigen::Vector3d& qd) const {
-    return rpr_bench::friction(gear_ratio, viscous, coulomb, qd);
-  }
-  /// The diagonal of dF/dqd.
-  Eigen::Vector3d friction_derivative() const { return rpr_bench::friction_derivative(gear_ratio, viscous); }
-};
 
 namespace {
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against their speed goals; the
-batches against the per-state loop; the simulation benchmarks (tracking with friction) and the free motion side by
+"""Markdown tables from a rpr_bench run: ns per call, and the Pinocchio / rpr ratios against their speed goals (plain
+Pinocchio, and the code Pinocchio generates with CppADCodeGen); the batches against the per-state loop; the simulation benchmarks (tracking with friction) and the free motion side by
 side with MuJoCo against its goal.
 
     ./build/bench/rpr_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \\
@@ -27,6 +27,12 @@ COMPARISONS = (
     ("mass_matrix", "crba", 8.0),
     ("inverse_dynamics_derivatives", "rnea_derivatives", 30.0),
     ("forward_dynamics_derivatives", "aba_derivatives", 30.0),
+)
+# (rpr benchmark, generated Pinocchio benchmark pinocchio_codegen/..., goal for generated / rpr)
+CODEGEN_COMPARISONS = (
+    ("inverse_dynamics", "rnea", 2.0),
+    ("forward_dynamics", "aba", 2.0),
+    ("mass_matrix", "crba", 2.0),
 )
 RPR_ONLY = ("inverse_dynamics", "forward_dynamics", "mass_matrix", "coriolis_matrix", "gravity", "kinematics",
             "inverse_dynamics_derivatives", "forward_dynamics_derivatives")
@@ -213,7 +219,7 @@ def main():
 
     print(f"Statistic: {args.stat} of the repetitions, {args.time}; ns per call.\n")
     keys = ("date", "host_name", "num_cpus", "mhz_per_cpu", "load_avg", "load_average_at_start", "compiler",
-            "build_flags", "pinocchio_version", "mujoco_version", "library_build_type")
+            "build_flags", "pinocchio_version", "pinocchio_codegen_compiler", "mujoco_version", "library_build_type")
     for k in keys:
         if k in context:
             print(f"- {k}: {context[k]}")
@@ -233,6 +239,20 @@ def main():
                     continue
                 ratio = b[0] / a[0]
                 print(f"| {n} | {rpr_name} | {fmt(a[0])} | {pin_label(pin_name)} | {fmt(b[0])} | {ratio:.1f} | "
+                      f"{goal:g} | {'yes' if ratio >= goal else 'no'} |")
+        print()
+
+    if any(name.startswith("pinocchio_codegen/") for name in t):
+        print("Against Pinocchio's algorithms generated with CppADCodeGen (the generated C called directly):\n")
+        print("| scheme | rpr function | rpr [ns] | generated | generated [ns] | ratio | goal | met |")
+        print("|---|---|---:|---|---:|---:|---:|---|")
+        for rpr_name, gen_name, goal in CODEGEN_COMPARISONS:
+            for n in SCHEMES:
+                a, b = t.get(f"rpr/{rpr_name}/scheme{n}"), t.get(f"pinocchio_codegen/{gen_name}/scheme{n}")
+                if a is None or b is None:
+                    continue
+                ratio = b[0] / a[0]
+                print(f"| {n} | {rpr_name} | {fmt(a[0])} | {gen_name.upper()} | {fmt(b[0])} | {ratio:.2f} | "
                       f"{goal:g} | {'yes' if ratio >= goal else 'no'} |")
         print()
 
