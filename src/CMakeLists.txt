@@ -20,3 +20,5 @@ else()
 endif()
 
 install(TARGETS rpr_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plot script of the tool's CSV files (needs numpy and matplotlib when run, nothing at build time).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_csv.py DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME rpr-plot)

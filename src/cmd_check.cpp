@@ -35,12 +35,13 @@ nlohmann::ordered_json derived_figures(const ModelDescription& m) {
     return 0;
   });
   // The gripper's distance from joint 1's axis and its height: the links bound one of them (rpr::reach), the
-  // other is set by the slide, unbounded without joint limits ("slide").
+  // other is set by the slide. One type per field, as the Python package's reach(): the bounded coordinate's name,
+  // its interval and the interval's formulas.
   const rpr::Reach r = rpr::with_model(m.scheme, m.parameters, [](const auto& model) { return rpr::reach(model); });
-  const bool radius = r.bounded == rpr::Reach::Coordinate::radius;
   nlohmann::ordered_json reach;
-  reach["radius"] = radius ? range(r.lower, r.upper) : nlohmann::ordered_json("slide");
-  reach["height"] = radius ? nlohmann::ordered_json("slide") : range(r.lower, r.upper);
+  reach["bounded"] = r.bounded == rpr::Reach::Coordinate::radius ? "radius" : "height";
+  reach["range"] = range(r.lower, r.upper);
+  reach["formula"] = nlohmann::ordered_json::array({r.lower_formula, r.upper_formula});
   d["reach"] = reach;
   return d;
 }

@@ -1,11 +1,10 @@
 // rpr simulate: forward simulation (rpr::Simulator, SUNDIALS CVODE by default) from t = 0 under zero, constant,
 // tabulated (open-loop) or computed-torque motor torques (docs/tool.md, "rpr simulate").
-#include <rpr/simulation.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <rpr/simulation.hpp>
 #include <type_traits>
 
 #include "cli_common.hpp"
@@ -19,9 +18,10 @@ namespace {
 struct SimulateOptions {
   ModelChoice model;
   std::string q0, dq0, atol, torque, motor_csv, track, kp = "400,400,400", kd = "40,40,40", out;
-  std::string integrator = "cvode_bdf", friction = "smooth";
-  double duration = 0, rtol = 1e-8, dt_out = 0.01;
+  std::string controller_model, integrator = "cvode_bdf", friction = "smooth";
+  double duration = 0, rtol = 1e-8, dt_out = 0.01, control_rate = 0;
   CLI::Option* duration_option = nullptr;
+  CLI::Option* control_rate_option = nullptr;
   CLI::Option* kp_option = nullptr;
   CLI::Option* kd_option = nullptr;
 };
@@ -92,6 +92,30 @@ std::string partial_path(const std::string& out) {
   return out + ".partial.csv";
 }
 
+/// The samples of a run under sampled control (--control-rate): the controller sees the state at t_k = k / rate and
+/// its motor torques are held until t_{k+1} (zero-order hold, rpr::Simulator's start() and step()); a row is written
+/// every \p periods_per_row periods, at T, and at a stop.
+/// \return the final state's sample.
+template <class ModelT, class Control>
+rpr::Sample run_sampled_control(rpr::Simulator<ModelT>& sim, const rpr::Vector3d& q0, const rpr::Vector3d& qd0,
+                                double T, double rate, long periods_per_row, Control&& control, SampleWriter& writer) {
+  sim.start(0.0, q0, qd0);
+  const long periods = static_cast<long>(std::ceil(T * rate - 1e-9));
+  rpr::Sample s{0.0, q0, qd0, control(0.0, q0, qd0)};
+  writer.write(s);
+  for (long k = 0; k < periods; ++k) {
+    const double t_next = k + 1 == periods ? T : static_cast<double>(k + 1) / rate;
+    const rpr::StepStatus status = sim.step(t_next - sim.time(), s.motor_torque);
+    s.t = sim.time();
+    s.q = sim.q();
+    s.qd = sim.qd();
+    s.motor_torque = control(s.t, s.q, s.qd);
+    if (status == rpr::StepStatus::stopped || k + 1 == periods || (k + 1) % periods_per_row == 0) writer.write(s);
+    if (status == rpr::StepStatus::stopped) break;
+  }
+  return s;
+}
+
 rpr::Integrator integrator_of(const std::string& name) {
   if (name == "cvode_adams") return rpr::Integrator::cvode_adams;
   if (name == "rk4") return rpr::Integrator::rk4;
@@ -153,9 +177,29 @@ int run(const SimulateOptions& o) {
   const rpr::Vector3d kp = parse_triplet(o.kp, "--kp"), kd = parse_triplet(o.kd, "--kd");
   if (o.track.empty() && (o.kp_option->count() > 0 || o.kd_option->count() > 0))
     throw UsageError("--kp and --kd go with --track");
+  if (o.track.empty() && !o.controller_model.empty()) throw UsageError("--controller-model goes with --track");
+  long periods_per_row = 0;
+  if (o.control_rate_option->count() > 0) {
+    if (o.track.empty()) throw UsageError("--control-rate goes with --track");
+    require_positive_option(o.control_rate, "--control-rate");
+    require_option_in(o.control_rate, 0, 1e7, "--control-rate");
+    // Rows at control instants only: the state between two of them is not the controller's business.
+    const double per_row = o.dt_out * o.control_rate;
+    periods_per_row = std::lround(per_row);
+    if (periods_per_row < 1 || std::abs(per_row - static_cast<double>(periods_per_row)) > 1e-9 * per_row)
+      throw UsageError("--dt-out (" + format_g(o.dt_out) + " s) must be a whole number of control periods (1 / " +
+                       format_g(o.control_rate) + " Hz)");
+  }
   if (!o.model.given()) throw UsageError("--model FILE or --scheme N is required");
 
   const ModelDescription m = o.model.load();
+  std::optional<ModelDescription> belief;
+  if (!o.controller_model.empty()) {
+    belief = read_model_file(o.controller_model);
+    if (belief->scheme != m.scheme)
+      throw InputError(o.controller_model + ": scheme " + std::to_string(belief->scheme) +
+                       ": the controller's model must be of the plant's scheme " + std::to_string(m.scheme));
+  }
   double T = o.duration;
   rpr::Vector3d x0 = q0.value_or(rpr::Vector3d::Zero()), v0 = dq0.value_or(rpr::Vector3d::Zero());
   MotorTable table;
@@ -186,8 +230,10 @@ int run(const SimulateOptions& o) {
                              interpolate_linear(table.t, table.motor[2], t));
       };
     } else if (reference) {
+      // The controller's own model: the plant's, or what the controller believes it to be (--controller-model).
       const Reference* ref = reference.get();
-      const rpr::ComputedTorque<ModelT> controller(model, kp, kd, options.friction);
+      const rpr::ComputedTorque<ModelT> controller(belief ? ModelT(belief->parameters) : model, kp, kd,
+                                                   options.friction);
       motor = [controller, ref](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
         rpr::Vector3d r, rd, rdd;
         (*ref)(t, r, rd, rdd);
@@ -202,7 +248,13 @@ int run(const SimulateOptions& o) {
     sim.set_sample_callback([&writer](const rpr::Sample& s) { writer.write(s); });
     rpr::SimulationResult result;
     try {
-      sim.run(0.0, T, x0, v0, o.dt_out, motor, result);
+      if (periods_per_row > 0) {
+        const rpr::Sample last = run_sampled_control(sim, x0, v0, T, o.control_rate, periods_per_row, motor, writer);
+        result.t = last.t;
+        result.q = last.q;
+      } else {
+        sim.run(0.0, T, x0, v0, o.dt_out, motor, result);
+      }
     } catch (const rpr::SimulationError& e) {
       if (e.cause() == rpr::SimulationError::Cause::sample_callback_threw)
         std::rethrow_exception(e.callback_exception());
@@ -250,6 +302,14 @@ void add_simulate_command(CLI::App& app, Action& action) {
                   "qdd_ref + Kp e + Kd de))");
   opt->kp_option = cmd->add_option("--kp", opt->kp, "Position gains of --track a,b,c [1/s^2] (default 400,400,400)");
   opt->kd_option = cmd->add_option("--kd", opt->kd, "Velocity gains of --track a,b,c [1/s] (default 40,40,40)");
+  cmd->add_option("--controller-model", opt->controller_model,
+                  "With --track: the model file the controller computes with (what it believes the arm to be, e.g. "
+                  "a wrong payload); default the plant's own model");
+  opt->control_rate_option =
+      cmd->add_option("--control-rate", opt->control_rate,
+                      "With --track: sampled control at this rate [Hz]: the state sampled at t_k = k / rate, the "
+                      "torques held until the next sample (zero-order hold); --dt-out a whole number of periods. "
+                      "Default: continuous control");
   cmd->add_option("--integrator", opt->integrator,
                   "cvode_bdf (default), cvode_adams, dopri5, dop853, rk4 or semi_implicit_euler")
       ->check(CLI::IsMember({"cvode_bdf", "cvode_adams", "dopri5", "dop853", "rk4", "semi_implicit_euler"}));

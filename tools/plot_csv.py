@@ -3,11 +3,17 @@
 
     python3 tools/plot_csv.py traj.csv loads.csv -o loads.png [--title TEXT]
     python3 tools/plot_csv.py sim.csv -o sim.png
+    python3 tools/plot_csv.py sim.csv --overlay traj.csv -o tracking.png
+
+Installed with the tool as `rpr-plot` (bin/ next to `rpr`).
 
 Give one or more CSV files written by `rpr trajectory`, `rpr loads` or `rpr simulate`; their columns are taken by
 name (a later file's column of the same name is ignored). Panels, where the columns exist:
   revolute joints q1, q3 [rad] | slide q2 [m]
   motor torques motor1..3 [N m] | motor power power1..3 [W] (else joint velocities dq1..dq3)
+--overlay CSV draws the same columns of another file dashed over them, e.g. the reference trajectory under the
+simulated motion of `rpr simulate --track`, with the largest difference of each overlaid column in the legend (the
+overlay interpolated linearly at the other file's times), also printed.
 Needs numpy and matplotlib (pip install matplotlib); the build and the tests never need this script.
 """
 import argparse
@@ -20,7 +26,7 @@ def read(path):
     try:
         data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
     except (OSError, ValueError) as e:
-        sys.exit(f"{path}: {e}")
+        sys.exit(f"{path}: not a CSV file with a header line: {str(e).strip().splitlines()[0]}")
     if data.shape == ():
         data = data.reshape(1)
     return {name: data[name] for name in data.dtype.names}
@@ -31,6 +37,7 @@ def main():
     ap.add_argument("csv", nargs="+", help="CSV files of rpr trajectory, loads or simulate")
     ap.add_argument("-o", "--out", required=True, help="output PNG")
     ap.add_argument("--title", default=None, help="figure title")
+    ap.add_argument("--overlay", default=None, help="CSV whose columns are drawn dashed over the others'")
     args = ap.parse_args()
 
     import matplotlib
@@ -48,13 +55,33 @@ def main():
             if name != "t" and name not in series:
                 series[name] = (cols["t"], values)
 
+    overlay = {}
+    if args.overlay:
+        cols = read(args.overlay)
+        if "t" not in cols:
+            sys.exit(f"{args.overlay}: no column t")
+        overlay = {name: (cols["t"], v) for name, v in cols.items() if name != "t"}
+        if not any(name in series for name in overlay):
+            sys.exit(f"{args.overlay}: no column in common with {', '.join(args.csv)}")
+
+    differences = []
+
     def plot(ax, names, labels, ylabel, title):
         drawn = False
         for name, label in zip(names, labels):
             if name in series:
                 t, y = series[name]
-                ax.plot(t, y, label=label)
+                line = ax.plot(t, y, label=label)[0]
                 drawn = True
+                if name in overlay:
+                    to, yo = overlay[name]
+                    text = f"{label} ({args.overlay})"
+                    inside = (t >= to[0]) & (t <= to[-1])
+                    if np.any(inside):  # the overlay interpolated linearly at the plotted file's times
+                        d = np.max(np.abs(y[inside] - np.interp(t[inside], to, yo)))
+                        text += f", max diff {d:.3g}"
+                        differences.append(f"{name}: max difference {d:.6g}")
+                    ax.plot(to, yo, "--", color=line.get_color(), alpha=0.8, label=text)
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("t [s]")
         ax.set_ylabel(ylabel)
@@ -80,6 +107,8 @@ def main():
         fig.suptitle(args.title)
     fig.savefig(args.out, dpi=100)
     print(f"wrote {args.out}")
+    for line in differences:
+        print(f"overlay {args.overlay}: {line}")
 
 
 if __name__ == "__main__":

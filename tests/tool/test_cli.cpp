@@ -85,14 +85,18 @@ TEST_CASE("cli: check prints the model with its defaults and derived figures", "
   const json& m = doc["model"];
   CHECK(m["scheme"] == 2);
   CHECK(m["gravity"] == json::array({0.0, 0.0, -9.81}));
-  CHECK(m["payload"] == json::parse(R"({"mass": 0.0, "com": [0.0, 0.0, 0.0], "inertia": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]})"));
+  CHECK(m["payload"] ==
+        json::parse(R"({"mass": 0.0, "com": [0.0, 0.0, 0.0], "inertia": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]})"));
   for (int j = 0; j < 3; ++j)
-    CHECK(m["drives"][j] == json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0})"));
+    CHECK(m["drives"][j] ==
+          json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0})"));
   CHECK(m["friction_regularisation"] == 0.001);
   const json& d = doc["derived"];
   CHECK(d["total_mass"].get<double>() == Approx(19.0));
   CHECK(d["gripper_at_zero"] == json::array({0.0, 0.7, 0.0}));  // l2 + l3 along +y, at q2 = 0
-  CHECK(d["reach"]["radius"] == json::array({0.10000000000000003, 0.7}));
+  CHECK(d["reach"]["bounded"] == "radius");
+  CHECK(d["reach"]["range"] == json::array({0.10000000000000003, 0.7}));
+  CHECK(d["reach"]["formula"] == json::array({"|l2 - l3|", "l2 + l3"}));
   CHECK(d["mass_matrix_at_zero"].size() == 3);
 
   // --out writes the filled-in model, which reads back to the same model.
@@ -216,14 +220,18 @@ TEST_CASE("cli: a bad model file - exit 1 - one line naming file and field - no 
     return j.dump(2);
   };
   const std::vector<Case> cases = {
-      {"{\"scheme\": 1,\n \"lengths\": [1, 1, 1]\n", "invalid JSON: parse error at line 3, column 1: syntax error "
-                                                    "while parsing object - unexpected end of input; expected '}'"},
-      {"", "invalid JSON: parse error at line 1, column 1: syntax error while parsing value - unexpected end of input; "
-           "expected '[', '{', or a literal"},
+      {"{\"scheme\": 1,\n \"lengths\": [1, 1, 1]\n",
+       "invalid JSON: parse error at line 3, column 1: syntax error "
+       "while parsing object - unexpected end of input; expected '}'"},
+      {"",
+       "invalid JSON: parse error at line 1, column 1: syntax error while parsing value - unexpected end of input; "
+       "expected '[', '{', or a literal"},
       {with([](json& j) { j["payload"]["mas"] = 1; }), "payload.mas: unknown key (payload has mass, com, inertia)"},
       {with([](json& j) { j["links"][1]["mass"] = "heavy"; }),
        "links[1].mass: must be a number (got a string (\"heavy\"))"},
-      {with([](json& j) { j["links"][2]["com"] = {0, 0}; }),
+      {with([](json& j) {
+         j["links"][2]["com"] = {0, 0};
+       }),
        "links[2].com: must be an array of 3 numbers (got an array of 2 elements)"},
       {with([](json& j) { j["links"][1]["mass"] = -1; }), "links[1].mass: must be > 0 (got -1)"},
       {with([](json& j) { j["links"][0]["inertia"] = {1, 1, 3, 0, 0, 0}; }),
@@ -311,24 +319,31 @@ TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
       {"", "rpr: A subcommand is required (see rpr --help)"},
       {"frobnicate", "rpr: unknown command 'frobnicate' (the commands are: " RPR_COMMANDS ") (see rpr --help)"},
       {"loads --scheme 1", "rpr loads: --trajectory is required (see rpr loads --help)"},
-      {"loads --trajectory traj.csv --out loads.csv", "rpr loads: --model FILE or --scheme N is required (see rpr loads --help)"},
-      {"loads --scheme 4 --trajectory traj.csv", "rpr loads: --scheme: Value 4 not in range 1 to 3 (see rpr loads --help)"},
-      {"loads --scheme x --trajectory traj.csv", "rpr loads: --scheme: Value x not in range 1 to 3 (see rpr loads --help)"},
-      {"loads --model m.json --scheme 1 --trajectory traj.csv", "rpr loads: --model excludes --scheme (see rpr loads --help)"},
+      {"loads --trajectory traj.csv --out loads.csv",
+       "rpr loads: --model FILE or --scheme N is required (see rpr loads --help)"},
+      {"loads --scheme 4 --trajectory traj.csv",
+       "rpr loads: --scheme: Value 4 not in range 1 to 3 (see rpr loads --help)"},
+      {"loads --scheme x --trajectory traj.csv",
+       "rpr loads: --scheme: Value x not in range 1 to 3 (see rpr loads --help)"},
+      {"loads --model m.json --scheme 1 --trajectory traj.csv",
+       "rpr loads: --model excludes --scheme (see rpr loads --help)"},
       {"loads --scheme 1 --trajectory traj.csv --bogus",
        "rpr loads: The following argument was not expected: --bogus (see rpr loads --help)"},
       {"trajectory --from 0,0 --to 1,1,1 --duration 1 --out t.csv",
-       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory --help)"},
+       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory "
+       "--help)"},
       {"trajectory --from 0,a,0 --to 1,1,1 --duration 1 --out t.csv",
        "rpr trajectory: --from: value 2: not a number ('a') (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration -1 --out t.csv",
        "rpr trajectory: --duration: must be a number > 0 (got -1) (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --out t.csv",
-       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr trajectory --help)"},
+       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr "
+       "trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --profile cubic --out t.csv",
        "rpr trajectory: --profile: cubic not in {quintic,trapezoidal} (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to-xyz 1,1,1 --duration 1 --out t.csv",
-       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr trajectory --help)"},
+       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr "
+       "trajectory --help)"},
       {"trajectory --to 1,1,1 --duration 1 --out t.csv",
        "rpr trajectory: give one of --from (joints) or --from-xyz (gripper) (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --vmax 1,0,1 --out t.csv",
@@ -340,8 +355,9 @@ TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
 
 TEST_CASE("cli: impossible requests - exit 1 - no output", "[tool][cli]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_impossible");
-  expect_failure(dir, "trajectory --scheme 3 --from 0,0.5,0 --to-xyz 0,0.5,3 --duration 1 --out t.csv", 1,
-                 "--to-xyz: (0, 0.5, 3) is out of reach: its height 3 m must lie in [l1 - l3, l1 + l3] = [0.45, 1.15] m");
+  expect_failure(
+      dir, "trajectory --scheme 3 --from 0,0.5,0 --to-xyz 0,0.5,3 --duration 1 --out t.csv", 1,
+      "--to-xyz: (0, 0.5, 3) is out of reach: its height 3 m must lie in [l1 - l3, l1 + l3] = [0.45, 1.15] m");
   expect_failure(dir, "trajectory --from 0,0,0 --to 2,0,0 --duration 1 --vmax 1,1,1 --out t.csv", 1,
                  "--duration 1 s is too short for joint 1 (2 rad) within --vmax/--amax: it needs at least 3.75 s");
   expect_failure(dir, "trajectory --from 0,0,0 --to 0,0,0 --vmax 1,1,1 --out t.csv", 1,
@@ -384,7 +400,8 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
   RunResult r;
   expect_success(dir, "simulate " + minimal + " --duration 0.5 --out sim.csv", &r);
   const rpr_tool::CsvTable sim = rpr_tool::read_csv((dir / "sim.csv").string());
-  CHECK(sim.header == std::vector<std::string>{"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
+  CHECK(sim.header ==
+        std::vector<std::string>{"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
   REQUIRE(sim.rows.size() == 51);
   for (std::size_t k = 0; k < sim.rows.size(); ++k) {
     const double t = 0.01 * static_cast<double>(k);
@@ -410,7 +427,8 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
     }
   }
   // Constant torques are applied as given; --dt-out sets the rows.
-  expect_success(dir, "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
+  expect_success(dir,
+                 "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
   const rpr_tool::CsvTable c = rpr_tool::read_csv((dir / "c.csv").string());
   REQUIRE(c.rows.size() == 5);
   for (const auto& row : c.rows) {
@@ -422,7 +440,8 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
   CHECK(c.rows.back()[4] > 0);  // joint 1 accelerates in the direction of its torque
 }
 
-TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate reproduces the motion", "[tool][cli][simulate]") {
+TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate reproduces the motion",
+          "[tool][cli][simulate]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_round_trip");
   for (int scheme = 1; scheme <= 3; ++scheme) {
     for (bool frictionless : {true, false}) {
@@ -452,8 +471,9 @@ TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate repro
 
 TEST_CASE("cli: simulate --track follows a trajectory by computed torque", "[tool][cli][simulate]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_track");
-  expect_success(dir, "trajectory --from 0,0.4,0 --to 1,0.6,0.5 --profile trapezoidal --vmax 2,1,2 --amax 4,2,4 "
-                      "--dt 0.005 --out traj.csv");
+  expect_success(dir,
+                 "trajectory --from 0,0.4,0 --to 1,0.6,0.5 --profile trapezoidal --vmax 2,1,2 --amax 4,2,4 "
+                 "--dt 0.005 --out traj.csv");
   const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
   // Starting on the reference (the default): it stays on it.
   expect_success(dir, "simulate --scheme 1 --track traj.csv --dt-out 0.005 --out on.csv");
@@ -462,10 +482,74 @@ TEST_CASE("cli: simulate --track follows a trajectory by computed torque", "[too
   expect_success(dir, "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --duration 2 --out off.csv");
   const rpr_tool::CsvTable off = rpr_tool::read_csv((dir / "off.csv").string());
   CHECK(std::abs(off.rows[0][1] - 0.05) < 1e-15);
-  for (int j = 0; j < 3; ++j) CHECK(off.rows.back()[1 + static_cast<std::size_t>(j)] == Approx(traj.q.back()(j)).margin(1e-6));
+  for (int j = 0; j < 3; ++j)
+    CHECK(off.rows.back()[1 + static_cast<std::size_t>(j)] == Approx(traj.q.back()(j)).margin(1e-6));
   // Softer gains: still converges.
-  expect_success(dir, "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --kp 100,100,100 --kd 20,20,20 "
-                      "--duration 3 --out soft.csv");
+  expect_success(dir,
+                 "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --kp 100,100,100 --kd 20,20,20 "
+                 "--duration 3 --out soft.csv");
+}
+
+TEST_CASE("cli: simulate --track with the controller's own model and at a control rate", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_track_belief_rate");
+  expect_success(dir, "trajectory --scheme 3 --from 0,0.2,0 --to 1,0.5,0.8 --duration 1 --dt 0.001 --out traj.csv");
+  const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
+  const std::string exact = write_model(dir, 3, false);
+  json wrong = builtin_json(3);
+  wrong["payload"]["mass"] = 3.0 * wrong["payload"]["mass"].get<double>() + 0.5;  // the controller's wrong belief
+  write_file(dir / "wrong_payload.json", wrong.dump(2));
+  const auto error_of = [&](const std::string& file) {
+    return max_position_error(rpr_tool::read_csv((dir / file).string()), traj);
+  };
+
+  // The controller's model equal to the plant's: the same run, to the byte.
+  expect_success(dir, "simulate --model " + exact + " --track traj.csv --out plant.csv");
+  expect_success(dir,
+                 "simulate --model " + exact + " --track traj.csv --controller-model " + exact + " --out belief.csv");
+  CHECK(rpr_tool_test::read_file(dir / "plant.csv") == rpr_tool_test::read_file(dir / "belief.csv"));
+  CHECK(error_of("plant.csv") < 1e-8);
+  // A wrong payload in the controller's model: a tracking error that the feedback bounds.
+  expect_success(dir, "simulate --model " + exact + " --track traj.csv --controller-model wrong_payload.json " +
+                          "--out wrong.csv");
+  CHECK(error_of("wrong.csv") > 1e-3);
+  CHECK(error_of("wrong.csv") < 0.2);
+
+  // Sampled control: the rows at the control instants of --dt-out, the error of the held torques shrinking with the
+  // period toward the continuous controller's.
+  double previous = 1;
+  for (const char* rate : {"100", "1000", "10000"}) {
+    const std::string out = std::string("rate") + rate + ".csv";
+    expect_success(dir, "simulate --model " + exact + " --track traj.csv --control-rate " + rate + " --out " + out);
+    const rpr_tool::CsvTable table = rpr_tool::read_csv((dir / out).string());
+    CHECK(table.rows.size() == 101);
+    const double e = error_of(out);
+    INFO("rate " << rate << " Hz: error " << e);
+    CHECK(e < previous / 3);
+    CHECK(e > 10 * error_of("plant.csv"));
+    previous = e;
+  }
+  CHECK(previous < 1e-5);
+  // The same sampled control on an explicit integrator: the same motion to the integrators' accuracy.
+  expect_success(dir, "simulate --model " + exact +
+                          " --track traj.csv --control-rate 1000 --integrator dop853 "
+                          "--rtol 1e-10 --out rate1000_dop853.csv");
+  const rpr_tool::CsvTable a = rpr_tool::read_csv((dir / "rate1000.csv").string());
+  const rpr_tool::CsvTable b = rpr_tool::read_csv((dir / "rate1000_dop853.csv").string());
+  REQUIRE(a.rows.size() == b.rows.size());
+  for (std::size_t r = 0; r < a.rows.size(); ++r)
+    for (std::size_t c = 0; c < 4; ++c) CHECK(std::abs(a.rows[r][c] - b.rows[r][c]) < 1e-6);
+
+  const std::string see = " (see rpr simulate --help)";
+  expect_failure(dir, "simulate --scheme 3 --duration 1 --control-rate 100 --out s.csv", 2,
+                 "rpr simulate: --control-rate goes with --track" + see);
+  expect_failure(dir, "simulate --scheme 3 --duration 1 --controller-model " + exact + " --out s.csv", 2,
+                 "rpr simulate: --controller-model goes with --track" + see);
+  expect_failure(dir, "simulate --scheme 3 --track traj.csv --control-rate 30 --out s.csv", 2,
+                 "rpr simulate: --dt-out (0.01 s) must be a whole number of control periods (1 / 30 Hz)" + see);
+  expect_failure(dir, "simulate --scheme 3 --track traj.csv --control-rate 0 --out s.csv", 2,
+                 "rpr simulate: --control-rate: must be a number > 0 (got 0)" + see);
+  expect_failure(dir, "simulate --scheme 2 --track traj.csv --controller-model " + exact + " --out s.csv", 1,
+                 exact + ": scheme 3: the controller's model must be of the plant's scheme 2");
 }
 
 TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]") {
@@ -475,13 +559,16 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
   write_file(dir / "motors_bad.csv", "t,motor1,motor2,motor3\n0,0,0,0\n1,0,x,0\n");
   const std::string see = " (see rpr simulate --help)";
   const std::vector<std::pair<std::string, std::string>> usage = {
-      {"simulate --scheme 1 --out s.csv", "rpr simulate: --duration is required (it defaults to the file's last time "
-                                          "only with --motor-csv or --track)" + see},
+      {"simulate --scheme 1 --out s.csv",
+       "rpr simulate: --duration is required (it defaults to the file's last time "
+       "only with --motor-csv or --track)" +
+           see},
       {"simulate --scheme 1 --duration 1", "rpr simulate: --out is required" + see},
       {"simulate --scheme 1 --duration 1 --q0 1,2 --out s.csv",
        "rpr simulate: --q0: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '1,2')" + see},
       {"simulate --scheme 1 --duration 0 --out s.csv", "rpr simulate: --duration: must be a number > 0 (got 0)" + see},
-      {"simulate --scheme 1 --duration 1 --rtol 0 --out s.csv", "rpr simulate: --rtol: must be a number > 0 (got 0)" + see},
+      {"simulate --scheme 1 --duration 1 --rtol 0 --out s.csv",
+       "rpr simulate: --rtol: must be a number > 0 (got 0)" + see},
       {"simulate --scheme 1 --duration 1 --atol 1,1,1,1,1 --out s.csv",
        "rpr simulate: --atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got 5)" + see},
       {"simulate --scheme 1 --duration 1 --torque 1,1,1 --track traj.csv --out s.csv",
