@@ -125,25 +125,11 @@ EIGEN_ALWAYS_INLINE void sin_cos2(const double& a, const double& b, double& sa, 
 /// \brief sin and cos of one angle: sin_cos() for any scalar.
 template <typename Scalar> void sin_cos1(const Scalar& x, Scalar& s, Scalar& c) { sin_cos(x, s, c); }
 
-/// \brief sin and cos of one double angle through the fast path (its first lane), std::sin and std::cos for the
-/// angles the fast path does not take.
+/// \brief sin and cos of one double angle through the fast path: sin_cos2() with the angle in both lanes (the second
+/// lane's results are dead and not formed).
 EIGEN_ALWAYS_INLINE void sin_cos1(const double& x, double& s, double& c) {
-#if defined(__FAST_MATH__)
-  sin_cos(x, s, c);
-#else
-  if (!(std::abs(x) <= kFastTrigLimit)) {  // rare, or NaN
-    sin_cos_std(x, s, c);
-    return;
-  }
-  const Lanes2 v = {x, x};
-  Lanes2 fn, y0, y1, sy, cy;
-  reduce_pio2(v, fn, y0, y1);
-  fdlibm_sin_cos(y0, y1, sy, cy);
-  if (reduction_is_accurate(x, y0[0]))
-    apply_quadrant(fn[0], sy[0], cy[0], s, c);
-  else
-    sin_cos_std(x, s, c);
-#endif
+  double s_unused, c_unused;
+  sin_cos2(x, x, s, c, s_unused, c_unused);
 }
 
 }  // namespace detail
