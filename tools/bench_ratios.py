@@ -121,6 +121,7 @@ def simulation_tables(t, extra):
 
 
 BATCH_FUNCTIONS = ("inverse_dynamics", "inverse_dynamics_tilted", "forward_dynamics")
+BATCH_GOAL = 3.0  # batch / per-state loop in the default build (6 with -DRPR_NATIVE=ON on AVX-512)
 
 
 def batch_table(t):
@@ -134,17 +135,19 @@ def batch_table(t):
     if not rows:
         return
     print("Batches of 10 000 states against the per-state loop, million states per second.\n")
-    print("| scheme | function | per-state loop | batch | batch / loop |")
-    print("|---|---|---:|---:|---:|")
+    print("| scheme | function | per-state loop | batch | batch / loop | goal (default build) | met |")
+    print("|---|---|---:|---:|---:|---:|---|")
     for n, name, loop, batch in rows:
-        print(f"| {n} | {name} | {loop / 1e6:.1f} | {batch / 1e6:.1f} | {batch / loop:.2f} |")
+        print(f"| {n} | {name} | {loop / 1e6:.1f} | {batch / 1e6:.1f} | {batch / loop:.2f} | {BATCH_GOAL:g} | "
+              f"{'yes' if batch / loop >= BATCH_GOAL else 'no'} |")
     two = t.get("rpr/batch_inverse_dynamics_2threads/scheme1/real_time")
     if two and two[1]:
         print(f"\nTwo threads, inverse dynamics, scheme 1 (wall-clock): {two[1] / 1e6:.1f} million states per second.")
     print()
 
 
-FREE_GOAL = 10.0
+# MuJoCo RK4 / rpr's fastest, per final-state error.
+FREE_GOALS = {"1e-6": 20.0, "1e-10": 40.0}
 
 
 def free_motion_tables(t, extra):
@@ -173,17 +176,17 @@ def free_motion_tables(t, extra):
             em = extra.get(m, {})
             ratio = t[m][0] / t[r][0]
             print(f"| {n} | {err} | {em.get('steps', 0):.0f} | {em.get('error', float('nan')):.2e} | "
-                  f"{fmt_us(t[m][0])} | {cells} | {ratio:.1f} | {FREE_GOAL:g} | "
-                  f"{'yes' if ratio >= FREE_GOAL else 'no'} |")
+                  f"{fmt_us(t[m][0])} | {cells} | {ratio:.1f} | {FREE_GOALS[err]:g} | "
+                  f"{'yes' if ratio >= FREE_GOALS[err] else 'no'} |")
         else:
             print(f"| {n} | {err} | {cells} |")
     print()
     print("rpr's methods at their cheapest setting reaching e (us per simulation; the fastest is the one above):\n")
-    print("| scheme | e | RK4 | CVODE Adams | CVODE BDF |")
-    print("|---|---|---|---|---|")
+    print("| scheme | e | RK4 | Dormand-Prince 5(4) | Dormand-Prince 8(5,3) | CVODE Adams | CVODE BDF |")
+    print("|---|---|---|---|---|---|---|")
     for n, err, _, r in rows:
         cells = []
-        for method in ("rk4", "cvode_adams", "cvode_bdf"):
+        for method in ("rk4", "dopri5", "dop853", "cvode_adams", "cvode_bdf"):
             name = f"{r}/{method}"
             if name in t:
                 e = extra.get(name, {})

@@ -59,7 +59,7 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Eigen::Matr
   const auto& q = detail::vector3_arg<Scalar>(q_arg);
   const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   Scalar s, c;
-  detail::sin_cos1(q(2), s, c);
+  detail::sin_cos(q(2), s, c);
   const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), s, c);
   // p = 3: D3 qd = (v0, v1, v2); the (3,3) entry qd3 * 0 + v2 - v2 and the (3,2) entry qd3 d23 - d23 qd3 vanish.
   const Scalar v0 = e.d11 * qd(0) + e.d13 * qd(2), v1 = e.d23 * qd(2);
@@ -81,7 +81,7 @@ Vector3<Scalar> coriolis_vector(const Model<Scalar, N>& model, const Eigen::Matr
   const auto& q = detail::vector3_arg<Scalar>(q_arg);
   const auto& qd = detail::vector3_arg<Scalar>(qd_arg);
   Scalar s, c;
-  detail::sin_cos1(q(2), s, c);
+  detail::sin_cos(q(2), s, c);
   return detail::coriolis_vector<N>(detail::mass_matrix_entries(model, q(1), s, c), qd);
 }
 

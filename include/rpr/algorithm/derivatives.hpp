@@ -272,7 +272,7 @@ template <typename Scalar, int N, typename Q>
 Matrix3<Scalar> inverse_mass_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
   const auto& q = detail::vector3_arg<Scalar>(q_arg);
   Scalar s, c;
-  detail::sin_cos1(q(2), s, c);
+  detail::sin_cos(q(2), s, c);
   const detail::MassMatrixEntries<Scalar> e = detail::mass_matrix_entries(model, q(1), s, c);
   return inverse_symmetric3<Scheme<N>::has_m12, Scheme<N>::has_m23>(detail::upper_triangle(e));
 }

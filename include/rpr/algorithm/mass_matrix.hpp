@@ -148,7 +148,7 @@ template <typename Scalar, int N, typename Q>
 Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
   const auto& q = detail::vector3_arg<Scalar>(q_arg);
   Scalar s, c;
-  detail::sin_cos1(q(2), s, c);
+  detail::sin_cos(q(2), s, c);
   return detail::to_matrix(detail::mass_matrix_entries(model, q(1), s, c));
 }
 
@@ -156,7 +156,7 @@ template <typename Scalar, int N, typename Q>
 MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q_arg) {
   const auto& q = detail::vector3_arg<Scalar>(q_arg);
   Scalar s, c;
-  detail::sin_cos1(q(2), s, c);
+  detail::sin_cos(q(2), s, c);
   return detail::to_partials(detail::mass_matrix_entries(model, q(1), s, c));
 }
 

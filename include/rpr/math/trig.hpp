@@ -13,13 +13,14 @@
 /// which go to std::sin and std::cos: |x| > 2^19, NaN and infinities, and angles within |x| 2^-15 of a non-zero
 /// multiple of pi/2 (there the two-part reduction would lose digits to cancellation).
 ///
-/// One angle alone: sin_cos1() takes a double angle through the first lane of the same fast path, for the terms that
-/// need only q3 (the mass matrix and its inverse, the Coriolis terms, and all of a state's terms when gravity is
-/// along the base axis z0, where q1 does not enter): on one lane it costs about what glibc costs with its branches
-/// predicted, and it does not mispredict when the angles do not repeat. sin_cos() is the generic entry of one angle and
-/// stays with std::sin and std::cos. float, Eigen::AutoDiffScalar and every other scalar use std::sin and std::cos (or
-/// the scalar's own, found by argument-dependent lookup); so does double when compiled with -ffast-math, which may
-/// reorder the error terms of the reduction.
+/// One angle alone: sin_cos1() takes a double angle through the same fast path, for the evaluations of a state that
+/// need only q3's sine and cosine because gravity is along the base axis z0 (q1 does not enter): inverse dynamics,
+/// forward dynamics and gravity there take 21-25 %, 10-16 % and 39-90 % less time than on the general path, which
+/// forms q1's too and turns gravity into the column frame. sin_cos() stays with std::sin and std::cos: for M and C
+/// alone glibc's sincos, its branches predicted, measured 5-9 % faster than the lanes on one angle. float,
+/// Eigen::AutoDiffScalar and every other scalar use std::sin and std::cos (or the scalar's own, found by
+/// argument-dependent lookup); so does double when compiled with -ffast-math, which may reorder the error terms of the
+/// reduction.
 ///
 /// The lanes are a GCC/Clang vector type where available (its arithmetic is built in, so it is inlined whatever the
 /// size of the caller), Eigen::Array2d otherwise.
