@@ -17,7 +17,7 @@
 // computeKineticEnergy. The friction F(qd) of docs/model.md is not part of the Pinocchio model: add
 // rpr_bench::friction() yourself (the python generator does the same).
 //
-// Header-only; depends on Pinocchio (>= 3; tested with 4.1.0 from PyPI), Eigen and bench/model_frames.hpp only.
+// Header-only; depends on Pinocchio (>= 3; tested with 4.1.0 from PyPI), Eigen and rpr/io/chain.hpp (the C_i) only.
 // Build hints: see tools/README.md.
 #pragma once
 
@@ -26,7 +26,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "model_frames.hpp"
+#include <rpr/io/chain.hpp>
 
 #include <pinocchio/config.hpp>
 #if PINOCCHIO_MAJOR_VERSION >= 4
@@ -37,11 +37,12 @@
 
 namespace rpr_bench {
 
-/// Constant parts C_1, C_2, C_3 of the A_i of docs/model.md (C_i = A_i at q_i = 0; bench/model_frames.hpp).
+/// Constant parts C_1, C_2, C_3 of the A_i of docs/model.md (C_i = A_i at q_i = 0; rpr::constant_link_transforms).
 inline std::array<pinocchio::SE3, 3> constant_parts(int scheme, const std::array<double, 3>& lengths)
 {
-    const std::array<Placement, 3> c = model_frames(scheme, lengths);
-    return {pinocchio::SE3(c[0].R, c[0].p), pinocchio::SE3(c[1].R, c[1].p), pinocchio::SE3(c[2].R, c[2].p)};
+    const std::array<rpr::Placementd, 3> c = rpr::constant_link_transforms(scheme, lengths);
+    return {pinocchio::SE3(c[0].rotation, c[0].translation), pinocchio::SE3(c[1].rotation, c[1].translation),
+            pinocchio::SE3(c[2].rotation, c[2].translation)};
 }
 
 /// Spatial inertia of a body given in its own frame:

@@ -8,6 +8,7 @@ add_executable(rpr_tests
   test_derivatives.cpp
   test_instantiation.cpp
   test_inverse_kinematics.cpp
+  test_io.cpp
   test_kinematics.cpp
   test_paper_case.cpp
   test_batch.cpp

@@ -94,6 +94,10 @@ template <typename S, int N> void call_every_function() {
   (void)controller.commanded_acceleration(q, qd, q, qd, qdd);
   (void)controller.joint_torques(q, qd, q, qd, qdd);
   (void)controller.motor_torques(q, qd, q, qd, qdd);
+  // io/chain.hpp
+  const std::array<rpr::Placement<S>, 3> C = rpr::constant_link_transforms<N>(lengths);
+  (void)rpr::constant_link_transforms(N, lengths);
+  (void)rpr::combine_bodies(rpr::transform_body(C[0], p.links[0]), p.payload);
 }
 
 /// The templates that take double models only, for scheme \p N (never run).
@@ -151,7 +155,8 @@ template <int N> void call_every_double_function() {
   template struct rpr::PositionJacobianConditioning<S>; \
   template struct rpr::VelocityIkResult<S>;             \
   template struct rpr::SymmetricEntries<S>;             \
-  template struct rpr::IkTarget<S>;
+  template struct rpr::IkTarget<S>;                     \
+  template struct rpr::Placement<S>;
 #define RPR_INSTANTIATE_CASE(S, N) \
   template class rpr::Model<S, N>; \
   template void rpr_test::call_every_function<S, N>();

@@ -16,6 +16,10 @@
 #include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/algorithm/regressor.hpp"
 #include "rpr/batch/batch.hpp"
+#include "rpr/io/chain.hpp"
+#include "rpr/io/mjcf.hpp"
+#include "rpr/io/urdf.hpp"
+#include "rpr/io/xml.hpp"
 
 #include "rpr/control/computed_torque.hpp"
 
