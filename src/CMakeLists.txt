@@ -3,7 +3,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
-add_executable(rpr_tool main.cpp cmd_loads.cpp cmd_trajectory.cpp cmd_check.cpp)
+add_executable(rpr_tool main.cpp cmd_loads.cpp cmd_trajectory.cpp cmd_check.cpp cmd_export.cpp)
 set_target_properties(rpr_tool PROPERTIES OUTPUT_NAME rpr RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(rpr_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rpr_tool PRIVATE rpr::rpr rpr_project_flags nlohmann_json::nlohmann_json CLI11::CLI11)
@@ -17,6 +17,18 @@ if(TARGET rpr::simulation)
 else()
   message(STATUS "rpr tool: built without `rpr simulate` (no rpr::simulation target: SUNDIALS not found)")
   set(RPR_TOOL_HAS_SIMULATE OFF PARENT_SCOPE)
+endif()
+
+# `rpr import` reads URDF with tinyxml2 (Debian: libtinyxml2-dev); without it the tool is built without it.
+find_package(tinyxml2 CONFIG QUIET)
+if(TARGET tinyxml2::tinyxml2)
+  target_sources(rpr_tool PRIVATE cmd_import.cpp)
+  target_link_libraries(rpr_tool PRIVATE tinyxml2::tinyxml2)
+  target_compile_definitions(rpr_tool PRIVATE RPR_TOOL_HAS_IMPORT)
+  set(RPR_TOOL_HAS_IMPORT ON PARENT_SCOPE)
+else()
+  message(STATUS "rpr tool: built without `rpr import` (tinyxml2 not found: Debian libtinyxml2-dev)")
+  set(RPR_TOOL_HAS_IMPORT OFF PARENT_SCOPE)
 endif()
 
 install(TARGETS rpr_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

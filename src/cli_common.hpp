@@ -88,6 +88,10 @@ using Action = std::function<int()>;
 void add_loads_command(CLI::App& app, Action& action);
 void add_trajectory_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
+void add_export_command(CLI::App& app, Action& action);
+#ifdef RPR_TOOL_HAS_IMPORT
+void add_import_command(CLI::App& app, Action& action);
+#endif
 #ifdef RPR_TOOL_HAS_SIMULATE
 void add_simulate_command(CLI::App& app, Action& action);
 #endif

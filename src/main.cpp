@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   rpr_tool::add_simulate_command(app, action);
 #endif
   rpr_tool::add_check_command(app, action);
+  rpr_tool::add_export_command(app, action);
+#ifdef RPR_TOOL_HAS_IMPORT
+  rpr_tool::add_import_command(app, action);
+#endif
 
   std::string command = "rpr";
   if (argc > 1 && argv[1][0] != '-') {

@@ -26,5 +26,12 @@ target_compile_definitions(rpr_tool_cli_tests PRIVATE
 if(RPR_TOOL_HAS_SIMULATE)
   target_compile_definitions(rpr_tool_cli_tests PRIVATE RPR_TOOL_HAS_SIMULATE)
 endif()
+if(RPR_TOOL_HAS_IMPORT)
+  target_compile_definitions(rpr_tool_cli_tests PRIVATE RPR_TOOL_HAS_IMPORT)
+  # The URDF reader of `rpr import` (src/urdf_xml.hpp, on tinyxml2; src/ found it, its target is local to src/).
+  find_package(tinyxml2 CONFIG REQUIRED)
+  target_sources(rpr_tool_tests PRIVATE test_urdf_xml.cpp)
+  target_link_libraries(rpr_tool_tests PRIVATE tinyxml2::tinyxml2)
+endif()
 add_dependencies(rpr_tool_cli_tests rpr_tool)
 catch_discover_tests(rpr_tool_cli_tests TEST_PREFIX "tool: ")

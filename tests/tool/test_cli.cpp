@@ -3,10 +3,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "csv.hpp"
 #include "loads.hpp"
 #include "model_json.hpp"
+#include "rpr/io/urdf.hpp"
 #include "tool_test_support.hpp"
 #include "trajectory.hpp"
 
@@ -16,10 +18,15 @@ using rpr_tool_test::run_rpr;
 using rpr_tool_test::RunResult;
 using rpr_tool_test::write_file;
 
-#ifdef RPR_TOOL_HAS_SIMULATE
-#define RPR_COMMANDS "loads, trajectory, simulate, check"
+#ifdef RPR_TOOL_HAS_IMPORT
+#define RPR_DESCRIPTION_COMMANDS ", export, import"
 #else
-#define RPR_COMMANDS "loads, trajectory, check"
+#define RPR_DESCRIPTION_COMMANDS ", export"
+#endif
+#ifdef RPR_TOOL_HAS_SIMULATE
+#define RPR_COMMANDS "loads, trajectory, simulate, check" RPR_DESCRIPTION_COMMANDS
+#else
+#define RPR_COMMANDS "loads, trajectory, check" RPR_DESCRIPTION_COMMANDS
 #endif
 
 namespace {
@@ -64,9 +71,12 @@ std::string csv_line(const std::vector<double>& v) {
 
 TEST_CASE("cli: --help of every command exits 0", "[tool][cli]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_help");
-  for (const char* cmd : {"", "loads ", "trajectory ", "check ", "simulate "}) {
+  for (const char* cmd : {"", "loads ", "trajectory ", "check ", "simulate ", "export ", "import "}) {
 #ifndef RPR_TOOL_HAS_SIMULATE
     if (std::string(cmd) == "simulate ") continue;
+#endif
+#ifndef RPR_TOOL_HAS_IMPORT
+    if (std::string(cmd) == "import ") continue;
 #endif
     RunResult r;
     expect_success(dir, std::string(cmd) + "--help", &r);
@@ -288,17 +298,20 @@ TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
       {"loads --scheme 1 --trajectory traj.csv --bogus",
        "rpr loads: The following argument was not expected: --bogus (see rpr loads --help)"},
       {"trajectory --from 0,0 --to 1,1,1 --duration 1 --out t.csv",
-       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory --help)"},
+       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory "
+       "--help)"},
       {"trajectory --from 0,a,0 --to 1,1,1 --duration 1 --out t.csv",
        "rpr trajectory: --from: value 2: not a number ('a') (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration -1 --out t.csv",
        "rpr trajectory: --duration: must be a number > 0 (got -1) (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --out t.csv",
-       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr trajectory --help)"},
+       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr "
+       "trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --profile cubic --out t.csv",
        "rpr trajectory: --profile: cubic not in {quintic,trapezoidal} (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to-xyz 1,1,1 --duration 1 --out t.csv",
-       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr trajectory --help)"},
+       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr "
+       "trajectory --help)"},
       {"trajectory --to 1,1,1 --duration 1 --out t.csv",
        "rpr trajectory: give one of --from (joints) or --from-xyz (gripper) (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --vmax 1,0,1 --out t.csv",
@@ -460,3 +473,78 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
 }
 
 #endif  // RPR_TOOL_HAS_SIMULATE
+
+TEST_CASE("cli: export writes URDF and MJCF; import reads the URDF back", "[tool][cli][interop]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_export_import");
+  for (int scheme = 1; scheme <= 3; ++scheme) {
+    const std::string n = std::to_string(scheme);
+    RunResult r;
+    expect_success(dir, "check --scheme " + n + " --out model.json", &r);
+    expect_success(dir, "export --model model.json --format urdf --out arm.urdf", &r);
+    CHECK(r.out ==
+          "arm.urdf: URDF of the scheme-" + n + " model (URDF has no gravity: the model's is in <rpr:model>)\n");
+    CHECK(rpr_tool_test::read_file(dir / "arm.urdf") ==
+          rpr::to_urdf(scheme, rpr_tool::read_model_file((dir / "model.json").string()).parameters));
+    // Joint limits from the command line, as the library writes them.
+    expect_success(dir,
+                   "export --model model.json --format urdf --out limited.urdf --lower -1,none,-2 --upper 1,0.5,none "
+                   "--max-velocity none,0.25,3 --max-effort 40,none,none",
+                   &r);
+    rpr::UrdfExportOptions limited;
+    limited.bounds.position.lower << -1, -std::numeric_limits<double>::infinity(), -2;
+    limited.bounds.position.upper << 1, 0.5, std::numeric_limits<double>::infinity();
+    limited.bounds.velocity(1) = 0.25;
+    limited.bounds.velocity(2) = 3;
+    limited.bounds.effort(0) = 40;
+    CHECK(rpr_tool_test::read_file(dir / "limited.urdf") ==
+          rpr::to_urdf(scheme, rpr_tool::read_model_file((dir / "model.json").string()).parameters, limited));
+    expect_success(dir, "export --scheme " + n + " --format mjcf --out arm.xml --no-visuals --timestep 0.001", &r);
+    const std::string mjcf = rpr_tool_test::read_file(dir / "arm.xml");
+    CHECK(mjcf.find("<geom") == std::string::npos);
+    CHECK(mjcf.find("timestep=\"0.001\"") != std::string::npos);
+#ifdef RPR_TOOL_HAS_IMPORT
+    expect_success(dir, "import --urdf arm.urdf --out back.json", &r);
+    CHECK(r.out.rfind("arm.urdf: scheme " + n + " (within ", 0) == 0);
+    const rpr_tool::ModelDescription a = rpr_tool::read_model_file((dir / "model.json").string());
+    const rpr_tool::ModelDescription b = rpr_tool::read_model_file((dir / "back.json").string());
+    CHECK(b.scheme == scheme);
+    for (int i = 0; i < 3; ++i) {
+      CHECK((b.parameters.links[i].com - a.parameters.links[i].com).norm() < 1e-15);
+      CHECK((b.parameters.links[i].inertia - a.parameters.links[i].inertia).norm() < 1e-15);
+      CHECK(b.parameters.drives[i].viscous == Approx(a.parameters.drives[i].viscous).epsilon(1e-15));
+    }
+    CHECK(b.parameters.lengths == a.parameters.lengths);
+    CHECK(b.parameters.gravity == a.parameters.gravity);
+#endif
+  }
+}
+
+TEST_CASE("cli: export and import - bad input and usage errors", "[tool][cli][interop]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_export_import_errors");
+  expect_failure(dir, "export --scheme 1 --format sdf --out arm.sdf", 2,
+                 "rpr export: --format: sdf not in {urdf,mjcf} (see rpr export --help)");
+  expect_failure(dir, "export --format urdf --out arm.urdf", 2,
+                 "rpr export: --model FILE or --scheme N is required (see rpr export --help)");
+  expect_failure(dir, "export --scheme 1 --format urdf --out arm.urdf --lower 1,none,0 --upper 0.5,1,1", 2,
+                 "rpr export: --lower, --upper: joint 1: lower 1 is above upper 0.5 (see rpr export --help)");
+  expect_failure(dir, "export --scheme 1 --format urdf --out arm.urdf --max-effort 1,0,2", 2,
+                 "rpr export: --max-effort: value 2 must be > 0 (got 0) (see rpr export --help)");
+#ifdef RPR_TOOL_HAS_IMPORT
+  expect_failure(dir, "import --urdf missing.urdf --out m.json", 1,
+                 "missing.urdf: cannot open: No such file or directory");
+  write_file(dir / "bad.urdf",
+             "<robot name=\"r\">\n  <link name=\"a\">\n    <inertial><mass value=\"x\"/></inertial>\n"
+             "  </link>\n</robot>\n");
+  expect_failure(dir, "import --urdf bad.urdf --out m.json", 1,
+                 "bad.urdf:3: link 'a' <mass value>: expected a number (got \"x\")");
+  std::string text = rpr::to_urdf(1, rpr::example_parameters(1));
+  const std::string from = "<joint name=\"payload_joint\" type=\"fixed\">";
+  text.replace(text.find(from), from.size(), "<joint name=\"payload_joint\" type=\"revolute\">");
+  write_file(dir / "four.urdf", text);
+  expect_failure(dir, "import --urdf four.urdf --out m.json", 1,
+                 "four.urdf: the robot has 4 moving joints ('joint1', 'joint2', 'joint3', 'payload_joint'): an R-P-R "
+                 "arm has three, in a chain");
+  expect_failure(dir, "import --urdf four.urdf --out m.json --tolerance 0", 2,
+                 "rpr import: --tolerance: must be a number > 0 (got 0) (see rpr import --help)");
+#endif
+}
