@@ -34,7 +34,9 @@ else()
   message(STATUS "rpr: no SUNDIALS: the CVODE simulation tests (rpr_simulation_tests) are skipped")
 endif()
 
-# The command-line tool (tests/tool).
+# The command-line tool (tests/tool), and the robot descriptions it exports against Pinocchio and MuJoCo
+# (tests/interop).
 if(TARGET rpr_tool)
   add_subdirectory(tool)
+  add_subdirectory(interop)
 endif()
