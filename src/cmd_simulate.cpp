@@ -1,11 +1,10 @@
 // rpr simulate: forward simulation (rpr::Simulator, SUNDIALS CVODE by default) from t = 0 under zero, constant,
 // tabulated (open-loop) or computed-torque motor torques (docs/tool.md, "rpr simulate").
-#include <rpr/simulation.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <rpr/simulation.hpp>
 #include <type_traits>
 
 #include "cli_common.hpp"
@@ -19,9 +18,10 @@ namespace {
 struct SimulateOptions {
   ModelChoice model;
   std::string q0, dq0, atol, torque, motor_csv, track, kp = "400,400,400", kd = "40,40,40", out;
-  std::string integrator = "cvode_bdf", friction = "smooth";
-  double duration = 0, rtol = 1e-8, dt_out = 0.01;
+  std::string controller_model, integrator = "cvode_bdf", friction = "smooth";
+  double duration = 0, rtol = 1e-8, dt_out = 0.01, control_rate = 0;
   CLI::Option* duration_option = nullptr;
+  CLI::Option* control_rate_option = nullptr;
   CLI::Option* kp_option = nullptr;
   CLI::Option* kd_option = nullptr;
 };
@@ -55,10 +55,73 @@ MotorTable read_motor_csv(const std::string& path) {
   return m;
 }
 
+/// The rows of rpr simulate's CSV, one sample at a time, each checked to be finite.
+class SampleWriter {
+ public:
+  explicit SampleWriter(std::FILE* f)
+      : csv_(f, {"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"}) {}
+  void write(const rpr::Sample& s) {
+    double row[10] = {s.t};
+    for (int j = 0; j < 3; ++j) {
+      row[1 + j] = s.q(j);
+      row[4 + j] = s.qd(j);
+      row[7 + j] = s.motor_torque(j);
+    }
+    for (int i = 1; i < 10; ++i)
+      if (!std::isfinite(row[i]))
+        throw InputError("rpr simulate: the sample at t = " + format_g(s.t) + " s: " + csv_.header()[i] +
+                         " is not finite (" + format_g(row[i]) + ")");
+    csv_.row(row);
+    ++count_;
+    last_t_ = s.t;
+  }
+  std::size_t count() const { return count_; }
+  double last_t() const { return last_t_; }
+
+ private:
+  CsvWriter csv_;
+  std::size_t count_ = 0;
+  double last_t_ = 0;
+};
+
+/// Where a failed run keeps its samples: "sim.csv" -> "sim.partial.csv" (else the name + ".partial.csv").
+std::string partial_path(const std::string& out) {
+  const std::string ext = ".csv";
+  if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0)
+    return out.substr(0, out.size() - ext.size()) + ".partial.csv";
+  return out + ".partial.csv";
+}
+
+/// The samples of a run under sampled control (--control-rate): the controller sees the state at t_k = k / rate and
+/// its motor torques are held until t_{k+1} (zero-order hold, rpr::Simulator's start() and step()); a row is written
+/// every \p periods_per_row periods, at T, and at a stop.
+/// \return the final state's sample.
+template <class ModelT, class Control>
+rpr::Sample run_sampled_control(rpr::Simulator<ModelT>& sim, const rpr::Vector3d& q0, const rpr::Vector3d& qd0,
+                                double T, double rate, long periods_per_row, Control&& control, SampleWriter& writer) {
+  sim.start(0.0, q0, qd0);
+  const long periods = static_cast<long>(std::ceil(T * rate - 1e-9));
+  rpr::Sample s{0.0, q0, qd0, control(0.0, q0, qd0)};
+  writer.write(s);
+  for (long k = 0; k < periods; ++k) {
+    const double t_next = k + 1 == periods ? T : static_cast<double>(k + 1) / rate;
+    const rpr::StepStatus status = sim.step(t_next - sim.time(), s.motor_torque);
+    s.t = sim.time();
+    s.q = sim.q();
+    s.qd = sim.qd();
+    s.motor_torque = control(s.t, s.q, s.qd);
+    if (status == rpr::StepStatus::stopped || k + 1 == periods || (k + 1) % periods_per_row == 0) writer.write(s);
+    if (status == rpr::StepStatus::stopped) break;
+  }
+  return s;
+}
+
 rpr::Integrator integrator_of(const std::string& name) {
   if (name == "cvode_adams") return rpr::Integrator::cvode_adams;
   if (name == "rk4") return rpr::Integrator::rk4;
   if (name == "semi_implicit_euler") return rpr::Integrator::semi_implicit_euler;
+  if (name == "dopri5") return rpr::Integrator::dopri5;
+  if (name == "dop853") return rpr::Integrator::dop853;
   return rpr::Integrator::cvode_bdf;
 }
 
@@ -66,10 +129,11 @@ int run(const SimulateOptions& o) {
   // The command line first (exit code 2), then the files (exit code 1).
   const int sources = !o.torque.empty() + !o.motor_csv.empty() + !o.track.empty();
   if (sources > 1) throw UsageError("give at most one of --torque, --motor-csv and --track");
-  if (o.duration_option->count() > 0) require_positive_option(o.duration, "--duration");
+  if (o.duration_option->count() > 0) require_duration_option(o.duration, "--duration");
   if (o.duration_option->count() == 0 && o.motor_csv.empty() && o.track.empty())
     throw UsageError("--duration is required (it defaults to the file's last time only with --motor-csv or --track)");
   require_positive_option(o.rtol, "--rtol");
+  require_option_in(o.rtol, 1e-15, 1, "--rtol");
   require_positive_option(o.dt_out, "--dt-out");
   rpr::SimulationOptions options;
   options.integrator = integrator_of(o.integrator);
@@ -82,6 +146,7 @@ int run(const SimulateOptions& o) {
       const std::string reason = parse_number(csv_detail::trim(o.atol), a);
       if (!reason.empty()) throw UsageError("--atol: " + reason);
       require_positive_option(a, "--atol");
+      require_option_in(a, 0, kMaxListValue, "--atol");
       options.atol.setConstant(a);
     } else {
       std::size_t start = 0;
@@ -93,6 +158,7 @@ int run(const SimulateOptions& o) {
         const std::string reason = parse_number(csv_detail::trim(field), a);
         if (!reason.empty()) throw UsageError("--atol: value " + std::to_string(v.size() + 1) + ": " + reason);
         require_positive_option(a, "--atol");
+        require_option_in(a, 0, kMaxListValue, "--atol");
         v.push_back(a);
         if (comma == std::string::npos) break;
         start = comma + 1;
@@ -111,9 +177,29 @@ int run(const SimulateOptions& o) {
   const rpr::Vector3d kp = parse_triplet(o.kp, "--kp"), kd = parse_triplet(o.kd, "--kd");
   if (o.track.empty() && (o.kp_option->count() > 0 || o.kd_option->count() > 0))
     throw UsageError("--kp and --kd go with --track");
+  if (o.track.empty() && !o.controller_model.empty()) throw UsageError("--controller-model goes with --track");
+  long periods_per_row = 0;
+  if (o.control_rate_option->count() > 0) {
+    if (o.track.empty()) throw UsageError("--control-rate goes with --track");
+    require_positive_option(o.control_rate, "--control-rate");
+    require_option_in(o.control_rate, 0, 1e7, "--control-rate");
+    // Rows at control instants only: the state between two of them is not the controller's business.
+    const double per_row = o.dt_out * o.control_rate;
+    periods_per_row = std::lround(per_row);
+    if (periods_per_row < 1 || std::abs(per_row - static_cast<double>(periods_per_row)) > 1e-9 * per_row)
+      throw UsageError("--dt-out (" + format_g(o.dt_out) + " s) must be a whole number of control periods (1 / " +
+                       format_g(o.control_rate) + " Hz)");
+  }
   if (!o.model.given()) throw UsageError("--model FILE or --scheme N is required");
 
   const ModelDescription m = o.model.load();
+  std::optional<ModelDescription> belief;
+  if (!o.controller_model.empty()) {
+    belief = read_model_file(o.controller_model);
+    if (belief->scheme != m.scheme)
+      throw InputError(o.controller_model + ": scheme " + std::to_string(belief->scheme) +
+                       ": the controller's model must be of the plant's scheme " + std::to_string(m.scheme));
+  }
   double T = o.duration;
   rpr::Vector3d x0 = q0.value_or(rpr::Vector3d::Zero()), v0 = dq0.value_or(rpr::Vector3d::Zero());
   MotorTable table;
@@ -132,8 +218,7 @@ int run(const SimulateOptions& o) {
     if (!dq0) v0 = rd;
   }
   if (!(T > 0)) throw InputError("the simulation would end at t = " + format_g(T) + ": give --duration > 0");
-  if (T / o.dt_out > 1e7)
-    throw UsageError("--dt-out: " + format_g(o.dt_out) + " s gives more than 10^7 rows over " + format_g(T) + " s");
+  require_row_count(T, o.dt_out, "--dt-out", "rows");
 
   return rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
     using ModelT = std::decay_t<decltype(model)>;
@@ -145,8 +230,10 @@ int run(const SimulateOptions& o) {
                              interpolate_linear(table.t, table.motor[2], t));
       };
     } else if (reference) {
+      // The controller's own model: the plant's, or what the controller believes it to be (--controller-model).
       const Reference* ref = reference.get();
-      const rpr::ComputedTorque<ModelT> controller(model, kp, kd, options.friction);
+      const rpr::ComputedTorque<ModelT> controller(belief ? ModelT(belief->parameters) : model, kp, kd,
+                                                   options.friction);
       motor = [controller, ref](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
         rpr::Vector3d r, rd, rdd;
         (*ref)(t, r, rd, rdd);
@@ -154,20 +241,36 @@ int run(const SimulateOptions& o) {
       };
     }
     rpr::Simulator<ModelT> sim(model, options);
+    // The samples go to the file as they are produced (the memory does not grow with the duration); the file is
+    // put in place when the run is complete, or kept as <out>.partial.csv when it fails.
+    AtomicOutput out(o.out);
+    SampleWriter writer(out.file());
+    sim.set_sample_callback([&writer](const rpr::Sample& s) { writer.write(s); });
     rpr::SimulationResult result;
     try {
-      result = sim.run(0.0, T, x0, v0, o.dt_out, motor);
+      if (periods_per_row > 0) {
+        const rpr::Sample last = run_sampled_control(sim, x0, v0, T, o.control_rate, periods_per_row, motor, writer);
+        result.t = last.t;
+        result.q = last.q;
+      } else {
+        sim.run(0.0, T, x0, v0, o.dt_out, motor, result);
+      }
     } catch (const rpr::SimulationError& e) {
-      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no output written)");
+      if (e.cause() == rpr::SimulationError::Cause::sample_callback_threw)
+        std::rethrow_exception(e.callback_exception());
+      if (writer.count() == 0)
+        throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no sample, no output)");
+      const std::string partial = partial_path(o.out);
+      out.keep_as(partial);
+      const std::string kept = writer.count() == 1
+                                   ? "the sample at t = " + format_g(writer.last_t()) + " s is in "
+                                   : "the " + std::to_string(writer.count()) +
+                                         " samples up to t = " + format_g(writer.last_t()) + " s are in ";
+      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + "; " + kept + partial);
     }
-    AtomicOutput out(o.out);
-    CsvWriter w(out.file(), {"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
-    for (const rpr::Sample& s : result.samples)
-      w.row({s.t, s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.motor_torque(0), s.motor_torque(1),
-             s.motor_torque(2)});
     out.commit();
     std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
-                format_g(T).c_str(), result.samples.size(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
+                format_g(T).c_str(), writer.count(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
     return 0;
   });
 }
@@ -199,8 +302,17 @@ void add_simulate_command(CLI::App& app, Action& action) {
                   "qdd_ref + Kp e + Kd de))");
   opt->kp_option = cmd->add_option("--kp", opt->kp, "Position gains of --track a,b,c [1/s^2] (default 400,400,400)");
   opt->kd_option = cmd->add_option("--kd", opt->kd, "Velocity gains of --track a,b,c [1/s] (default 40,40,40)");
-  cmd->add_option("--integrator", opt->integrator, "cvode_bdf (default), cvode_adams, rk4 or semi_implicit_euler")
-      ->check(CLI::IsMember({"cvode_bdf", "cvode_adams", "rk4", "semi_implicit_euler"}));
+  cmd->add_option("--controller-model", opt->controller_model,
+                  "With --track: the model file the controller computes with (what it believes the arm to be, e.g. "
+                  "a wrong payload); default the plant's own model");
+  opt->control_rate_option =
+      cmd->add_option("--control-rate", opt->control_rate,
+                      "With --track: sampled control at this rate [Hz]: the state sampled at t_k = k / rate, the "
+                      "torques held until the next sample (zero-order hold); --dt-out a whole number of periods. "
+                      "Default: continuous control");
+  cmd->add_option("--integrator", opt->integrator,
+                  "cvode_bdf (default), cvode_adams, dopri5, dop853, rk4 or semi_implicit_euler")
+      ->check(CLI::IsMember({"cvode_bdf", "cvode_adams", "dopri5", "dop853", "rk4", "semi_implicit_euler"}));
   cmd->add_option("--friction", opt->friction,
                   "Coulomb friction sign: smooth (default; the model's friction_regularisation) or exact")
       ->check(CLI::IsMember({"smooth", "exact"}));
