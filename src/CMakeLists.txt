@@ -21,14 +21,13 @@ endif()
 
 # `rpr import` reads URDF with tinyxml2 (Debian: libtinyxml2-dev); without it the tool is built without it.
 find_package(tinyxml2 CONFIG QUIET)
-if(TARGET tinyxml2::tinyxml2)
+set(RPR_TOOL_HAS_IMPORT ${tinyxml2_FOUND} PARENT_SCOPE)
+if(tinyxml2_FOUND)
   target_sources(rpr_tool PRIVATE cmd_import.cpp)
   target_link_libraries(rpr_tool PRIVATE tinyxml2::tinyxml2)
   target_compile_definitions(rpr_tool PRIVATE RPR_TOOL_HAS_IMPORT)
-  set(RPR_TOOL_HAS_IMPORT ON PARENT_SCOPE)
 else()
   message(STATUS "rpr tool: built without `rpr import` (tinyxml2 not found: Debian libtinyxml2-dev)")
-  set(RPR_TOOL_HAS_IMPORT OFF PARENT_SCOPE)
 endif()
 
 install(TARGETS rpr_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

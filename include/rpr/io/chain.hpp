@@ -160,6 +160,19 @@ inline void check_bounds(const JointBounds& b) {
   }
 }
 
+/// What both writers of a description start from: the model and the bounds checked (ParameterError names the field),
+/// the constant link transforms and the viewer's shapes.
+struct DescriptionGeometry {
+  std::array<Placementd, 3> C;
+  std::array<std::vector<LinkShape>, 3> shapes;
+};
+
+inline DescriptionGeometry description_geometry(int scheme, const Parametersd& p, const JointBounds& bounds) {
+  with_model(scheme, p, [](const auto&) { return 0; });
+  check_bounds(bounds);
+  return {constant_link_transforms(scheme, p.lengths), link_shapes(scheme, p.lengths)};
+}
+
 /// A bound as a description writes it: finite, kNoBound for none.
 inline double written_bound(double x) { return std::isfinite(x) ? x : (x > 0 ? kNoBound : -kNoBound); }
 

@@ -77,11 +77,10 @@ inline std::string mjcf_placement(const Placementd& X) {
 }  // namespace detail
 
 inline std::string to_mjcf(int scheme, const Parametersd& p, const MjcfExportOptions& o) {
-  with_model(scheme, p, [](const auto&) { return 0; });  // validates: ParameterError names the field
   const JointBounds& bounds = o.bounds;
-  detail::check_bounds(bounds);
-  const std::array<Placementd, 3> C = constant_link_transforms(scheme, p.lengths);
-  const std::array<std::vector<LinkShape>, 3> shapes = link_shapes(scheme, p.lengths);
+  const detail::DescriptionGeometry geometry = detail::description_geometry(scheme, p, bounds);
+  const std::array<Placementd, 3>& C = geometry.C;
+  const std::array<std::vector<LinkShape>, 3>& shapes = geometry.shapes;
   static const char* const kRgba[3] = {"0.55 0.57 0.6 1", "0.2 0.45 0.8 1", "0.9 0.55 0.15 1"};
   static const char* const kSites[3] = {"frame1", "frame2", "gripper"};
   using detail::xml_attribute;

@@ -44,7 +44,7 @@ struct UrdfPose {
   static UrdfPose of(const Placementd& X) { return {X.translation, detail::roll_pitch_yaw(X.rotation)}; }
 };
 
-/// \brief A link's <inertial>: the centre of mass at the origin of the inertial frame, the tensor in its axes.
+/// \brief A link's \<inertial\>: the centre of mass at the origin of the inertial frame, the tensor in its axes.
 struct UrdfInertial {
   UrdfPose origin;                  ///< the inertial frame in the link's frame
   double mass = 0;                  ///< [kg]
@@ -56,7 +56,7 @@ struct UrdfInertial {
   }
 };
 
-/// \brief A link's <visual>: a box, cylinder or sphere (only written; import ignores visuals).
+/// \brief A link's \<visual\>: a box, cylinder or sphere (only written; import ignores visuals).
 struct UrdfVisual {
   LinkShape::Kind kind = LinkShape::Kind::cylinder;
   UrdfPose origin;                  ///< the shape's frame in the link's (a cylinder's axis along its z)
@@ -64,53 +64,53 @@ struct UrdfVisual {
   std::string material;             ///< a UrdfMaterial's name
 };
 
-/// \brief A <material> with a colour, defined once at the top of the robot.
+/// \brief A \<material\> with a colour, defined once at the top of the robot.
 struct UrdfMaterial {
   std::string name;
   std::array<double, 4> rgba{};
 };
 
-/// \brief A <link>.
+/// \brief A \<link\>.
 struct UrdfLink {
   std::string name;
   std::optional<UrdfInertial> inertial;  ///< none: a massless frame
   std::vector<UrdfVisual> visuals;
 };
 
-/// \brief A joint's <limit>; an attribute the file does not have is empty.
+/// \brief A joint's \<limit\>; an attribute the file does not have is empty.
 struct UrdfLimit {
   std::optional<double> lower, upper;  ///< position range [rad or m]
   std::optional<double> effort;        ///< [N m or N]
   std::optional<double> velocity;      ///< [rad/s or m/s]
 };
 
-/// \brief A <joint>.
+/// \brief A \<joint\>.
 struct UrdfJoint {
   std::string name;
   std::string type;  ///< revolute, continuous, prismatic, fixed, floating or planar
   std::string parent, child;
   UrdfPose origin;                   ///< the joint frame (the child link's frame at q = 0) in the parent link's
   Vector3d axis{Vector3d::UnitX()};  ///< in the joint frame (URDF's default: x)
-  std::optional<UrdfLimit> limit;    ///< <limit>
-  double damping = 0;                ///< <dynamics damping>: joint side [N m s/rad or N s/m]
-  double friction = 0;               ///< <dynamics friction>: joint side [N m or N]
+  std::optional<UrdfLimit> limit;    ///< \<limit\>
+  double damping = 0;                ///< \<dynamics damping\>: joint side [N m s/rad or N s/m]
+  double friction = 0;               ///< \<dynamics friction\>: joint side [N m or N]
 };
 
-/// \brief A <transmission> that drives one joint through one actuator (ROS's SimpleTransmission), with the rotor of
+/// \brief A \<transmission\> that drives one joint through one actuator (ROS's SimpleTransmission), with the rotor of
 /// the actuator in Drake's extension elements.
 struct UrdfTransmission {
   std::string name, joint, actuator;
-  std::optional<double> mechanical_reduction;  ///< <mechanicalReduction>: motor angle per joint position
-  std::optional<double> gear_ratio;            ///< <drake:gear_ratio value>: the same ratio, as Drake reads it
-  std::optional<double> rotor_inertia;         ///< <drake:rotor_inertia value> [kg m^2], motor side
+  std::optional<double> mechanical_reduction;  ///< \<mechanicalReduction\>: motor angle per joint position
+  std::optional<double> gear_ratio;            ///< \<drake:gear_ratio value\>: the same ratio, as Drake reads it
+  std::optional<double> rotor_inertia;         ///< \<drake:rotor_inertia value\> [kg m^2], motor side
 };
 
-/// The XML namespace of the element <rpr:model>, which holds what URDF cannot say.
+/// The XML namespace of the element \<rpr:model\>, which holds what URDF cannot say.
 inline constexpr const char* kUrdfRprNamespace = "urn:rpr:model";
-/// The XML namespace of Drake's extension elements (<drake:gear_ratio>, <drake:rotor_inertia>).
+/// The XML namespace of Drake's extension elements (\<drake:gear_ratio\>, \<drake:rotor_inertia\>).
 inline constexpr const char* kUrdfDrakeNamespace = "http://drake.mit.edu";
 
-/// \brief What rpr's model has that URDF cannot say: <rpr:model scheme lengths gravity friction_regularisation>.
+/// \brief What rpr's model has that URDF cannot say: \<rpr:model scheme lengths gravity friction_regularisation\>.
 struct UrdfRprModel {
   int scheme = 0;                         ///< 0: not given
   std::array<double, 3> lengths{};        ///< l1, l2, l3 (the one a scheme's kinematics do not use is kept only here)
@@ -140,10 +140,10 @@ struct UrdfExportOptions {
 /// The links are base (rpr's base frame), link1, link2, link3 (each in its joint's frame J_i of rpr/io/chain.hpp,
 /// which is where URDF puts a joint), and the massless frames frame1, frame2 and gripper (rpr's frames 1, 2 and 3,
 /// fixed at C_i); the payload, when it has mass, is the link payload fixed to gripper. Joints 1 and 3 are continuous
-/// (revolute where a position range is given), joint 2 prismatic, each along z; <dynamics damping> is
-/// \f$n^2 b\f$ and friction \f$|n| \tau_c\f$, the joint-side friction of docs/model.md; each joint's <transmission>
+/// (revolute where a position range is given), joint 2 prismatic, each along z; \<dynamics damping\> is
+/// \f$n^2 b\f$ and friction \f$|n| \tau_c\f$, the joint-side friction of docs/model.md; each joint's \<transmission\>
 /// carries n and the rotor inertia (URDF's joints have no armature: its reflected inertia is \f$I_\rho n^2\f$).
-/// URDF has no gravity: the model's is in <rpr:model>, with the lengths and the friction regularisation.
+/// URDF has no gravity: the model's is in \<rpr:model\>, with the lengths and the friction regularisation.
 /// \param scheme 1 .. kSchemeCount.
 /// \param parameters the model (validated: ParameterError names the field).
 /// \param options name, joint bounds, visuals.
@@ -166,7 +166,7 @@ struct UrdfImportOptions {
   std::string tip_link;
   /// This link and what is fixed to it become the payload, when it is fixed to link 3; a robot without it has none.
   std::string payload_link = "payload";
-  /// g0 in the root link's frame where the file has no <rpr:model> [m/s^2].
+  /// g0 in the root link's frame where the file has no \<rpr:model\> [m/s^2].
   Vector3d gravity{0, 0, -9.81};
   /// How far the geometry may be from a scheme's and be taken as it: the angle between axes [rad], and distances
   /// relative to the arm's size. What is within it is snapped onto the scheme.
@@ -177,14 +177,14 @@ struct UrdfImportOptions {
 struct UrdfImport {
   int scheme = 0;
   Parametersd parameters;
-  JointBounds bounds;                 ///< from the joints' <limit> (kNoBound and above: none)
+  JointBounds bounds;                 ///< from the joints' \<limit\> (kNoBound and above: none)
   Placementd base;                    ///< rpr's base frame in the root link's frame
   std::array<std::string, 3> joints;  ///< the URDF joints that are q1, q2, q3
   std::string root, tip, payload;     ///< the root link, the gripper's link, the payload's link (empty: none)
   double departure = 0;  ///< the largest departure from the scheme that was snapped away (tolerance's units)
 };
 
-/// \brief A URDF robot that is not a model of any scheme, or not a valid robot. \c what() is "<element>: <reason>",
+/// \brief A URDF robot that is not a model of any scheme, or not a valid robot. \c what() is "\<element\>: \<reason\>",
 /// \c element() names the joint or link ("joint 'elbow'"), empty for the robot as a whole.
 class UrdfError : public Error {
  public:
@@ -261,11 +261,10 @@ inline UrdfInertial urdf_inertial(const RigidBodyd& b) {
 }  // namespace detail
 
 inline UrdfRobot urdf_robot(int scheme, const Parametersd& p, const UrdfExportOptions& options) {
-  with_model(scheme, p, [](const auto&) { return 0; });  // validates: ParameterError names the field
   const JointBounds& bounds = options.bounds;
-  detail::check_bounds(bounds);
-  const std::array<Placementd, 3> C = constant_link_transforms(scheme, p.lengths);
-  const std::array<std::vector<LinkShape>, 3> shapes = link_shapes(scheme, p.lengths);
+  const detail::DescriptionGeometry geometry = detail::description_geometry(scheme, p, bounds);
+  const std::array<Placementd, 3>& C = geometry.C;
+  const std::array<std::vector<LinkShape>, 3>& shapes = geometry.shapes;
   static const char* const kFrames[3] = {"frame1", "frame2", "gripper"};
   static const char* const kMaterials[3] = {"rpr_column", "rpr_arm", "rpr_end_link"};
 
