@@ -161,16 +161,23 @@ inline void check_bounds(const JointBounds& b) {
 }
 
 /// What both writers of a description start from: the model and the bounds checked (ParameterError names the field),
-/// the constant link transforms and the viewer's shapes.
+/// the constant link transforms, the viewer's shapes, and the names of rpr's frames 1, 2, 3 in the file (URDF links,
+/// MJCF sites).
 struct DescriptionGeometry {
   std::array<Placementd, 3> C;
   std::array<std::vector<LinkShape>, 3> shapes;
+  std::array<const char*, 3> frame_names{{"frame1", "frame2", "gripper"}};
+  /// The links' colours in a viewer (red, green, blue, alpha): the column grey, the arm blue, link 3 orange.
+  std::array<std::array<double, 4>, 3> colours{{{0.55, 0.57, 0.6, 1}, {0.2, 0.45, 0.8, 1}, {0.9, 0.55, 0.15, 1}}};
 };
 
 inline DescriptionGeometry description_geometry(int scheme, const Parametersd& p, const JointBounds& bounds) {
   with_model(scheme, p, [](const auto&) { return 0; });
   check_bounds(bounds);
-  return {constant_link_transforms(scheme, p.lengths), link_shapes(scheme, p.lengths)};
+  DescriptionGeometry g;
+  g.C = constant_link_transforms(scheme, p.lengths);
+  g.shapes = link_shapes(scheme, p.lengths);
+  return g;
 }
 
 /// A bound as a description writes it: finite, kNoBound for none.

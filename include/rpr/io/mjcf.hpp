@@ -51,7 +51,7 @@ inline std::string mjcf_inertial(const RigidBodyd& b, const std::string& indent)
          "/>\n";
 }
 
-inline std::string mjcf_geom(const LinkShape& s, const char* rgba, const std::string& indent) {
+inline std::string mjcf_geom(const LinkShape& s, const std::array<double, 4>& colour, const std::string& indent) {
   std::string g = indent + "<geom";
   switch (s.kind) {
     case LinkShape::Kind::cylinder:
@@ -67,6 +67,7 @@ inline std::string mjcf_geom(const LinkShape& s, const char* rgba, const std::st
            xml_attribute("size", xml_number(s.radius));
       break;
   }
+  const std::string rgba = xml_vector(Vector3d(colour[0], colour[1], colour[2])) + " " + xml_number(colour[3]);
   return g + xml_attribute("rgba", rgba) + "/>\n";
 }
 
@@ -81,8 +82,6 @@ inline std::string to_mjcf(int scheme, const Parametersd& p, const MjcfExportOpt
   const detail::DescriptionGeometry geometry = detail::description_geometry(scheme, p, bounds);
   const std::array<Placementd, 3>& C = geometry.C;
   const std::array<std::vector<LinkShape>, 3>& shapes = geometry.shapes;
-  static const char* const kRgba[3] = {"0.55 0.57 0.6 1", "0.2 0.45 0.8 1", "0.9 0.55 0.15 1"};
-  static const char* const kSites[3] = {"frame1", "frame2", "gripper"};
   using detail::xml_attribute;
   using detail::xml_number;
   using detail::xml_vector;
@@ -123,8 +122,8 @@ inline std::string to_mjcf(int scheme, const Parametersd& p, const MjcfExportOpt
     if (i == 2 && o.merge_payload) body = combine_bodies(body, transform_body(C[2], p.payload));
     s += detail::mjcf_inertial(body, in);
     if (o.visuals)
-      for (const LinkShape& shape : shapes[i]) s += detail::mjcf_geom(shape, kRgba[i], in);
-    s += in + "<site" + xml_attribute("name", kSites[i]) + detail::mjcf_placement(C[i]) +
+      for (const LinkShape& shape : shapes[i]) s += detail::mjcf_geom(shape, geometry.colours[i], in);
+    s += in + "<site" + xml_attribute("name", geometry.frame_names[i]) + detail::mjcf_placement(C[i]) +
          " size=\"0.01\" group=\"4\"/>\n";
     if (i == 2 && !o.merge_payload && p.payload.mass > 0)
       s += in + "<body name=\"payload\"" + detail::mjcf_placement(C[2]) + ">\n" +

@@ -265,16 +265,13 @@ inline UrdfRobot urdf_robot(int scheme, const Parametersd& p, const UrdfExportOp
   const detail::DescriptionGeometry geometry = detail::description_geometry(scheme, p, bounds);
   const std::array<Placementd, 3>& C = geometry.C;
   const std::array<std::vector<LinkShape>, 3>& shapes = geometry.shapes;
-  static const char* const kFrames[3] = {"frame1", "frame2", "gripper"};
   static const char* const kMaterials[3] = {"rpr_column", "rpr_arm", "rpr_end_link"};
 
   UrdfRobot r;
   r.name = options.name.empty() ? "rpr_scheme" + std::to_string(scheme) : options.name;
   r.rpr = UrdfRprModel{scheme, p.lengths, p.gravity, p.friction_regularisation};
   if (options.visuals)
-    r.materials = {{kMaterials[0], {0.55, 0.57, 0.6, 1}},
-                   {kMaterials[1], {0.2, 0.45, 0.8, 1}},
-                   {kMaterials[2], {0.9, 0.55, 0.15, 1}}};
+    for (int i = 0; i < 3; ++i) r.materials.push_back({kMaterials[i], geometry.colours[i]});
   r.links.push_back(UrdfLink{"base", {}, {}});
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
@@ -309,13 +306,13 @@ inline UrdfRobot urdf_robot(int scheme, const Parametersd& p, const UrdfExportOp
       for (const LinkShape& s : shapes[i]) link.visuals.push_back(detail::urdf_visual(s, kMaterials[i]));
     r.links.push_back(link);
     UrdfJoint fixed;
-    fixed.name = std::string(kFrames[i]) + "_joint";
+    fixed.name = std::string(geometry.frame_names[i]) + "_joint";
     fixed.type = "fixed";
     fixed.parent = link.name;
-    fixed.child = kFrames[i];
+    fixed.child = geometry.frame_names[i];
     fixed.origin = UrdfPose::of(C[i]);
     r.joints.push_back(fixed);
-    r.links.push_back(UrdfLink{kFrames[i], {}, {}});
+    r.links.push_back(UrdfLink{geometry.frame_names[i], {}, {}});
 
     UrdfTransmission t;
     t.name = "joint" + n + "_transmission";
