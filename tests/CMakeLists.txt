@@ -8,6 +8,7 @@ add_executable(rpr_tests
   test_derivatives.cpp
   test_instantiation.cpp
   test_inverse_kinematics.cpp
+  test_io.cpp
   test_kinematics.cpp
   test_paper_case.cpp
   test_batch.cpp
@@ -44,7 +45,9 @@ if(TARGET sampled_control)
   add_test(NAME example.sampled_control COMMAND sampled_control)
 endif()
 
-# The command-line tool (tests/tool).
+# The command-line tool (tests/tool), and the robot descriptions it exports against Pinocchio and MuJoCo
+# (tests/interop).
 if(TARGET rpr_tool)
   add_subdirectory(tool)
+  add_subdirectory(interop)
 endif()
