@@ -1,5 +1,5 @@
-# The interop tests: Pinocchio and MuJoCo (PyPI's pin and mujoco, in a venv that .ci/deps makes) on the files that
-# `rpr export` writes, against rpr's own values, which rpr_values prints. ctest runs them as the test interop_python;
+# The interop tests: Pinocchio and MuJoCo (PyPI's pin and mujoco, in a venv that tools/make_interop_venv.sh makes) on
+# the files that `rpr export` writes, against rpr's own values, which rpr_values prints. ctest runs them as the test interop_python;
 # without that Python it reports the test skipped, with the reason.
 add_executable(rpr_values rpr_values.cpp)
 target_include_directories(rpr_values PRIVATE ${PROJECT_SOURCE_DIR}/src)
