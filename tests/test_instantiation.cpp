@@ -51,7 +51,7 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::gripper_velocity(model, q, qd);
   (void)rpr::gripper_jacobian_dot_times_qd(model, q, qd);
   // algorithm/inverse_kinematics.hpp
-  const rpr::JointLimits limits;
+  const rpr::JointLimits limits{};
   (void)rpr::inverse_kinematics(model, q, &limits, S(0));
   (void)rpr::inverse_kinematics_nearest(model, q, q, &limits, rpr::Vector3d::Ones());
   (void)rpr::position_jacobian_conditioning(model, q);

@@ -1,8 +1,7 @@
 // Inverse kinematics: every branch against forward kinematics, the reasons for no solution, the joint-1 axis, the
 // singularities of the position Jacobian, and inverse velocity kinematics with its damped fallback.
-#include <catch2/catch.hpp>
-
 #include <Eigen/SVD>
+#include <catch2/catch.hpp>
 #include <string>
 
 #include "rpr/algorithm/inverse_kinematics.hpp"
@@ -67,8 +66,7 @@ TEMPLATE_TEST_CASE("FK(IK(x)) = x for every branch", "[ik]", RPR_ALL_CASES) {
     INFO("scheme " << N << " sample " << k << " target " << x.transpose() << " q " << s.q.transpose());
     REQUIRE(sol.status == rpr::IkStatus::ok);
     // In float a target within rounding of a branch boundary may lose the second branch (it is snapped onto it).
-    if (!single_precision<S>() || !near_branch_merge(dmodel, s.q, x))
-      CHECK(sol.count == expected_count(dmodel, x));
+    if (!single_precision<S>() || !near_branch_merge(dmodel, s.q, x)) CHECK(sol.count == expected_count(dmodel, x));
     CHECK(sol.geometric_count == sol.count);
     for (int i = 0; i < sol.count; ++i) {
       const rpr::Vector3d q = to_double(sol.q[i]);
@@ -132,8 +130,8 @@ TEST_CASE("unreachable targets are reported as such, with the reach interval", "
   const rpr::Vector3d q_near = rpr::Vector3d::Zero();
   {
     const auto model = model_with_lengths<1>(rng, 0.8, 0.5, 0.3);  // rho in [0.2, 0.8]
-    for (const rpr::Vector3d& x : {rpr::Vector3d(0.0, 0.85, 0.2), rpr::Vector3d(0.1, 0.05, 0.2),
-                                  rpr::Vector3d(0.0, 0.0, 1.0)}) {
+    for (const rpr::Vector3d& x :
+         {rpr::Vector3d(0.0, 0.85, 0.2), rpr::Vector3d(0.1, 0.05, 0.2), rpr::Vector3d(0.0, 0.0, 1.0)}) {
       CHECK(rpr::inverse_kinematics(model, x).status == rpr::IkStatus::out_of_reach);
       CHECK(rpr::inverse_kinematics(model, x).count == 0);
       try {
@@ -163,8 +161,8 @@ TEST_CASE("unreachable targets are reported as such, with the reach interval", "
     for (const rpr::Vector3d& x : {rpr::Vector3d(0.3, 0.2, 1.2), rpr::Vector3d(3.0, 0.0, 0.4)}) {
       CHECK(rpr::inverse_kinematics(model, x).status == rpr::IkStatus::out_of_reach);
       CHECK_THROWS_AS(rpr::inverse_kinematics_nearest(model, x, q_near), rpr::Error);
-      CHECK_THROWS_WITH(rpr::inverse_kinematics_nearest(model, x, q_near), Catch::Contains("height") &&
-                                                                              Catch::Contains("[0.5, 1.1] m"));
+      CHECK_THROWS_WITH(rpr::inverse_kinematics_nearest(model, x, q_near),
+                        Catch::Contains("height") && Catch::Contains("[0.5, 1.1] m"));
     }
     CHECK(rpr::inverse_kinematics(model, rpr::Vector3d(30.0, -20.0, 1.0)).count == 4);  // any radius
   }
@@ -177,8 +175,8 @@ TEST_CASE("joint limits select solutions and name the joint that excludes them",
   const rpr::Vector3d x = rpr::gripper_position(model, q_true);
   REQUIRE(rpr::inverse_kinematics(model, x).count == 4);
   rpr::JointLimits limits;
-  limits.lower << 0.0, 0.0, -1.0;
-  limits.upper << 2 * kPi, 1.0, 1.0;
+  limits = {rpr::JointLimit::position(0.0, 2 * kPi), rpr::JointLimit::position(0.0, 1.0),
+            rpr::JointLimit::position(-1.0, 1.0)};
   const auto sol = rpr::inverse_kinematics(model, x, &limits);
   CHECK(sol.status == rpr::IkStatus::ok);
   REQUIRE(sol.count == 1);
@@ -186,8 +184,8 @@ TEST_CASE("joint limits select solutions and name the joint that excludes them",
   CHECK(sol.geometric_count == 4);
   CHECK((sol.violated_joints & 2u) != 0);  // the R = -rho branch needs q2 < 0
   // q1 in [pi, 3 pi]: the solution comes back as q1 + 2 pi.
-  limits.lower << kPi, -2.0, -kPi;
-  limits.upper << 3 * kPi, 2.0, kPi;
+  limits = {rpr::JointLimit::position(kPi, 3 * kPi), rpr::JointLimit::position(-2.0, 2.0),
+            rpr::JointLimit::position(-kPi, kPi)};
   const auto shifted = rpr::inverse_kinematics(model, x, &limits);
   REQUIRE(shifted.count == 4);
   for (int i = 0; i < shifted.count; ++i) {
@@ -196,8 +194,8 @@ TEST_CASE("joint limits select solutions and name the joint that excludes them",
     CHECK(rel_error(rpr::gripper_position(model, shifted.q[i]), x) < 1e-12);
   }
   // A stroke that no solution fits.
-  limits.lower << -kPi, 2.0, -kPi;
-  limits.upper << kPi, 3.0, kPi;
+  limits = {rpr::JointLimit::position(-kPi, kPi), rpr::JointLimit::position(2.0, 3.0),
+            rpr::JointLimit::position(-kPi, kPi)};
   const auto none = rpr::inverse_kinematics(model, x, &limits);
   CHECK(none.status == rpr::IkStatus::outside_joint_limits);
   CHECK(none.count == 0);
@@ -214,15 +212,14 @@ TEST_CASE("joint limits select solutions and name the joint that excludes them",
     CHECK(what.find("not in [2, 3]") != std::string::npos);
   }
   // Joint 3 limited: only the elevation branch with cos q3 > 0 and q3 <= 0.6 remains (two radii).
-  limits.lower << -kPi, -2.0, 0.0;
-  limits.upper << kPi, 2.0, 0.6;
+  limits = {rpr::JointLimit::position(-kPi, kPi), rpr::JointLimit::position(-2.0, 2.0),
+            rpr::JointLimit::position(0.0, 0.6)};
   const auto j3 = rpr::inverse_kinematics(model, x, &limits);
   CHECK(j3.count == 2);
   CHECK(j3.violated_joints == 4u);
-  limits.lower(2) = 2.0;
-  limits.upper(2) = 2.5;
+  limits[2] = rpr::JointLimit::position(2.0, 2.5);
   CHECK_THROWS_WITH(rpr::inverse_kinematics_nearest(model, x, q_true, &limits), Catch::Contains("joint 3 (q3 = "));
-  limits.lower(2) = 3.0;  // lower above upper
+  limits[2].lower = 3.0;  // lower above upper
   CHECK_THROWS_AS(rpr::inverse_kinematics(model, x, &limits), rpr::ParameterError);
 }
 
@@ -246,8 +243,7 @@ TEST_CASE("on the joint-1 axis q1 is free: the caller's choice, status singular_
     CHECK(rel_error(rpr::gripper_position(model, q), x) < 1e-12);
     // q1 limits: the free q1 is moved into them.
     rpr::JointLimits limits;
-    limits.lower(0) = 0.5;
-    limits.upper(0) = 1.0;
+    limits[0] = rpr::JointLimit::position(0.5, 1.0);
     CHECK(rpr::inverse_kinematics_nearest(model, x, near, &limits)(0) == 0.5);
   }
   {
@@ -394,9 +390,8 @@ TEMPLATE_TEST_CASE("inverse velocity kinematics: damped least squares near singu
       CHECK(r.damping <= lambda);
       // The textbook formula on the full matrix: D J_n^T (J_n J_n^T + lambda^2 I)^-1 v.
       const rpr::Matrix3d Jn = normalised_jacobian(model, q);
-      const rpr::Vector3d y = Jn.transpose() * (Jn * Jn.transpose() + r.damping * r.damping * rpr::Matrix3d::Identity())
-                                                   .ldlt()
-                                                   .solve(v);
+      const rpr::Vector3d y =
+          Jn.transpose() * (Jn * Jn.transpose() + r.damping * r.damping * rpr::Matrix3d::Identity()).ldlt().solve(v);
       CHECK(rel_error(scaled, y) < 1e-9 * std::max(1.0, y.norm()));
     }
   }

@@ -2,7 +2,6 @@
 // a1..a8 of each scheme as derived independently by tools/derive_symbolic.py, and every erratum of docs/errata.md is
 // pinned: rpr gives the corrected value and not the printed one.
 #include <catch2/catch.hpp>
-
 #include <string>
 
 #include "reference_data.hpp"
@@ -30,8 +29,11 @@ rpr::Parametersd paper_parameters(int scheme, double payload_mass, bool with_dri
   params.gravity = rpr::Vector3d(0, 0, -p.at("g").get<double>());
   if (with_drives)
     for (int j = 0; j < 3; ++j)
-      params.drives[j] = rpr::Drived{p.at("rotor_inertia").at(j).get<double>(), p.at("gear_ratio").at(j).get<double>(),
-                                     p.at("viscous").at(j).get<double>(), p.at("coulomb").at(j).get<double>()};
+      params.drives[j] = rpr::Drived()
+                             .with_rotor_inertia(p.at("rotor_inertia").at(j).get<double>())
+                             .with_gear_ratio(p.at("gear_ratio").at(j).get<double>())
+                             .with_viscous(p.at("viscous").at(j).get<double>())
+                             .with_coulomb(p.at("coulomb").at(j).get<double>());
   return params;
 }
 
@@ -141,8 +143,7 @@ TEMPLATE_TEST_CASE("paper case: M and C qd and G and tau equal the independent s
     CHECK(rel_error(rpr::inverse_dynamics(model, q, qd, qdd), vec3(state.at("tau"))) < 1e-12);
     const json& lo = state.at("links_only");
     CHECK(rel_error(rpr::mass_matrix(links_only, q), mat<3, 3>(lo.at("M_q"))) < 1e-12);
-    CHECK(rel_error(rpr::coriolis_vector(links_only, q, qd), vec3(lo.at("Cqd"))) <
-          1e-12);
+    CHECK(rel_error(rpr::coriolis_vector(links_only, q, qd), vec3(lo.at("Cqd"))) < 1e-12);
   }
 }
 

@@ -1,9 +1,8 @@
 // The simulation layer (rpr/simulation.hpp): physical invariants of simulated motions, agreement between the
 // integrators, FixedStepSimulator against Simulator, end-stop events and impacts, restarts without allocation, and the
 // handling of bad input and failures.
-#include <catch2/catch.hpp>
-
 #include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
 #include <optional>
 #include <stdexcept>
 
@@ -19,12 +18,13 @@ namespace {
 
 template <int N> using Sim = rpr::Simulator<rpr::Model<double, N>>;
 
+/// The example arm of \p scheme with frictionless drives of fixed ratios and rotor inertias (harmonic gears of 120 and
+/// -80, a ball screw of 2000 rad/m), on which the times and tolerances of these tests are computed.
 rpr::Parametersd frictionless(int scheme) {
   rpr::Parametersd p = rpr::example_parameters(scheme);
-  for (auto& d : p.drives) {
-    d.viscous = 0;
-    d.coulomb = 0;
-  }
+  p.drives[0] = rpr::Drived().with_rotor_inertia(1.3e-4).with_gear_ratio(120.0);
+  p.drives[1] = rpr::Drived().with_rotor_inertia(4.0e-5).with_gear_ratio(2000.0);
+  p.drives[2] = rpr::Drived().with_rotor_inertia(3.3e-5).with_gear_ratio(-80.0);
   return p;
 }
 
@@ -53,8 +53,8 @@ template <typename ModelT> double impact_loss(const ModelT& m, const rpr::LimitE
 
 // ---- physics ---------------------------------------------------------------------------------------------------
 
-TEMPLATE_TEST_CASE("without torque and friction the total energy is conserved", "[simulation][energy]",
-                   rpr_test::D1, rpr_test::D2, rpr_test::D3) {
+TEMPLATE_TEST_CASE("without torque and friction the total energy is conserved", "[simulation][energy]", rpr_test::D1,
+                   rpr_test::D2, rpr_test::D3) {
   constexpr int N = TestType::scheme;
   const rpr::Model<double, N> model(frictionless(N));
   const double E0 = rpr::total_energy(model, kQ0, kQd0), scale = energy_scale(model, kQ0, kQd0);
@@ -71,8 +71,8 @@ TEMPLATE_TEST_CASE("without torque and friction the total energy is conserved", 
   }
 }
 
-TEMPLATE_TEST_CASE("with friction the total energy never increases", "[simulation][energy]", rpr_test::D1,
-                   rpr_test::D2, rpr_test::D3) {
+TEMPLATE_TEST_CASE("with friction the total energy never increases", "[simulation][energy]", rpr_test::D1, rpr_test::D2,
+                   rpr_test::D3) {
   constexpr int N = TestType::scheme;
   const rpr::Model<double, N> model(rpr::example_parameters(N));
   rpr::SimulationOptions o;
@@ -121,9 +121,9 @@ TEST_CASE("scheme 3: the hanging end link swings on the free slide with the line
   rpr::Parametersd p = rpr::paper_uniform_parameters<double>(
       3, {0.8, 0.5, 0.4}, {12.0, 6.0, 2.5},
       {Vector3d(0.5, 0.5, 0.1), Vector3d(0.02, 0.15, 0.15), Vector3d(0.035, 0.035, 0.004)}, 0.8);
-  p.drives[0] = rpr::Drived{1e-4, 120.0, 0.0, 0.0};
-  p.drives[1] = rpr::Drived{3e-5, 1000.0, 0.0, 0.0};
-  p.drives[2] = rpr::Drived{2e-5, 50.0, 0.0, 0.0};
+  p.drives[0] = rpr::Drived().with_rotor_inertia(1e-4).with_gear_ratio(120.0);
+  p.drives[1] = rpr::Drived().with_rotor_inertia(3e-5).with_gear_ratio(1000.0);
+  p.drives[2] = rpr::Drived().with_rotor_inertia(2e-5).with_gear_ratio(50.0);
   const rpr::Model3d model(p);
   const Vector3d q_eq(0.0, 0.3, -M_PI / 2);
   REQUIRE(rpr::gravity_torque(model, q_eq).norm() < 1e-12);
@@ -135,9 +135,9 @@ TEST_CASE("scheme 3: the hanging end link swings on the free slide with the line
   const double h = 1e-6;
   for (int c = 0; c < 2; ++c) {
     const Vector3d dq = h * Vector3d::Unit(c + 1);
-    K.col(c) = (rpr::gravity_torque(model, Vector3d(q_eq + dq)) - rpr::gravity_torque(model, Vector3d(q_eq - dq)))
-                   .tail<2>() /
-               (2 * h);
+    K.col(c) =
+        (rpr::gravity_torque(model, Vector3d(q_eq + dq)) - rpr::gravity_torque(model, Vector3d(q_eq - dq))).tail<2>() /
+        (2 * h);
   }
   K = 0.5 * (K + K.transpose()).eval();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> eig(K, Mb);
@@ -451,8 +451,8 @@ TEST_CASE("elastic end stops conserve the energy, inelastic ones remove (1 - e^2
     const rpr::SimulationResult r = sim.run(0.0, 2.0, q0, qd0, 0.01, rpr::zero_torque());
     double worst = 0;
     for (const rpr::Sample& s : r.samples) worst = std::max(worst, std::abs(rpr::total_energy(model, s.q, s.qd) - E0));
-    INFO(rpr::detail::integrator_name(integrator) << ": " << r.limit_events.size() << " impacts, |E - E0| <= "
-                                                  << worst);
+    INFO(rpr::detail::integrator_name(integrator)
+         << ": " << r.limit_events.size() << " impacts, |E - E0| <= " << worst);
     CHECK(r.limit_events.size() >= 4);
     CHECK(r.stats.restarts == static_cast<long>(r.limit_events.size()));
     CHECK(worst / scale < (integrator == rpr::Integrator::rk4 ? 1e-7 : 1e-8));
@@ -507,7 +507,8 @@ TEST_CASE("a plastic impact leaves the slide resting on its stop until the drive
     CHECK(r.limit_events[0].t < 1.0);
     double worst_rest = 0, worst_rise = 0;
     for (const rpr::Sample& s : r.samples) {
-      if (s.t > r.limit_events[0].t && s.t <= t_r) worst_rest = std::max(worst_rest, std::abs(s.q(1) - lower) + std::abs(s.qd(1)));
+      if (s.t > r.limit_events[0].t && s.t <= t_r)
+        worst_rest = std::max(worst_rest, std::abs(s.q(1) - lower) + std::abs(s.qd(1)));
       if (s.t > t_r) {
         const double expected = lower + n2 * k * std::pow(s.t - t_r, 3) / (6 * m22);
         worst_rise = std::max(worst_rise, std::abs(s.q(1) - expected));
@@ -525,16 +526,16 @@ TEST_CASE("a run started on a limit and moving into it hits it at once", "[simul
   rpr::SimulationOptions o;
   o.limits[2] = rpr::JointLimit{-1.0, 0.5};
   Sim<2> sim(model, o);
-  const rpr::SimulationResult r = sim.run(0.0, 1.0, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, 0.2), 0.1,
-                                          rpr::zero_torque());
+  const rpr::SimulationResult r =
+      sim.run(0.0, 1.0, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, 0.2), 0.1, rpr::zero_torque());
   CHECK(r.stopped_at_limit);
   CHECK(r.t == 0.0);
   REQUIRE(r.limit_events.size() == 1);
   CHECK(r.limit_events[0].upper);
   CHECK(r.samples.size() == 1);
   // Moving away from it: no event.
-  const rpr::SimulationResult away = sim.run(0.0, 0.2, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, -0.2), 0.1,
-                                             rpr::zero_torque());
+  const rpr::SimulationResult away =
+      sim.run(0.0, 0.2, Vector3d(0.0, 0.0, 0.5), Vector3d(0.0, 0.0, -0.2), 0.1, rpr::zero_torque());
   CHECK(!away.stopped_at_limit);
   CHECK(away.limit_events.empty());
   CHECK(away.q(2) < 0.5);

@@ -5,11 +5,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
+#include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
 #include "rpr/rpr.hpp"
@@ -108,8 +108,11 @@ inline rpr::Parametersd random_parameters(std::mt19937& rng) {
   const double ratio_scale[3] = {100.0, 2000.0, 100.0};
   for (int j = 0; j < 3; ++j) {
     const double sign = unit(rng) < 0 ? -1.0 : 1.0;
-    p.drives[j] = rpr::Drived{1e-4 * pos(rng), sign * ratio_scale[j] * (0.05 + pos(rng)), 1e-4 * pos(rng),
-                              0.05 * pos(rng)};
+    p.drives[j] = rpr::Drived()
+                      .with_rotor_inertia(1e-4 * pos(rng))
+                      .with_gear_ratio(sign * ratio_scale[j] * (0.05 + pos(rng)))
+                      .with_viscous(1e-4 * pos(rng))
+                      .with_coulomb(0.05 * pos(rng));
   }
   return p;
 }
@@ -225,13 +228,13 @@ std::array<rpr::Matrix4<S>, 3> model_md_frames(int scheme, const std::array<doub
 }
 
 /// The gripper O3 of each scheme as docs/model.md prints it.
-template <typename S> rpr::Vector3<S> model_md_gripper(int scheme, const std::array<double, 3>& l, const rpr::Vector3<S>& q) {
+template <typename S>
+rpr::Vector3<S> model_md_gripper(int scheme, const std::array<double, 3>& l, const rpr::Vector3<S>& q) {
   using std::cos;
   using std::sin;
   const S s1 = sin(q(0)), c1 = cos(q(0)), s3 = sin(q(2)), c3 = cos(q(2));
   if (scheme == 1) return {(l[2] * s3 - l[1]) * s1, (l[1] - l[2] * s3) * c1, q(1) + l[2] * c3};
-  if (scheme == 2)
-    return {-l[1] * s1 - l[2] * sin(q(0) + q(2)), l[1] * c1 + l[2] * cos(q(0) + q(2)), q(1)};
+  if (scheme == 2) return {-l[1] * s1 - l[2] * sin(q(0) + q(2)), l[1] * c1 + l[2] * cos(q(0) + q(2)), q(1)};
   return {-(q(1) + l[2] * c3) * s1, (q(1) + l[2] * c3) * c1, l[0] + l[2] * s3};
 }
 
@@ -242,9 +245,8 @@ template <typename S> rpr::Vector3<S> model_md_gripper(int scheme, const std::ar
 /// frame 3; gravity enters as a base acceleration -g0. Rotor inertia and exact friction are added at the end.
 /// Shares nothing with rpr's column-frame derivation but the parameter structs.
 template <typename S>
-rpr::Vector3<S> newton_euler(int scheme, const rpr::Parametersd& p, const rpr::Vector3<S>& q,
-                             const rpr::Vector3<S>& qd, const rpr::Vector3<S>& qdd, bool with_gravity = true,
-                             bool with_drives = true) {
+rpr::Vector3<S> newton_euler(int scheme, const rpr::Parametersd& p, const rpr::Vector3<S>& q, const rpr::Vector3<S>& qd,
+                             const rpr::Vector3<S>& qdd, bool with_gravity = true, bool with_drives = true) {
   using V = rpr::Vector3<S>;
   using M3 = rpr::Matrix3<S>;
   const auto A = model_md_frames<S>(scheme, p.lengths, q);

@@ -16,14 +16,7 @@
 #include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/algorithm/regressor.hpp"
 #include "rpr/batch/batch.hpp"
-
 #include "rpr/control/computed_torque.hpp"
-
-#include "rpr/simulation/end_stops.hpp"
-#include "rpr/simulation/fixed_step.hpp"
-#include "rpr/simulation/fixed_step_simulator.hpp"
-#include "rpr/simulation/options.hpp"
-#include "rpr/simulation/result.hpp"
 #include "rpr/core/errors.hpp"
 #include "rpr/core/format.hpp"
 #include "rpr/core/scalar.hpp"
@@ -39,3 +32,8 @@
 #include "rpr/model/presets.hpp"
 #include "rpr/model/validation.hpp"
 #include "rpr/schemes/registry.hpp"
+#include "rpr/simulation/end_stops.hpp"
+#include "rpr/simulation/fixed_step.hpp"
+#include "rpr/simulation/fixed_step_simulator.hpp"
+#include "rpr/simulation/options.hpp"
+#include "rpr/simulation/result.hpp"

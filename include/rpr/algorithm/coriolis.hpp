@@ -14,6 +14,8 @@ namespace rpr {
 /// which, as only q2 and q3 enter M, is
 /// \f$ C = \tfrac12 \sum_{p=2,3} \left(\dot q_p D_p + (D_p\dot q) e_p^T - e_p (D_p \dot q)^T\right) \f$,
 /// evaluated on the non-zero entries of the partials D_p.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -24,6 +26,8 @@ Matrix3<Scalar> coriolis_matrix(const Model<Scalar, N>& model, const Eigen::Matr
 /// \brief The Coriolis and centrifugal generalized forces.
 ///
 /// \f[ C(q,\dot q)\,\dot q = \dot M \dot q - \tfrac12 \frac{\partial}{\partial q}\left(\dot q^T M \dot q\right) \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

@@ -45,6 +45,8 @@ template <typename Scalar> struct MassMatrixSecondPartials {
 ///     \left(\frac{\partial^2 M}{\partial q_1\,\partial q_i} = 0\right) \f]
 /// e.g. \f$ \partial^2 M_{11}/\partial q_3^2 = -k_c c - k_s s - 4(k_{c2} C_2 + k_{s2} S_2)
 /// - q_2(k_{qc} c + k_{qs} s)\f$ in the notation of FoldedCoefficients.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -60,6 +62,8 @@ MassMatrixSecondPartials<Scalar> mass_matrix_second_partials(const Model<Scalar,
 /// \f$\partial^2 V/\partial q_1 \partial q_3 = -g_C'\cdot(u\times h)\f$,
 /// \f$\partial^2 V/\partial q_3^2 = -g_C\cdot(u\times(u\times h))\f$, \f$g_C' = (g_{C,y}, -g_{C,x}, 0)\f$; the q2 row
 /// is zero but for its q1 entry.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <class S, int N, typename Q>
@@ -69,6 +73,8 @@ Matrix3<S> gravity_torque_jacobian(const Model<S, N>& model, const Eigen::Matrix
 ///
 /// \f[ M(q)^{-1} = \frac{\mathrm{adj}\, M(q)}{\det M(q)} \f]
 /// (scheme 2: q2 decouples and the (q1, q3) block is a 2x2 inverse; scheme 1: M12 = 0; scheme 3: full).
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <class S, int N, typename Q>
@@ -87,6 +93,8 @@ Matrix3<S> inverse_mass_matrix(const Model<S, N>& model, const Eigen::MatrixBase
 ///     \frac{\partial\tau}{\partial\ddot q} = M(q) \f]
 /// where \f$\mathrm{sgn}' = 0\f$ for the exact sign (taken as 0 at \f$\dot q_j = 0\f$ too, where sgn jumps) and
 /// \f$\mathrm{sgn}'(v) = v_\varepsilon^2/(v^2 + v_\varepsilon^2)^{3/2}\f$ for the smooth sign.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -110,6 +118,8 @@ DynamicsDerivatives<Scalar> inverse_dynamics_derivatives(const Model<Scalar, N>&
 /// with \f$\partial\tau_{ID}\f$ the inverse-dynamics derivatives of inverse_dynamics_derivatives and \f$M^{-1}\f$ the
 /// closed-form symmetric inverse of inverse_mass_matrix. For an integrator: use FrictionSign::smooth, whose right-hand
 /// side is differentiable.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

@@ -9,6 +9,8 @@ namespace rpr {
 /// \brief Kinetic energy of the links, the payload and the rotors.
 ///
 /// \f[ T = \tfrac12 \dot q^T M(q) \dot q \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -23,6 +25,8 @@ Scalar kinetic_energy(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>&
 /// \brief Potential energy of the links and the payload in the gravity field, zero at the base origin.
 ///
 /// \f[ V = -\sum_b m_b\, g_0 \cdot r_{c,b}(q) \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -34,6 +38,8 @@ Scalar potential_energy(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q
 }
 
 /// \brief Total mechanical energy T + V.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

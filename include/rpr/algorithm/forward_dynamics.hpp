@@ -12,6 +12,8 @@ namespace rpr {
 ///               \left(\tau - C(q,\dot q)\dot q - G(q) - F(\dot q)\right) \f]
 /// with M(q) the mass matrix including the reflected rotor inertias \f$I_{\rho j} n_j^2\f$ (mass_matrix()), solved
 /// by cofactors with the scheme's zero pattern (rpr/math/symmetric3.hpp).
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -26,6 +28,8 @@ Vector3<Scalar> forward_dynamics(const Model<Scalar, N>& model, const Eigen::Mat
 ///
 /// Scheme 2: M12 = M23 = 0, so q2 decouples and (q1, q3) is a 2x2 system. Scheme 1: M12 = 0. Scheme 3: full.
 /// \f[ x = \frac{\mathrm{adj}(M)\, b}{\det M} \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param M the matrix (symmetric, non-singular; only its upper triangle is read).
 /// \param b the right-hand side.
 template <int N, typename Scalar> Vector3<Scalar> solve_mass_matrix(const Matrix3<Scalar>& M, const Vector3<Scalar>& b);

@@ -23,12 +23,15 @@ template <FrictionSign Mode> using FrictionSignConstant = std::integral_constant
 /// \brief The sign function used by Coulomb friction.
 ///
 /// \f[ \mathrm{sgn}(v) \in \{-1, 0, 1\}\ \text{(exact)},\qquad \frac{v}{\sqrt{v^2 + v_\varepsilon^2}}\ \text{(smooth)}
-/// \f] \param v joint velocity. \param mode exact or smooth. \param v_eps regularisation velocity of the smooth sign.
+/// \f] Non-finite input is not checked: exact, NaN gives 0 and +-inf gives +-1; smooth, NaN and +-inf give NaN. \param
+/// v joint velocity. \param mode exact or smooth. \param v_eps regularisation velocity of the smooth sign.
 template <typename Scalar> Scalar friction_sign(const Scalar& v, FrictionSign mode, const Scalar& v_eps);
 
 /// \brief Friction generalized forces at the joints.
 ///
 /// \f[ F_j(\dot q) = n_j^2 b_j \dot q_j + |n_j|\, \tau_{c,j}\, \mathrm{sgn}(\dot q_j) \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param qd joint velocities.
 /// \param mode the sign function (exact by default).

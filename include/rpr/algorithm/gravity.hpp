@@ -13,6 +13,8 @@ namespace rpr {
 /// \f[ G(q) = \frac{\partial V}{\partial q},\qquad V(q) = -\sum_b m_b\, g_0 \cdot r_{c,b}(q) \f]
 /// summed over the three links and the payload; \f$g_0\f$ is the gravity vector in the base frame, any direction.
 /// (The paper's Q'_jB + Q''_jB with the sign of a load, i.e. G = -(Q'_B + Q''_B).)
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>

@@ -14,6 +14,8 @@ namespace rpr {
 /// with M(q) the mass matrix including the reflected rotor inertias \f$I_{\rho j} n_j^2\f$ (mass_matrix())
 /// (the paper's Lagrange equations, corrected: docs/errata.md). One evaluation: a sin/cos pair per revolute joint and
 /// a few dozen flops; no allocation.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -27,6 +29,8 @@ Vector3<Scalar> inverse_dynamics(const Model<Scalar, N>& model, const Eigen::Mat
 /// \brief Motor torques from joint-side generalized forces.
 ///
 /// \f[ M_{jD} = \tau_j / n_j \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param tau joint-side generalized forces.
 template <typename Scalar, int N, typename Tau>
@@ -35,6 +39,8 @@ Vector3<Scalar> motor_torques(const Model<Scalar, N>& model, const Eigen::Matrix
 /// \brief Joint-side generalized forces from motor torques.
 ///
 /// \f[ \tau_j = n_j M_{jD} \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param motor motor torques M_D [N m].
 template <typename Scalar, int N, typename Motor>

@@ -6,7 +6,10 @@
 /// joint-1 axis and \f$\varphi = \mathrm{atan2}(-x, y)\f$ its azimuth (the q1 that points e_r at it), each scheme
 /// inverts its gripper formula of docs/model.md in closed form (rpr::Scheme<N>::inverse_kinematics: up to 4 solutions
 /// in schemes 1 and 3, the two elbows in scheme 2) and bounds one cylindrical coordinate of the workspace
-/// (rpr::Scheme<N>::reach, reach()); the prismatic q2 has no built-in stroke limit (give JointLimits for one).
+/// (rpr::Scheme<N>::reach, reach()); the prismatic q2 has no built-in stroke limit (give a JointLimit for one).
+/// The joint limits are rpr::JointLimits (rpr/model/parameters.hpp), the type the model and the simulator use: a
+/// model's own are `&model.parameters().limits`; only their position ranges matter here, and for the revolute
+/// joints an angle is inside if some q + 2 pi k is (ranges wider than 2 pi are allowed).
 /// Angles are returned in (-pi, pi] (or, with joint limits, as the representative q + 2 pi k inside them). A
 /// target within rounding of the workspace boundary is snapped onto it, where two branches merge into one solution.
 /// On the joint-1 axis (\f$\rho = 0\f$: schemes 1 and 3, and scheme 2 with l2 = l3) q1 does not move the gripper and
@@ -65,14 +68,6 @@ inline const char* to_string(IkStatus s) {
   return "?";
 }
 
-/// \brief Joint limits [lower, upper] per joint (q1, q3 [rad], q2 [m]); the defaults are unlimited.
-///
-/// For the revolute joints an angle is inside if some q + 2 pi k is; limits wider than 2 pi are allowed.
-struct JointLimits {
-  Vector3d lower{Vector3d::Constant(-std::numeric_limits<double>::infinity())};
-  Vector3d upper{Vector3d::Constant(std::numeric_limits<double>::infinity())};
-};
-
 /// \brief The joint solutions of an inverse-kinematics problem: fixed capacity, no allocation.
 template <typename Scalar> struct IkSolutions {
   std::array<Vector3<Scalar>, 4> q{};  ///< the first \c count entries are the solutions
@@ -114,9 +109,13 @@ class IkError : public Error {
 /// by the scheme's branch formulas (rpr::Scheme<N>::inverse_kinematics; scheme 1: up to 4 solutions, r = +-rho times
 /// the two signs of cos q3; scheme 2: the two elbows; scheme 3: the two signs of cos q3 times R = +-rho). With \p
 /// limits, only the solutions inside them are kept (angles moved to their representative inside), and \c
-/// violated_joints tells which joints excluded the others. No allocation. \param model the manipulator. \param target
-/// gripper position in the base frame [m]. \param limits joint limits, or nullptr for none. \param q1_on_axis the q1
-/// used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
+/// violated_joints tells which joints excluded the others. No allocation.
+/// Non-finite input: a target with a NaN or an infinity has no solution (status out_of_reach, count 0); a non-finite
+/// q1_on_axis is returned as the q1 of an on-axis target.
+/// \param model the manipulator.
+/// \param target gripper position in the base frame [m].
+/// \param limits joint limits, or nullptr for none.
+/// \param q1_on_axis the q1 used when the target is on the joint-1 axis (status IkStatus::singular_axis), moved into
 ///        the limits of joint 1 if it is outside.
 /// \return the solutions and the status (ok, singular_axis, out_of_reach, outside_joint_limits).
 template <typename Scalar, int N, typename Target>
@@ -129,6 +128,8 @@ IkSolutions<Scalar> inverse_kinematics(const Model<Scalar, N>& model, const Eige
 /// over the solutions of inverse_kinematics, each revolute angle taken as its representative q + 2 pi k closest to
 /// q_near (inside the limits, if given), so that a tracking loop does not jump by 2 pi. On the joint-1 axis q1 is
 /// free and q1 = q_near(0) is chosen (moved into the limits of joint 1 if it is outside).
+/// Non-finite input: a target with a NaN or an infinity throws IkError (out_of_reach) saying so; a non-finite q_near
+/// throws ParameterError("q_near").
 /// \param model the manipulator.
 /// \param target gripper position in the base frame [m].
 /// \param q_near the joint values to stay close to (typically the current ones).
@@ -147,6 +148,8 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
 ///     \\ -l_3 c_3 (q_2 + l_3 c_3) & \text{scheme 3} \end{cases},\qquad
 ///     \sigma_{min}\left(J_p\,\mathrm{diag}(1/L, 1, 1/l_3)\right) = \min\left(|a|,\ \sigma_{min}(B)\right) \f]
 /// with a and B the 1x1 and 2x2 blocks of the normalised column-frame Jacobian (docs/derivatives_and_ik.md).
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -165,6 +168,8 @@ PositionJacobianConditioning<Scalar> position_jacobian_conditioning(const Model<
 /// \varepsilon\f$). Near a singularity the velocity stays bounded,
 /// \f$\|D^{-1}\dot q\| \le \|v\| \max(1/\varepsilon, 1/(\sqrt2\,\lambda_{max}))\f$, and the component of v along the
 /// lost direction is not tracked. Solved block by block in closed form: no allocation, no SVD.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite. A non-finite lambda_max or threshold throws ParameterError.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param v gripper linear velocity in the base frame [m/s].
@@ -180,6 +185,7 @@ VelocityIkResult<Scalar> inverse_velocity_kinematics(const Model<Scalar, N>& mod
 /// \brief The workspace of the gripper point without joint limits: the cylindrical coordinate the links bound and its
 /// interval (scheme 1: distance from the joint-1 axis in [max(0, l2 - l3), l2 + l3]; scheme 2: in
 /// [|l2 - l3|, l2 + l3]; scheme 3: height in [l1 - l3, l1 + l3]); the other coordinate is set by the slide.
+/// Non-finite input: none is taken; the model's parameters are finite (Model validates them).
 /// \param model the manipulator (its lengths).
 template <typename Scalar, int N> Reach reach(const Model<Scalar, N>& model);
 
@@ -214,6 +220,8 @@ IkSolutions<Scalar> ik_geometric(const Model<Scalar, N>& model, const Vector3<Sc
   using std::atan2;
   using std::sqrt;
   IkSolutions<Scalar> out;
+  if (!std::isfinite(value_of(target(0))) || !std::isfinite(value_of(target(1))) || !std::isfinite(value_of(target(2))))
+    return out;  // no solution: out_of_reach
   IkTarget<Scalar> t;
   t.l1 = model.l1(), t.l2 = model.l2(), t.l3 = model.l3();
   t.x = target(0), t.y = target(1), t.z = target(2);
@@ -245,8 +253,8 @@ template <typename Scalar> int fit_to_limits(Vector3<Scalar>& q, const JointLimi
   for (int j = 0; j < 3; ++j) {
     if (j == 1) {
       const double v = value_of(q(1));
-      if (!(v >= limits.lower(1) && v <= limits.upper(1))) return 1;
-    } else if (!angle_within(q(j), limits.lower(j), limits.upper(j), reference(j))) {
+      if (!(v >= limits[1].lower && v <= limits[1].upper)) return 1;
+    } else if (!angle_within(q(j), limits[j].lower, limits[j].upper, reference(j))) {
       return j;
     }
   }
@@ -258,19 +266,19 @@ template <typename Scalar> int fit_to_limits(Vector3<Scalar>& q, const JointLimi
 template <typename Scalar> Scalar free_q1(const Scalar& wanted, const JointLimits* limits) {
   if (limits == nullptr) return wanted;
   Scalar q = wanted;
-  if (angle_within(q, limits->lower(0), limits->upper(0), value_of(wanted))) return q;
+  if (angle_within(q, (*limits)[0].lower, (*limits)[0].upper, value_of(wanted))) return q;
   const double v = value_of(wanted);
-  const double to_lower = std::abs(value_of(wrap_angle(limits->lower(0) - v)));
-  const double to_upper = std::abs(value_of(wrap_angle(limits->upper(0) - v)));
-  return Scalar(to_lower <= to_upper ? limits->lower(0) : limits->upper(0));
+  const double to_lower = std::abs(value_of(wrap_angle((*limits)[0].lower - v)));
+  const double to_upper = std::abs(value_of(wrap_angle((*limits)[0].upper - v)));
+  return Scalar(to_lower <= to_upper ? (*limits)[0].lower : (*limits)[0].upper);
 }
 
 inline void check_limits(const JointLimits& limits) {
   for (int j = 0; j < 3; ++j)
-    if (!(limits.lower(j) <= limits.upper(j)))
+    if (!(limits[j].lower <= limits[j].upper))
       throw ParameterError(
           "limits[" + std::to_string(j) + "]",
-          "lower limit " + ik_number(limits.lower(j)) + " is above the upper limit " + ik_number(limits.upper(j)));
+          "lower limit " + ik_number(limits[j].lower) + " is above the upper limit " + ik_number(limits[j].upper));
 }
 
 /// Solutions inside the limits, angle representatives closest to \p reference (per solution when null: the
@@ -342,6 +350,11 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
   const auto& target = detail::vector3_arg<Scalar>(target_arg);
   const auto& q_near = detail::vector3_arg<Scalar>(q_near_arg);
   if (limits != nullptr) detail::check_limits(*limits);
+  detail::require_finite_vector(q_near, "q_near");
+  for (int j = 0; j < 3; ++j)
+    if (!std::isfinite(value_of(target(j))))
+      throw IkError(IkStatus::out_of_reach, "inverse kinematics of scheme " + std::to_string(N) + ": target " +
+                                                detail::ik_vector(target) + " is not finite");
   const IkSolutions<Scalar> geometric = detail::ik_geometric(model, target, detail::free_q1(q_near(0), limits));
   IkSolutions<Scalar> sol = geometric;
   Vector3d reference;
@@ -361,7 +374,7 @@ Vector3<Scalar> inverse_kinematics_nearest(const Model<Scalar, N>& model, const 
       const int bad = detail::fit_to_limits(q, lim, reference);
       why += (i ? "; q = " : " q = ") + detail::ik_vector(q) + ": joint " + std::to_string(bad + 1) + " (q" +
              std::to_string(bad + 1) + " = " + detail::ik_number(value_of(q(bad))) + " not in [" +
-             detail::ik_number(lim.lower(bad)) + ", " + detail::ik_number(lim.upper(bad)) + "]" +
+             detail::ik_number(lim[bad].lower) + ", " + detail::ik_number(lim[bad].upper) + "]" +
              (bad != 1 ? " modulo 2 pi)" : ")");
     }
     throw IkError(sol.status, why);

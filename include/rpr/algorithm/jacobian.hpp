@@ -12,6 +12,8 @@ namespace rpr {
 ///     J = \begin{bmatrix} R_z(z_0\times x) & R_z d_2 & R_z(u\times\rho) \\ z_0 & 0 & R_z u \end{bmatrix} \f]
 /// with x the gripper and \f$\rho\f$ the gripper relative to the pivot, in the column frame.
 /// (Pinocchio's LOCAL_WORLD_ALIGNED convention.)
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -34,6 +36,8 @@ Matrix63<Scalar> gripper_jacobian(const Model<Scalar, N>& model, const Eigen::Ma
 /// \brief The gripper twist (linear velocity of O3; angular velocity), base frame.
 ///
 /// \f[ \begin{bmatrix} v_{O3} \\ \omega_3 \end{bmatrix} = J(q)\,\dot q \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -51,6 +55,8 @@ Vector6<Scalar> gripper_velocity(const Model<Scalar, N>& model, const Eigen::Mat
 ///     + 2\dot q_1 z_0\times(\dot q_2 d_2 + \dot q_3 u\times\rho) + \dot q_1^2 z_0\times(z_0\times x)\right)
 ///     \\ \dot q_1 \dot q_3\, R_z (z_0 \times u) \end{bmatrix} \f]
 /// so that the gripper acceleration is \f$J\ddot q + \dot J\dot q\f$.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

@@ -22,12 +22,16 @@ template <typename Scalar> struct LinkKinematics {
 /// \brief The link frames A_01, A_02, A_03 of docs/model.md (4x4 homogeneous, frame i in the base frame).
 ///
 /// \f[ A_{0i} = A_1 \cdots A_i = \begin{bmatrix} R_z(q_1) R_{Ci}(q) & R_z(q_1)\, o_{Ci}(q) \\ 0 & 1 \end{bmatrix} \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
 std::array<Matrix4<Scalar>, 3> link_frames(const Model<Scalar, N>& model, const Eigen::MatrixBase<Q>& q);
 
 /// \brief Gripper pose A_03: frame 3, origin at the gripper point O3, z3 along link 3.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -36,6 +40,8 @@ Matrix4<Scalar> gripper_pose(const Model<Scalar, N>& model, const Eigen::MatrixB
 /// \brief Gripper point O3 in the base frame (docs/model.md's "gripper O3" of each scheme).
 ///
 /// \f[ O_3 = R_z(q_1)\left(p_0 + q_2 d_2 + \mathrm{Rot}_u(q_3)\, o_3^0\right) \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -49,6 +55,8 @@ Vector3<Scalar> gripper_position(const Model<Scalar, N>& model, const Eigen::Mat
 ///     \Omega = \dot q_1 z_0 \f]
 /// and link i's angular velocity in its frame is \f$\omega_i = R_{Ci}^T(\dot q_1 z_0 + \delta_{i3} \dot q_3 u)\f$,
 /// \f$\varepsilon_i = \dot\omega_i\f$ (components in frame i).
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

@@ -23,6 +23,8 @@ template <typename Scalar> struct MassMatrixPartials {
 ///            + \mathrm{diag}(I_{\rho j} n_j^2) \f]
 /// evaluated in the folded form of FoldedCoefficients (docs/model.md, "Kinetic energy and M(q)"); the paper's
 /// I_rho n^2 + a_1, a_2, a_3 and a_4/2 are its entries.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions (q1 [rad], q2 [m], q3 [rad]).
 /// \return the symmetric positive-definite 3x3 matrix M(q).
@@ -33,6 +35,8 @@ Matrix3<Scalar> mass_matrix(const Model<Scalar, N>& model, const Eigen::MatrixBa
 ///
 /// \f[ \frac{\partial M}{\partial q_2},\; \frac{\partial M}{\partial q_3} \quad
 ///     \left(\frac{\partial M}{\partial q_1} = 0\right) \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 template <typename Scalar, int N, typename Q>
@@ -41,6 +45,8 @@ MassMatrixPartials<Scalar> mass_matrix_partials(const Model<Scalar, N>& model, c
 /// \brief Time derivative of the mass matrix along a motion.
 ///
 /// \f[ \dot M = \frac{\partial M}{\partial q_2} \dot q_2 + \frac{\partial M}{\partial q_3} \dot q_3 \f]
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator.
 /// \param q joint positions.
 /// \param qd joint velocities.

@@ -56,6 +56,7 @@ template <int N> constexpr const std::array<const char*, kBaseParameterCount<N>>
 /// base_parameter_meanings() and docs/identification.md. For example, in scheme 1
 /// \f[ \theta = \left(M_{11,0},\ \tfrac{J_{zz}-J_{yy}}2,\ J_{yz},\ J_{xz},\ J_{xy},\ J_{xx}+r_3,\ h_y,\ h_z,
 ///     \ m_s + r_2,\ m_s,\ S_{0x}+h_x,\ S_{0y},\ b'_1, b'_2, b'_3,\ c'_1, c'_2, c'_3\right)^T. \f]
+/// Non-finite input: none is taken; the model's parameters are finite (Model validates them).
 /// \param model the manipulator.
 /// \return theta, kBaseParameterCount<N> entries.
 template <typename Scalar, int N> BaseParameterVector<Scalar, N> base_parameters(const Model<Scalar, N>& model);
@@ -71,6 +72,8 @@ template <typename Scalar, int N> BaseParameterVector<Scalar, N> base_parameters
 /// \f$\sum f\, \partial\tau/\partial k_c\f$ over the coefficients that theta_k = 1 stands for (its table row).
 /// The model supplies only the lengths and the gravity vector (and the regularisation velocity of the smooth sign);
 /// Y does not depend on its inertial or drive parameters. Fixed size, no allocation.
+/// Non-finite input is not checked (no branch on the hot path): the entries that depend on a NaN or an infinity come
+/// out NaN or infinite.
 /// \param model the manipulator (lengths, gravity).
 /// \param q joint positions.
 /// \param qd joint velocities.
@@ -93,6 +96,7 @@ RegressorMatrix<Scalar, N> regressor(const Model<Scalar, N>& model, const Eigen:
 ///    always identifiable.
 /// All other columns are identifiable from the inertial and friction terms alone. Dropping the columns flagged false
 /// (and the same entries of theta) leaves a regressor of full column rank on an exciting trajectory.
+/// Non-finite input: none is taken; the model's parameters are finite (Model validates them).
 /// \param model the manipulator (its gravity vector).
 /// \param tolerance a gravity component counts as zero if its size is at most tolerance * |g0| (or |g0| = 0).
 /// \return entry k is true if theta(k) is identifiable.

@@ -59,6 +59,8 @@ struct BatchOptions {
 /// the same as rpr::inverse_dynamics(model, q_i, qd_i, qdd_i, options.friction) to rounding, rpr::simd::kWidth states
 /// per instruction. Inputs and outputs are structure of arrays; the output arrays may be input arrays (in place) but
 /// must not overlap them otherwise.
+/// Non-finite input is not checked: a state with a NaN or an infinity gives NaN or infinite entries in its own output,
+/// and leaves the other states' untouched.
 /// \param model the manipulator.
 /// \param states q, qd, qdd of states.size states.
 /// \param out receives tau (three arrays of states.size doubles).
@@ -72,6 +74,8 @@ void inverse_dynamics_batch(const Model<double, N>& model, const StateBatch& sta
 ///     \left(\tau_i - C(q_i,\dot q_i)\dot q_i - G(q_i) - F(\dot q_i)\right), \f]
 /// the same as rpr::forward_dynamics(model, q_i, qd_i, tau_i, options.friction) to rounding. Structure of arrays in
 /// and out; the output may be input arrays (in place) but must not overlap them otherwise.
+/// Non-finite input is not checked: a state with a NaN or an infinity gives NaN or infinite entries in its own output,
+/// and leaves the other states' untouched.
 /// \param model the manipulator.
 /// \param in q, qd, tau of in.size states.
 /// \param out receives qdd (three arrays of in.size doubles).

@@ -43,6 +43,7 @@ template <class ModelT> class ComputedTorque {
 
   /// \brief The commanded joint accelerations \f$\ddot q_{cmd} = \ddot q_{ref} + K_p (q_{ref} - q) + K_d
   /// (\dot q_{ref} - \dot q)\f$.
+  /// Non-finite input is not checked: the entries that depend on a NaN or an infinity come out NaN or infinite.
   /// \param q measured joint positions.
   /// \param qd measured joint velocities.
   /// \param q_ref reference joint positions.
@@ -53,6 +54,7 @@ template <class ModelT> class ComputedTorque {
 
   /// \brief The joint-side generalized forces \f$\tau\f$ = inverse_dynamics(model, q, qd, qdd_cmd, friction)
   /// (torques [N m] for joints 1 and 3, force [N] for joint 2).
+  /// Non-finite input is not checked: the entries that depend on a NaN or an infinity come out NaN or infinite.
   /// \param q measured joint positions.
   /// \param qd measured joint velocities.
   /// \param q_ref reference joint positions.
@@ -62,6 +64,7 @@ template <class ModelT> class ComputedTorque {
                          const Vector3s& qdd_ref) const;
 
   /// \brief The motor torques \f$M_{jD} = \tau_j / n_j\f$ [N m] (what a MotorTorqueFunction returns).
+  /// Non-finite input is not checked: the entries that depend on a NaN or an infinity come out NaN or infinite.
   /// \param q measured joint positions.
   /// \param qd measured joint velocities.
   /// \param q_ref reference joint positions.

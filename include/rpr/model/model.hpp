@@ -32,6 +32,9 @@ template <typename Scalar_, int SchemeN> class Model {
   static constexpr int scheme = SchemeN;
 
   /// \brief Validates \p parameters and folds them.
+  ///
+  /// Non-finite input: a NaN or an infinity in any field (but the infinite bounds of a JointLimit, which mean no
+  /// limit) throws ParameterError naming it; so does a value outside its physical range (parameter_ranges()).
   /// \param parameters the manipulator's parameters (copied).
   /// \throws ParameterError naming the first invalid field.
   explicit Model(const Parameters<Scalar>& parameters);
@@ -49,14 +52,22 @@ template <typename Scalar_, int SchemeN> class Model {
   Scalar l3() const { return p_.lengths[2]; }  ///< l3 [m]
 
   /// \brief Grasp or release: replaces the payload (validated) and refolds link 3's terms only.
+  ///
+  /// Non-finite input, or any invalid payload: ParameterError naming the field; the model is left unchanged.
   /// \param payload the new payload, in frame 3 (mass 0: none).
   void set_payload(const RigidBody<Scalar>& payload);
 
   /// \brief A new gravity vector in the base frame (the base stands on a slope). Nothing needs refolding.
+  ///
+  /// Non-finite input, or a component outside the physical range: ParameterError("gravity[k]"); the model is left
+  /// unchanged.
   /// \param g g0 [m/s^2], finite.
   void set_gravity(const Vector3<Scalar>& g);
 
   /// \brief The regularisation velocity of the smooth friction sign (joint side, > 0).
+  ///
+  /// Non-finite input, or a value outside the physical range: ParameterError("friction_regularisation"); the model
+  /// is left unchanged.
   /// \param v v_eps [rad/s or m/s].
   void set_friction_regularisation(const Scalar& v);
 
@@ -95,18 +106,25 @@ template <typename Scalar, int N> Model<Scalar, N>::Model(const Parameters<Scala
 
 template <typename Scalar, int N> void Model<Scalar, N>::set_payload(const RigidBody<Scalar>& payload) {
   detail::validate_body(payload, "payload", true);
+  const RigidBody<Scalar> previous = p_.payload;
   p_.payload = payload;
   fold_link3();
-  check_joint3_inertia();
+  try {
+    check_joint3_inertia();
+  } catch (...) {
+    p_.payload = previous;
+    fold_link3();
+    throw;
+  }
 }
 
 template <typename Scalar, int N> void Model<Scalar, N>::set_gravity(const Vector3<Scalar>& g) {
-  detail::require_finite_vector(g, "gravity");
+  detail::require_vector_in_range(g, "gravity", RangedQuantity::gravity);
   p_.gravity = g;
 }
 
 template <typename Scalar, int N> void Model<Scalar, N>::set_friction_regularisation(const Scalar& v) {
-  detail::require_positive(value_of(v), "friction_regularisation");
+  detail::require_in_range(value_of(v), "friction_regularisation", RangedQuantity::friction_regularisation);
   p_.friction_regularisation = v;
 }
 

@@ -27,7 +27,8 @@ Parameters<Scalar> paper_uniform_parameters(const std::array<Scalar, 3>& lengths
                                             const Scalar& payload_mass = Scalar(0));
 
 /// \brief A realistic arm of scheme \p N, the built-in default model of the rpr tool and the benchmarks: full
-/// inertia tensors, centres of mass off the link axes, a 1.2 kg payload and geared drives with friction.
+/// inertia tensors, centres of mass off the link axes, a 1.2 kg payload, geared drives with friction whose motors and
+/// gears are catalogue parts with their ratings (docs/tool.md, "The built-in models' drives"), and joint limits.
 template <int N> Parametersd example_parameters();
 
 namespace detail {
@@ -73,10 +74,63 @@ template <int N> Parametersd example_parameters() {
   p.links[2] = RigidBodyd{2.8, com[2], detail::box_inertia(2.8, 0.06, 0.05, l3, detail::tilt(-0.08, 0.05, 0.3))};
   p.payload =
       RigidBodyd{1.2, Vector3d(0.0, 0.01, 0.04), detail::box_inertia(1.2, 0.08, 0.06, 0.1, detail::tilt(0, 0, 0.4))};
-  // Servo motors behind harmonic gears (joints 1, 3) and a ball screw with 3.14 mm lead (joint 2: 2000 rad/m).
-  p.drives[0] = Drived{1.3e-4, 120.0, 2.0e-4, 0.03};
-  p.drives[1] = Drived{4.0e-5, 2000.0, 5.0e-5, 0.01};
-  p.drives[2] = Drived{3.3e-5, -80.0, 1.0e-4, 0.015};
+  // The drives are catalogue parts (docs/tool.md, "The built-in models' drives"): rotor inertias are the motor's
+  // rotor plus the gear's input inertia; efficiencies are typical values of the kind of gear (strain wave gears and
+  // ball screws have efficiency curves, not one figure). Joint 1: a 48 V maxon brushless motor (article 353297)
+  // behind a Harmonic Drive CSF-25-50-2UH.
+  const double rpm = 2.0 * 3.14159265358979323846 / 60.0;
+  p.drives[0] = Drived()
+                    .with_gear_ratio(50.0)
+                    .with_rotor_inertia(1340e-7 + 0.413e-4)
+                    .with_viscous(2.0e-4)
+                    .with_coulomb(0.03)
+                    .with_efficiency(0.8)
+                    .with_motor(MotorRating()
+                                    .with_rated_torque(0.800)
+                                    .with_peak_torque(0.123 * 30.0)  // k_t times a 30 A amplifier's peak current
+                                    .with_max_speed(5500 * rpm)
+                                    .with_torque_constant(0.123)
+                                    .with_resistance(0.365)
+                                    .with_supply_voltage(48.0)
+                                    .with_thermal_resistance(3.15)       // housing-ambient 1.3 + winding-housing 1.85
+                                    .with_thermal_time_constant(1060.0)  // the motor's
+                                    .with_max_temperature(125.0)
+                                    .with_ambient_temperature(25.0))
+                    .with_gearbox(GearboxRating().with_rated_torque(39.0).with_peak_torque(98.0).with_max_input_speed(
+                        3500 * rpm));
+  // Joint 2: a Kollmorgen TBM(S)-6025-A frameless motor on a ball screw of 10 mm lead (n = 2 pi / 0.01 m).
+  p.drives[1] = Drived()
+                    .with_gear_ratio(2.0 * 3.14159265358979323846 / 0.01)
+                    .with_rotor_inertia(2.52e-5)
+                    .with_viscous(5.0e-5)
+                    .with_coulomb(0.01)
+                    .with_efficiency(0.9)
+                    .with_motor(MotorRating()
+                                    .with_rated_torque(0.706)
+                                    .with_peak_torque(2.56)
+                                    .with_max_speed(2900 * rpm)
+                                    .with_torque_constant(0.706 / 5.70)  // continuous torque / continuous current
+                                    .with_supply_voltage(48.0));
+  // Joint 3: a Kollmorgen TBM(S)-6013-A frameless motor behind a Harmonic Drive CSF-17-100-2UH (output turning
+  // against the input).
+  p.drives[2] = Drived()
+                    .with_gear_ratio(-100.0)
+                    .with_rotor_inertia(1.41e-5 + 0.079e-4)
+                    .with_viscous(1.0e-4)
+                    .with_coulomb(0.015)
+                    .with_efficiency(0.7)
+                    .with_motor(MotorRating()
+                                    .with_rated_torque(0.413)
+                                    .with_peak_torque(1.37)
+                                    .with_max_speed(4300 * rpm)
+                                    .with_torque_constant(0.413 / 5.70)
+                                    .with_supply_voltage(48.0))
+                    .with_gearbox(GearboxRating().with_rated_torque(24.0).with_peak_torque(54.0).with_max_input_speed(
+                        3500 * rpm));
+  // The joints' ranges, speeds and accelerations.
+  p.limits[0] = JointLimit::position(-2.9, 2.9).with_velocity(3.0).with_acceleration(15.0);
+  p.limits[1] = JointLimit::position(0.05, 0.8).with_velocity(1.0).with_acceleration(6.0);
+  p.limits[2] = JointLimit::position(-2.6, 2.6).with_velocity(4.0).with_acceleration(20.0);
   return p;
 }
 

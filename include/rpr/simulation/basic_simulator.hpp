@@ -79,6 +79,9 @@ template <class Engine> class BasicSimulator {
   /// \param motor motor torques M_D(t, q, qd) [N m].
   /// \return the samples, the final state, statistics and end-stop events.
   /// \throws ParameterError for a bad argument (before anything runs), SimulationError when the run fails.
+  /// Non-finite input: a NaN or an infinity in t0, t_end, dt_out, q0 or qd0 is a ParameterError naming it; motor
+  /// torques that are not finite end the run with SimulationError (Cause::motor_callback_non_finite), keeping the
+  /// samples reached in partial().
   SimulationResult run(double t0, double t_end, const Vector3d& q0, const Vector3d& qd0, double dt_out,
                        const MotorTorqueFunction& motor) {
     SimulationResult result;
@@ -93,6 +96,8 @@ template <class Engine> class BasicSimulator {
   /// \param motor motor torques M_D(t, q, qd) [N m].
   /// \return the samples, the final state, statistics and end-stop events.
   /// \throws ParameterError for a bad argument, SimulationError when the run fails.
+  /// Non-finite input: a non-finite time, q0 or qd0 is a ParameterError naming it; non-finite motor torques end the
+  /// run with SimulationError (Cause::motor_callback_non_finite).
   SimulationResult run(const std::vector<double>& times, const Vector3d& q0, const Vector3d& qd0,
                        const MotorTorqueFunction& motor) {
     SimulationResult result;

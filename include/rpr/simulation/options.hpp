@@ -31,13 +31,6 @@ enum class LimitAction {
   bounce,  ///< an impact with restitution coefficient SimulationOptions::restitution, then the run goes on
 };
 
-/// \brief The range of one joint: q_j in [lower, upper] ([rad] for joints 1 and 3, [m] for joint 2).
-/// An infinite bound is no stop.
-struct JointLimit {
-  double lower = -std::numeric_limits<double>::infinity();
-  double upper = +std::numeric_limits<double>::infinity();
-};
-
 /// \brief Everything a simulator can be told; the defaults are a good start (docs/simulation.md, "Options").
 struct SimulationOptions {
   Integrator integrator = Integrator::cvode_bdf;
@@ -61,8 +54,10 @@ struct SimulationOptions {
   /// The sign function of Coulomb friction; smooth (v / sqrt(v^2 + v_eps^2), v_eps = the model's
   /// friction_regularisation()) keeps the right-hand side differentiable.
   FrictionSign friction = FrictionSign::smooth;
-  /// The range of each joint; limits[0] is joint 1.
-  std::array<JointLimit, 3> limits{};
+  /// The end stops: the position range [lower, upper] of each joint (rpr::JointLimit, the model's type: a model's
+  /// own limits are `model.parameters().limits`); limits[0] is joint 1. An infinite bound is no stop; the velocity
+  /// and acceleration limits are not used by the simulator.
+  JointLimits limits{};
   /// What a joint does at a finite limit.
   LimitAction on_limit = LimitAction::stop;
   /// Coefficient of restitution e of an end-stop impact under LimitAction::bounce, in [0, 1]:
