@@ -15,6 +15,8 @@ add_executable(rpr_tests
   test_fixed_step_simulator.cpp
   test_pinocchio.cpp
   test_regressor.cpp
+  test_non_finite.cpp
+  test_sizing.cpp
   test_trig.cpp
   test_validation.cpp)
 # src/: the tests read the model objects of tests/data/*.json with the tool's reader (src/model_json.hpp).

@@ -1,13 +1,14 @@
 // Explicit instantiation of rpr's public templates for every scalar the library supports (float, double, autodiff on
 // double) and every scheme, so that a template that no test calls still compiles for all of them. The batch functions,
-// the end stops and the fixed-step integrator steps take double only and are instantiated for double. Nothing here
-// runs: the check is that the file compiles. The SUNDIALS-only headers (rpr/simulation/cvode/) are compiled by
-// rpr_simulation_tests.
+// the drive checks, the end stops and the fixed-step integrator steps take double only and are instantiated for
+// double. Nothing here runs: the check is that the file compiles. The SUNDIALS-only headers (rpr/simulation/cvode/)
+// are compiled by rpr_simulation_tests.
 //
 // Class templates are instantiated explicitly (every member function). Function templates are instantiated through
 // call_every_function<S, N>, which calls each of them once with arguments of the documented types and is itself
 // instantiated explicitly for every case, so that the list does not depend on how the parameter types are spelled.
 #include <array>
+#include <vector>
 
 #include "rpr/rpr.hpp"
 #include "rpr/simulation/end_stops.hpp"
@@ -34,6 +35,10 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::paper_uniform_parameters<N>(lengths, masses, principal, S(1));
   (void)rpr::paper_uniform_parameters(N, lengths, masses, principal, S(1));
   (void)rpr::example_parameters<N>();
+  // model/parameters.hpp: construction by name
+  (void)rpr::Drive<S>().with_rotor_inertia(S(1e-4)).with_gear_ratio(S(50)).with_viscous(S(0)).with_coulomb(S(0));
+  (void)rpr::Drive<S>().with_efficiency(S(0.9)).with_motor(rpr::MotorRating()).with_gearbox(rpr::GearboxRating());
+  (void)rpr::RigidBody<S>().with_mass(S(1)).with_com(V::Zero()).with_inertia(rpr::Matrix3<S>::Zero());
   (void)rpr::coefficient(model.coefficients(), rpr::Coefficient::m33);
   (void)rpr::with_model(N, p, [](const auto& m) { return m.total_mass(); });
   (void)rpr::visit_scheme(N, [](auto n) { return decltype(n)::value; });
@@ -70,6 +75,9 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::inverse_dynamics(model, q, qd, qdd, smooth);
   (void)rpr::motor_torques(model, qdd);
   (void)rpr::joint_torques(model, qdd);
+  // sizing/drive_checks.hpp
+  (void)rpr::motor_torque_with_efficiency(S(1), S(1), S(50), S(0.9));
+  (void)rpr::motor_torques_with_efficiency(model, qdd, qd);
   (void)rpr::forward_dynamics(model, q, qd, qdd, smooth);
   (void)rpr::solve_mass_matrix<N>(rpr::mass_matrix(model, q), qdd);
   // algorithm/derivatives.hpp
@@ -106,6 +114,16 @@ template <int N> void call_every_double_function() {
   const std::array<double*, 3> out{column[0], column[1], column[2]};
   rpr::inverse_dynamics_batch(model, rpr::StateBatch{1, in, in, in}, rpr::TorqueBatch{out}, rpr::BatchOptions{});
   rpr::forward_dynamics_batch(model, rpr::ForceBatch{1, in, in, in}, rpr::AccelerationBatch{out}, rpr::BatchOptions{});
+  // sizing/drive_checks.hpp, sizing/holding.hpp
+  rpr::DriveCheckAccumulator<N> accumulator(model, rpr::DriveCheckOptions{});
+  accumulator.add(0.0, q, qd, qd);
+  accumulator.add(1.0, q, qd, qd, qd);
+  (void)accumulator.next_pass();
+  (void)accumulator.report();
+  (void)rpr::check_drives(model, std::vector<rpr::MotionSample>(2), rpr::DriveCheckOptions{});
+  (void)rpr::holding_loads(model, rpr::HoldingCheckOptions{});
+  (void)rpr::thermal_step(0.0, 1.0, 2.0, 0.1, 1.0, 10.0);
+  (void)rpr::thermal_peak(0.0, 0.1, 1.0, 2.0, 0.1, 1.0, 10.0);
   // simulation/end_stops.hpp, simulation/fixed_step.hpp (no SUNDIALS)
   rpr::Vector3d reaction;
   double impulse = 0;
@@ -158,6 +176,9 @@ template <int N> void call_every_double_function() {
 
 RPR_FOR_EACH_SCALAR(RPR_INSTANTIATE_SCALAR)
 RPR_FOR_EACH_CASE(RPR_INSTANTIATE_CASE)
+template class rpr::DriveCheckAccumulator<1>;
+template class rpr::DriveCheckAccumulator<2>;
+template class rpr::DriveCheckAccumulator<3>;
 template void rpr_test::call_every_double_function<1>();
 template void rpr_test::call_every_double_function<2>();
 template void rpr_test::call_every_double_function<3>();

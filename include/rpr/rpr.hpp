@@ -37,3 +37,5 @@
 #include "rpr/simulation/fixed_step_simulator.hpp"
 #include "rpr/simulation/options.hpp"
 #include "rpr/simulation/result.hpp"
+#include "rpr/sizing/drive_checks.hpp"
+#include "rpr/sizing/holding.hpp"
