@@ -18,7 +18,9 @@
 #include <cstring>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -49,6 +51,7 @@ namespace json_detail {
 
 using nlohmann::json;
 
+// clang-format off
 inline std::string type_name(const json& j) {
   switch (j.type()) {
     case json::value_t::null: return "null";
@@ -61,6 +64,7 @@ inline std::string type_name(const json& j) {
     default: return "a number";
   }
 }
+// clang-format on
 
 /// What a value is, for messages: `a string ("abc")`, `an array of 2 elements`, `1.5`.
 inline std::string describe(const json& j) {
@@ -133,14 +137,69 @@ inline rpr::RigidBodyd body(const json& j, const std::string& field, bool is_pay
   return rpr::RigidBodyd::from_entries(mass, com, inertia);
 }
 
+/// An optional number: \p out is set if \p key is present.
+inline void optional_number(const json& j, const std::string& field, const char* key, std::optional<double>& out) {
+  if (j.contains(key)) out = number(j[key], child(field, key));
+}
+
+inline rpr::MotorRating motor(const json& j, const std::string& field) {
+  check_object(j, field,
+               {"rated_torque", "peak_torque", "max_speed", "torque_constant", "resistance", "supply_voltage",
+                "thermal_resistance", "thermal_time_constant", "max_temperature", "ambient_temperature"});
+  rpr::MotorRating m;
+  optional_number(j, field, "rated_torque", m.rated_torque);
+  optional_number(j, field, "peak_torque", m.peak_torque);
+  optional_number(j, field, "max_speed", m.max_speed);
+  optional_number(j, field, "torque_constant", m.torque_constant);
+  optional_number(j, field, "resistance", m.resistance);
+  optional_number(j, field, "supply_voltage", m.supply_voltage);
+  optional_number(j, field, "thermal_resistance", m.thermal_resistance);
+  optional_number(j, field, "thermal_time_constant", m.thermal_time_constant);
+  optional_number(j, field, "max_temperature", m.max_temperature);
+  if (j.contains("ambient_temperature"))
+    m.ambient_temperature = number(j["ambient_temperature"], field + ".ambient_temperature");
+  return m;
+}
+
+inline rpr::GearboxRating gearbox(const json& j, const std::string& field) {
+  check_object(j, field, {"rated_torque", "peak_torque", "max_input_speed"});
+  rpr::GearboxRating g;
+  optional_number(j, field, "rated_torque", g.rated_torque);
+  optional_number(j, field, "peak_torque", g.peak_torque);
+  optional_number(j, field, "max_input_speed", g.max_input_speed);
+  return g;
+}
+
 inline rpr::Drived drive(const json& j, const std::string& field) {
-  check_object(j, field, {"rotor_inertia", "gear_ratio", "viscous", "coulomb"});
-  rpr::Drived d;  // rotor 0, ratio 1, no friction
+  check_object(j, field, {"rotor_inertia", "gear_ratio", "viscous", "coulomb", "efficiency", "motor", "gearbox"});
+  rpr::Drived d;  // rotor 0, ratio 1, no friction, efficiency 1, no ratings
   if (j.contains("rotor_inertia")) d.rotor_inertia = number(j["rotor_inertia"], field + ".rotor_inertia");
   if (j.contains("gear_ratio")) d.gear_ratio = number(j["gear_ratio"], field + ".gear_ratio");
   if (j.contains("viscous")) d.viscous = number(j["viscous"], field + ".viscous");
   if (j.contains("coulomb")) d.coulomb = number(j["coulomb"], field + ".coulomb");
+  if (j.contains("efficiency")) d.efficiency = number(j["efficiency"], field + ".efficiency");
+  if (j.contains("motor")) d.motor = motor(j["motor"], field + ".motor");
+  if (j.contains("gearbox")) d.gearbox = gearbox(j["gearbox"], field + ".gearbox");
   return d;
+}
+
+/// A joint limit: {"position": [lower, upper], "velocity": v, "acceleration": a}, every key optional; a bound of the
+/// position given as null is no bound on that side.
+inline rpr::JointLimit limit(const json& j, const std::string& field) {
+  check_object(j, field, {"position", "velocity", "acceleration"});
+  rpr::JointLimit l;
+  if (j.contains("position")) {
+    const json& p = j["position"];
+    const std::string f = field + ".position";
+    if (!p.is_array() || p.size() != 2)
+      fail(f, "must be an array of 2 numbers [lower, upper] (got " + describe(p) + ")");
+    const double inf = std::numeric_limits<double>::infinity();
+    l.lower = p[0].is_null() ? -inf : number(p[0], f + "[0]");
+    l.upper = p[1].is_null() ? inf : number(p[1], f + "[1]");
+  }
+  if (j.contains("velocity")) l.velocity = number(j["velocity"], field + ".velocity");
+  if (j.contains("acceleration")) l.acceleration = number(j["acceleration"], field + ".acceleration");
+  return l;
 }
 
 inline const json& array3(const json& j, const std::string& field, const char* what) {
@@ -150,16 +209,19 @@ inline const json& array3(const json& j, const std::string& field, const char* w
 }
 
 /// A compact pretty printer: arrays of numbers on one line; short arrays of such arrays, and short objects of
-/// scalars, on one line too; everything else one element a line.
+/// scalars and arrays of scalars, on one line too; everything else one element a line.
 template <typename J> bool is_flat(const J& j) {
   if (!j.is_array() && !j.is_object()) return true;
-  bool scalars = true, nested_flat = true;
+  bool scalars = true, nested_flat = true, scalars_or_arrays = true;
   for (const auto& e : j) {
     scalars = scalars && !e.is_array() && !e.is_object();
     nested_flat = nested_flat && e.is_array() && is_flat(e);
+    bool scalar_array = e.is_array();
+    for (const auto& x : e) scalar_array = scalar_array && !x.is_array() && !x.is_object();
+    scalars_or_arrays = scalars_or_arrays && ((!e.is_array() && !e.is_object()) || scalar_array);
   }
   if (j.is_array() && scalars) return true;
-  return (scalars || (j.is_array() && nested_flat)) && j.dump().size() <= 100;
+  return (scalars || (j.is_array() && nested_flat) || (j.is_object() && scalars_or_arrays)) && j.dump().size() <= 100;
 }
 
 template <typename J> void pretty(std::ostringstream& os, const J& j, int indent) {
@@ -201,7 +263,8 @@ template <typename J> void pretty(std::ostringstream& os, const J& j, int indent
 inline ModelDescription model_from_json(const nlohmann::json& j) {
   using namespace json_detail;
   if (!j.is_object()) fail("", "the model must be a JSON object (got " + describe(j) + ")");
-  check_object(j, "", {"scheme", "lengths", "gravity", "links", "payload", "drives", "friction_regularisation"});
+  check_object(j, "",
+               {"scheme", "lengths", "gravity", "links", "payload", "drives", "limits", "friction_regularisation"});
   ModelDescription m;
   const json& scheme = required(j, "", "scheme");
   if (!scheme.is_number_integer() || scheme.get<long long>() < 1 || scheme.get<long long>() > rpr::kSchemeCount)
@@ -216,6 +279,10 @@ inline ModelDescription model_from_json(const nlohmann::json& j) {
   if (j.contains("drives")) {
     const json& drives = array3(j["drives"], "drives", "drive objects");
     for (std::size_t i = 0; i < 3; ++i) p.drives[i] = drive(drives[i], "drives[" + std::to_string(i) + "]");
+  }
+  if (j.contains("limits")) {
+    const json& limits = array3(j["limits"], "limits", "limit objects");
+    for (std::size_t i = 0; i < 3; ++i) p.limits[i] = limit(limits[i], "limits[" + std::to_string(i) + "]");
   }
   if (j.contains("friction_regularisation"))
     p.friction_regularisation = number(j["friction_regularisation"], "friction_regularisation");
@@ -244,13 +311,49 @@ inline nlohmann::ordered_json model_to_json(const ModelDescription& m) {
   j["links"] = ordered_json::array({body(p.links[0]), body(p.links[1]), body(p.links[2])});
   j["payload"] = body(p.payload);
   j["drives"] = ordered_json::array();
+  auto optional = [](ordered_json& o, const char* key, const std::optional<double>& x) {
+    if (x) o[key] = *x;
+  };
   for (const rpr::Drived& d : p.drives) {
     ordered_json o;
     o["rotor_inertia"] = d.rotor_inertia;
     o["gear_ratio"] = d.gear_ratio;
     o["viscous"] = d.viscous;
     o["coulomb"] = d.coulomb;
+    o["efficiency"] = d.efficiency;
+    const rpr::MotorRating& m = d.motor;
+    if (m.any() || m.ambient_temperature != rpr::MotorRating().ambient_temperature) {
+      ordered_json r = ordered_json::object();
+      optional(r, "rated_torque", m.rated_torque);
+      optional(r, "peak_torque", m.peak_torque);
+      optional(r, "max_speed", m.max_speed);
+      optional(r, "torque_constant", m.torque_constant);
+      optional(r, "resistance", m.resistance);
+      optional(r, "supply_voltage", m.supply_voltage);
+      optional(r, "thermal_resistance", m.thermal_resistance);
+      optional(r, "thermal_time_constant", m.thermal_time_constant);
+      optional(r, "max_temperature", m.max_temperature);
+      r["ambient_temperature"] = m.ambient_temperature;
+      o["motor"] = r;
+    }
+    if (d.gearbox.any()) {
+      ordered_json r = ordered_json::object();
+      optional(r, "rated_torque", d.gearbox.rated_torque);
+      optional(r, "peak_torque", d.gearbox.peak_torque);
+      optional(r, "max_input_speed", d.gearbox.max_input_speed);
+      o["gearbox"] = r;
+    }
     j["drives"].push_back(o);
+  }
+  j["limits"] = ordered_json::array();
+  for (const rpr::JointLimit& l : p.limits) {
+    ordered_json o = ordered_json::object();
+    auto bound = [](double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); };
+    if (std::isfinite(l.lower) || std::isfinite(l.upper))
+      o["position"] = ordered_json::array({bound(l.lower), bound(l.upper)});
+    if (std::isfinite(l.velocity)) o["velocity"] = l.velocity;
+    if (std::isfinite(l.acceleration)) o["acceleration"] = l.acceleration;
+    j["limits"].push_back(o);
   }
   j["friction_regularisation"] = p.friction_regularisation;
   return j;
@@ -291,8 +394,12 @@ inline nlohmann::json parse_json_strict(const std::string& text) {
   };
   json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: stack.push_back(Frame{}); break;
-      case json::parse_event_t::array_start: stack.push_back(Frame{true, 0, {}, {}}); break;
+      case json::parse_event_t::object_start:
+        stack.push_back(Frame{});
+        break;
+      case json::parse_event_t::array_start:
+        stack.push_back(Frame{true, 0, {}, {}});
+        break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
         stack.pop_back();
@@ -306,7 +413,9 @@ inline nlohmann::json parse_json_strict(const std::string& text) {
         f.keys.push_back(f.key);
         break;
       }
-      case json::parse_event_t::value: finished_value(); break;
+      case json::parse_event_t::value:
+        finished_value();
+        break;
     }
     return true;
   };

@@ -85,9 +85,13 @@ TEST_CASE("cli: check prints the model with its defaults and derived figures", "
   const json& m = doc["model"];
   CHECK(m["scheme"] == 2);
   CHECK(m["gravity"] == json::array({0.0, 0.0, -9.81}));
-  CHECK(m["payload"] == json::parse(R"({"mass": 0.0, "com": [0.0, 0.0, 0.0], "inertia": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]})"));
+  CHECK(m["payload"] ==
+        json::parse(R"({"mass": 0.0, "com": [0.0, 0.0, 0.0], "inertia": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]})"));
   for (int j = 0; j < 3; ++j)
-    CHECK(m["drives"][j] == json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0})"));
+    CHECK(
+        m["drives"][j] ==
+        json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0, "efficiency": 1.0})"));
+  CHECK(m["limits"] == json::parse("[{}, {}, {}]"));
   CHECK(m["friction_regularisation"] == 0.001);
   const json& d = doc["derived"];
   CHECK(d["total_mass"].get<double>() == Approx(19.0));
@@ -216,14 +220,18 @@ TEST_CASE("cli: a bad model file - exit 1 - one line naming file and field - no 
     return j.dump(2);
   };
   const std::vector<Case> cases = {
-      {"{\"scheme\": 1,\n \"lengths\": [1, 1, 1]\n", "invalid JSON: parse error at line 3, column 1: syntax error "
-                                                    "while parsing object - unexpected end of input; expected '}'"},
-      {"", "invalid JSON: parse error at line 1, column 1: syntax error while parsing value - unexpected end of input; "
-           "expected '[', '{', or a literal"},
+      {"{\"scheme\": 1,\n \"lengths\": [1, 1, 1]\n",
+       "invalid JSON: parse error at line 3, column 1: syntax error "
+       "while parsing object - unexpected end of input; expected '}'"},
+      {"",
+       "invalid JSON: parse error at line 1, column 1: syntax error while parsing value - unexpected end of input; "
+       "expected '[', '{', or a literal"},
       {with([](json& j) { j["payload"]["mas"] = 1; }), "payload.mas: unknown key (payload has mass, com, inertia)"},
       {with([](json& j) { j["links"][1]["mass"] = "heavy"; }),
        "links[1].mass: must be a number (got a string (\"heavy\"))"},
-      {with([](json& j) { j["links"][2]["com"] = {0, 0}; }),
+      {with([](json& j) {
+         j["links"][2]["com"] = {0, 0};
+       }),
        "links[2].com: must be an array of 3 numbers (got an array of 2 elements)"},
       {with([](json& j) { j["links"][1]["mass"] = -1; }), "links[1].mass: must be > 0 (got -1)"},
       {with([](json& j) { j["links"][0]["inertia"] = {1, 1, 3, 0, 0, 0}; }),
@@ -281,24 +289,31 @@ TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
       {"", "rpr: A subcommand is required (see rpr --help)"},
       {"frobnicate", "rpr: unknown command 'frobnicate' (the commands are: " RPR_COMMANDS ") (see rpr --help)"},
       {"loads --scheme 1", "rpr loads: --trajectory is required (see rpr loads --help)"},
-      {"loads --trajectory traj.csv --out loads.csv", "rpr loads: --model FILE or --scheme N is required (see rpr loads --help)"},
-      {"loads --scheme 4 --trajectory traj.csv", "rpr loads: --scheme: Value 4 not in range 1 to 3 (see rpr loads --help)"},
-      {"loads --scheme x --trajectory traj.csv", "rpr loads: --scheme: Value x not in range 1 to 3 (see rpr loads --help)"},
-      {"loads --model m.json --scheme 1 --trajectory traj.csv", "rpr loads: --model excludes --scheme (see rpr loads --help)"},
+      {"loads --trajectory traj.csv --out loads.csv",
+       "rpr loads: --model FILE or --scheme N is required (see rpr loads --help)"},
+      {"loads --scheme 4 --trajectory traj.csv",
+       "rpr loads: --scheme: Value 4 not in range 1 to 3 (see rpr loads --help)"},
+      {"loads --scheme x --trajectory traj.csv",
+       "rpr loads: --scheme: Value x not in range 1 to 3 (see rpr loads --help)"},
+      {"loads --model m.json --scheme 1 --trajectory traj.csv",
+       "rpr loads: --model excludes --scheme (see rpr loads --help)"},
       {"loads --scheme 1 --trajectory traj.csv --bogus",
        "rpr loads: The following argument was not expected: --bogus (see rpr loads --help)"},
       {"trajectory --from 0,0 --to 1,1,1 --duration 1 --out t.csv",
-       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory --help)"},
+       "rpr trajectory: --from: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '0,0') (see rpr trajectory "
+       "--help)"},
       {"trajectory --from 0,a,0 --to 1,1,1 --duration 1 --out t.csv",
        "rpr trajectory: --from: value 2: not a number ('a') (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration -1 --out t.csv",
        "rpr trajectory: --duration: must be a number > 0 (got -1) (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --out t.csv",
-       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr trajectory --help)"},
+       "rpr trajectory: --duration or --vmax/--amax: one of them must fix the duration of a quintic (see rpr "
+       "trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --profile cubic --out t.csv",
        "rpr trajectory: --profile: cubic not in {quintic,trapezoidal} (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to-xyz 1,1,1 --duration 1 --out t.csv",
-       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr trajectory --help)"},
+       "rpr trajectory: --from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N (see rpr "
+       "trajectory --help)"},
       {"trajectory --to 1,1,1 --duration 1 --out t.csv",
        "rpr trajectory: give one of --from (joints) or --from-xyz (gripper) (see rpr trajectory --help)"},
       {"trajectory --from 0,0,0 --to 1,1,1 --duration 1 --vmax 1,0,1 --out t.csv",
@@ -310,12 +325,114 @@ TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
 
 TEST_CASE("cli: impossible requests - exit 1 - no output", "[tool][cli]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_impossible");
-  expect_failure(dir, "trajectory --scheme 3 --from 0,0.5,0 --to-xyz 0,0.5,3 --duration 1 --out t.csv", 1,
-                 "--to-xyz: (0, 0.5, 3) is out of reach: its height 3 m must lie in [l1 - l3, l1 + l3] = [0.45, 1.15] m");
+  expect_failure(
+      dir, "trajectory --scheme 3 --from 0,0.5,0 --to-xyz 0,0.5,3 --duration 1 --out t.csv", 1,
+      "--to-xyz: (0, 0.5, 3) is out of reach: its height 3 m must lie in [l1 - l3, l1 + l3] = [0.45, 1.15] m");
   expect_failure(dir, "trajectory --from 0,0,0 --to 2,0,0 --duration 1 --vmax 1,1,1 --out t.csv", 1,
                  "--duration 1 s is too short for joint 1 (2 rad) within --vmax/--amax: it needs at least 3.75 s");
   expect_failure(dir, "trajectory --from 0,0,0 --to 0,0,0 --vmax 1,1,1 --out t.csv", 1,
                  "the start and the target are the same: give --duration for a motion at rest");
+}
+
+
+TEST_CASE("cli: check - limits, ratings, the holding check, the ignored lengths, the ranges", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_check_sizing");
+  RunResult r;
+  expect_success(dir, "check --scheme 1", &r);
+  const json doc = json::parse(r.out);
+  const json& m = doc["model"];
+  CHECK(m["limits"][1]["position"] == json::array({0.05, 0.8}));
+  CHECK(m["drives"][0]["motor"]["rated_torque"] == 0.8);
+  CHECK(m["drives"][2]["gearbox"]["peak_torque"] == 54.0);
+  const json& d = doc["derived"];
+  CHECK(d["ignored_lengths"] == json::array({"l1"}));
+  // The slide holds the weight above it: (m2 + m3 + payload) g / (n eta), against the rated torque.
+  const rpr::Parametersd p = rpr_tool::builtin_model(1).parameters;
+  const double hold = (p.links[1].mass + p.links[2].mass + p.payload.mass) * 9.81;
+  const json& h = d["holding"][1];
+  CHECK(h["drive"] == 2);
+  CHECK(h["joint_torque"].get<double>() == Approx(hold));
+  CHECK(h["motor_torque"].get<double>() == Approx(hold / (p.drives[1].gear_ratio * p.drives[1].efficiency)));
+  CHECK(h["rated_torque"] == *p.drives[1].motor.rated_torque);
+  CHECK(h["ok"] == true);
+  expect_success(dir, "check --scheme 3", &r);
+  CHECK(json::parse(r.out)["derived"]["ignored_lengths"] == json::array({"l2"}));
+  // The ranges, and usage errors around them.
+  expect_success(dir, "check --ranges", &r);
+  CHECK(r.out.find("drives[j].gear_ratio: non-zero, magnitude [0.001, 100000] (a gear ratio)") != std::string::npos);
+  CHECK(r.out.find("drives[j].efficiency: > 0, [0.01, 1] (a transmission efficiency)") != std::string::npos);
+  expect_failure(dir, "check --ranges --scheme 1", 2,
+                 "rpr check: --ranges takes no model and no --out (see rpr check --help)");
+  // A holding torque above the rated torque fails the check (and is still printed).
+  json j = builtin_json(1);
+  j["drives"][1]["motor"]["rated_torque"] = 0.1;
+  j["drives"][1]["motor"]["peak_torque"] = 0.5;
+  write_file(dir / "weak.json", j.dump());
+  expect_success(dir, "check --model weak.json", &r);
+  CHECK(json::parse(r.out)["derived"]["holding"][1]["ok"] == false);
+}
+
+TEST_CASE("cli: the model file round-trips through check --out - every new key", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_round_trip_keys");
+  json j = builtin_json(2);
+  j["limits"] = json::parse(R"([{"position": [-3.0, 3.0], "velocity": 2.5, "acceleration": 12.0},
+                                {"position": [null, 0.7]}, {"velocity": 4}])");
+  j["drives"][0] = json::parse(R"({"gear_ratio": 100, "rotor_inertia": 3e-5, "viscous": 1e-5, "coulomb": 0.01,
+      "efficiency": 0.9,
+      "motor": {"rated_torque": 0.32, "peak_torque": 0.95, "max_speed": 630, "torque_constant": 0.052,
+                "resistance": 1.1, "supply_voltage": 48, "thermal_resistance": 2.5, "thermal_time_constant": 900,
+                "max_temperature": 120, "ambient_temperature": 30},
+      "gearbox": {"rated_torque": 25, "peak_torque": 60, "max_input_speed": 700}})");
+  write_file(dir / "in.json", j.dump(2));
+  RunResult r;
+  expect_success(dir, "check --model in.json --out out.json", &r);
+  const json out = json::parse(rpr_tool_test::read_file(dir / "out.json"));
+  CHECK(out["limits"] == j["limits"]);
+  CHECK(out["drives"][0]["motor"] == j["drives"][0]["motor"]);
+  CHECK(out["drives"][0]["gearbox"] == j["drives"][0]["gearbox"]);
+  CHECK(out["drives"][0]["efficiency"] == 0.9);
+  RunResult again;
+  expect_success(dir, "check --model out.json --out out2.json", &again);
+  CHECK(again.out == r.out);
+  CHECK(rpr_tool_test::read_file(dir / "out2.json") == rpr_tool_test::read_file(dir / "out.json"));
+}
+
+TEST_CASE("cli: a bad value of every new model key - exit 1 - the field named, loads included", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_bad_new_keys");
+  write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
+  auto with = [](const std::function<void(json&)>& f) {
+    json j = builtin_json(1);
+    f(j);
+    return j.dump(2);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // A gear ratio no datasheet has: it would give infinite motor torques.
+      {with([](json& j) { j["drives"][0]["gear_ratio"] = -1e-300; }),
+       "drives[0].gear_ratio: must have a magnitude in [0.001, 100000], the physical range of a gear ratio (got "
+       "-1e-300)"},
+      {with([](json& j) { j["links"][1]["mass"] = 1e30; }),
+       "links[1].mass: must be in [1e-06, 10000] kg, the physical range of a link's mass (got 1e+30)"},
+      {with([](json& j) { j["drives"][2]["efficiency"] = 0; }), "drives[2].efficiency: must be > 0 (got 0)"},
+      {with([](json& j) { j["drives"][0]["motor"]["rated_torque"] = -1; }),
+       "drives[0].motor.rated_torque: must be > 0 (got -1)"},
+      {with([](json& j) { j["drives"][0]["motor"]["thermal_time_constant"] = "long"; }),
+       "drives[0].motor.thermal_time_constant: must be a number (got a string (\"long\"))"},
+      {with([](json& j) { j["drives"][2]["gearbox"]["max_input_speed"] = 0; }),
+       "drives[2].gearbox.max_input_speed: must be > 0 (got 0)"},
+      {with([](json& j) { j["drives"][2]["gearbox"]["torque"] = 1; }),
+       "drives[2].gearbox.torque: unknown key (drives[2].gearbox has rated_torque, peak_torque, max_input_speed)"},
+      {with([](json& j) { j["limits"][1]["position"] = {0.8, 0.05}; }),
+       "limits[1].position: lower must be < upper (got [0.8, 0.05])"},
+      {with([](json& j) { j["limits"][0]["velocity"] = -2; }), "limits[0].velocity: must be > 0 (got -2)"},
+      {with([](json& j) { j["limits"][2]["acceleration"] = 1e300; }),
+       "limits[2].acceleration: must be in [1e-09, 1e+07] rad/s^2 or m/s^2, the physical range of an acceleration "
+       "limit (got 1e+300)"},
+  };
+  for (const auto& c : cases) {
+    write_file(dir / "model.json", c.first);
+    expect_failure(dir, "loads --model model.json --trajectory traj.csv --out loads.csv", 1, "model.json: " + c.second);
+    expect_failure(dir, "check --model model.json --out checked.json", 1, "model.json: " + c.second);
+  }
 }
 
 #ifdef RPR_TOOL_HAS_SIMULATE
@@ -354,7 +471,8 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
   RunResult r;
   expect_success(dir, "simulate " + minimal + " --duration 0.5 --out sim.csv", &r);
   const rpr_tool::CsvTable sim = rpr_tool::read_csv((dir / "sim.csv").string());
-  CHECK(sim.header == std::vector<std::string>{"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
+  CHECK(sim.header ==
+        std::vector<std::string>{"t", "q1", "q2", "q3", "dq1", "dq2", "dq3", "motor1", "motor2", "motor3"});
   REQUIRE(sim.rows.size() == 51);
   for (std::size_t k = 0; k < sim.rows.size(); ++k) {
     const double t = 0.01 * static_cast<double>(k);
@@ -367,7 +485,8 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
   }
   CHECK(sim.rows.back()[0] == 0.5);
   // Constant torques are applied as given; --dt-out sets the rows.
-  expect_success(dir, "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
+  expect_success(dir,
+                 "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
   const rpr_tool::CsvTable c = rpr_tool::read_csv((dir / "c.csv").string());
   REQUIRE(c.rows.size() == 5);
   for (const auto& row : c.rows) {
@@ -379,7 +498,8 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
   CHECK(c.rows.back()[4] > 0);  // joint 1 accelerates in the direction of its torque
 }
 
-TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate reproduces the motion", "[tool][cli][simulate]") {
+TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate reproduces the motion",
+          "[tool][cli][simulate]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_round_trip");
   for (int scheme = 1; scheme <= 3; ++scheme) {
     for (bool frictionless : {true, false}) {
@@ -403,8 +523,9 @@ TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate repro
 
 TEST_CASE("cli: simulate --track follows a trajectory by computed torque", "[tool][cli][simulate]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_track");
-  expect_success(dir, "trajectory --from 0,0.4,0 --to 1,0.6,0.5 --profile trapezoidal --vmax 2,1,2 --amax 4,2,4 "
-                      "--dt 0.005 --out traj.csv");
+  expect_success(dir,
+                 "trajectory --from 0,0.4,0 --to 1,0.6,0.5 --profile trapezoidal --vmax 2,1,2 --amax 4,2,4 "
+                 "--dt 0.005 --out traj.csv");
   const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
   // Starting on the reference (the default): it stays on it.
   expect_success(dir, "simulate --scheme 1 --track traj.csv --dt-out 0.005 --out on.csv");
@@ -413,10 +534,12 @@ TEST_CASE("cli: simulate --track follows a trajectory by computed torque", "[too
   expect_success(dir, "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --duration 2 --out off.csv");
   const rpr_tool::CsvTable off = rpr_tool::read_csv((dir / "off.csv").string());
   CHECK(std::abs(off.rows[0][1] - 0.05) < 1e-15);
-  for (int j = 0; j < 3; ++j) CHECK(off.rows.back()[1 + static_cast<std::size_t>(j)] == Approx(traj.q.back()(j)).margin(1e-6));
+  for (int j = 0; j < 3; ++j)
+    CHECK(off.rows.back()[1 + static_cast<std::size_t>(j)] == Approx(traj.q.back()(j)).margin(1e-6));
   // Softer gains: still converges.
-  expect_success(dir, "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --kp 100,100,100 --kd 20,20,20 "
-                      "--duration 3 --out soft.csv");
+  expect_success(dir,
+                 "simulate --scheme 1 --track traj.csv --q0 0.05,0.42,-0.05 --kp 100,100,100 --kd 20,20,20 "
+                 "--duration 3 --out soft.csv");
 }
 
 TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]") {
@@ -426,13 +549,16 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
   write_file(dir / "motors_bad.csv", "t,motor1,motor2,motor3\n0,0,0,0\n1,0,x,0\n");
   const std::string see = " (see rpr simulate --help)";
   const std::vector<std::pair<std::string, std::string>> usage = {
-      {"simulate --scheme 1 --out s.csv", "rpr simulate: --duration is required (it defaults to the file's last time "
-                                          "only with --motor-csv or --track)" + see},
+      {"simulate --scheme 1 --out s.csv",
+       "rpr simulate: --duration is required (it defaults to the file's last time "
+       "only with --motor-csv or --track)" +
+           see},
       {"simulate --scheme 1 --duration 1", "rpr simulate: --out is required" + see},
       {"simulate --scheme 1 --duration 1 --q0 1,2 --out s.csv",
        "rpr simulate: --q0: expected 3 comma-separated numbers, e.g. 0,0.5,0 (got 2 in '1,2')" + see},
       {"simulate --scheme 1 --duration 0 --out s.csv", "rpr simulate: --duration: must be a number > 0 (got 0)" + see},
-      {"simulate --scheme 1 --duration 1 --rtol 0 --out s.csv", "rpr simulate: --rtol: must be a number > 0 (got 0)" + see},
+      {"simulate --scheme 1 --duration 1 --rtol 0 --out s.csv",
+       "rpr simulate: --rtol: must be a number > 0 (got 0)" + see},
       {"simulate --scheme 1 --duration 1 --atol 1,1,1,1,1 --out s.csv",
        "rpr simulate: --atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got 5)" + see},
       {"simulate --scheme 1 --duration 1 --torque 1,1,1 --track traj.csv --out s.csv",
@@ -453,7 +579,8 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
   expect_failure(dir, "simulate --scheme 1 --track traj.csv --out s.csv", 1,
                  "traj.csv:3: column t: not increasing (0 after 0)");
   write_file(dir / "model.json", "{\"scheme\": 2}");
-  expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1, "model.json: lengths: missing (required)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1,
+                 "model.json: lengths: missing (required)");
   // A run that fails: exit 3, one line, no output.
   expect_failure(dir, "simulate --scheme 1 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 3,
                  "rpr simulate: simulation failed: ", true);

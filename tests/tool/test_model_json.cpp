@@ -1,14 +1,15 @@
 // The model file reader of the rpr tool: layout, defaults, round trip, and the message of every kind of error.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <functional>
 
 #include "model_json.hpp"
 #include "tool_test_support.hpp"
 
 using nlohmann::json;
-using rpr_tool::ModelDescription;
 using rpr_tool::model_from_json;
 using rpr_tool::model_to_json;
+using rpr_tool::ModelDescription;
 
 namespace {
 
@@ -58,6 +59,18 @@ TEST_CASE("model JSON: the built-in models round-trip exactly", "[tool][json]") 
     CHECK(p.payload.inertia == q.payload.inertia);
     CHECK(p.gravity == q.gravity);
     CHECK(p.friction_regularisation == q.friction_regularisation);
+    // Efficiencies, ratings and limits too: the document written again is the same, to the last bit.
+    CHECK(model_to_json(back) == model_to_json(m));
+    for (int j = 0; j < 3; ++j) {
+      CHECK(q.drives[j].efficiency == p.drives[j].efficiency);
+      CHECK(q.drives[j].motor.rated_torque == p.drives[j].motor.rated_torque);
+      CHECK(q.drives[j].motor.resistance == p.drives[j].motor.resistance);
+      CHECK(q.drives[j].gearbox.peak_torque == p.drives[j].gearbox.peak_torque);
+      CHECK(q.limits[j].lower == p.limits[j].lower);
+      CHECK(q.limits[j].upper == p.limits[j].upper);
+      CHECK(q.limits[j].velocity == p.limits[j].velocity);
+      CHECK(q.limits[j].acceleration == p.limits[j].acceleration);
+    }
   }
 }
 
@@ -115,27 +128,40 @@ TEST_CASE("model JSON: every kind of error names its field", "[tool][json]") {
       {"scheme 4", [](json& j) { j["scheme"] = 4; }, "scheme: must be 1, 2 or 3 (got 4)"},
       {"scheme 1.5", [](json& j) { j["scheme"] = 1.5; }, "scheme: must be 1, 2 or 3 (got 1.5)"},
       {"scheme string", [](json& j) { j["scheme"] = "1"; }, "scheme: must be 1, 2 or 3 (got a string (\"1\"))"},
-      {"unknown top-level key", [](json& j) { j["lenghts"] = {1, 1, 1}; },
-       "lenghts: unknown key (the model has scheme, lengths, gravity, links, payload, drives, "
+      {"unknown top-level key",
+       [](json& j) {
+         j["lenghts"] = {1, 1, 1};
+       },
+       "lenghts: unknown key (the model has scheme, lengths, gravity, links, payload, drives, limits, "
        "friction_regularisation)"},
       {"unknown link key", [](json& j) { j["links"][1]["maas"] = 1; },
        "links[1].maas: unknown key (links[1] has mass, com, inertia)"},
       {"unknown drive key", [](json& j) { j["drives"][2]["ratio"] = 1; },
-       "drives[2].ratio: unknown key (drives[2] has rotor_inertia, gear_ratio, viscous, coulomb)"},
+       "drives[2].ratio: unknown key (drives[2] has rotor_inertia, gear_ratio, viscous, coulomb, efficiency, motor, "
+       "gearbox)"},
       {"unknown payload key", [](json& j) { j["payload"]["inertia_tensor"] = 1; },
        "payload.inertia_tensor: unknown key (payload has mass, com, inertia)"},
-      {"lengths count", [](json& j) { j["lengths"] = {1, 2}; },
+      {"lengths count",
+       [](json& j) {
+         j["lengths"] = {1, 2};
+       },
        "lengths: must be an array of 3 numbers (got an array of 2 elements)"},
       {"lengths not an array", [](json& j) { j["lengths"] = 1; }, "lengths: must be an array of 3 numbers (got 1)"},
       {"length type", [](json& j) { j["lengths"][1] = "0.5"; },
        "lengths[1]: must be a number (got a string (\"0.5\"))"},
       {"length null", [](json& j) { j["lengths"][2] = nullptr; }, "lengths[2]: must be a number (got null)"},
       {"length negative", [](json& j) { j["lengths"][0] = -0.8; }, "lengths[0]: must be > 0 (got -0.8)"},
-      {"gravity count", [](json& j) { j["gravity"] = {0, -9.81}; },
+      {"gravity count",
+       [](json& j) {
+         j["gravity"] = {0, -9.81};
+       },
        "gravity: must be an array of 3 numbers (got an array of 2 elements)"},
       {"links count", [](json& j) { j["links"].erase(2); },
        "links: must be an array of 3 link objects (got an array of 2 elements)"},
-      {"link not an object", [](json& j) { j["links"][0] = {1, 2}; },
+      {"link not an object",
+       [](json& j) {
+         j["links"][0] = {1, 2};
+       },
        "links[0]: must be an object with keys mass, com, inertia (got an array of 2 elements)"},
       {"link mass missing", [](json& j) { j["links"][1].erase("mass"); }, "links[1].mass: missing (required)"},
       {"link com missing", [](json& j) { j["links"][0].erase("com"); }, "links[0].com: missing (required)"},
@@ -143,9 +169,15 @@ TEST_CASE("model JSON: every kind of error names its field", "[tool][json]") {
        "links[1].mass: must be a number (got a boolean)"},
       {"link mass negative", [](json& j) { j["links"][1]["mass"] = -1; }, "links[1].mass: must be > 0 (got -1)"},
       {"link mass zero", [](json& j) { j["links"][2]["mass"] = 0; }, "links[2].mass: must be > 0 (got 0)"},
-      {"com count", [](json& j) { j["links"][2]["com"] = {0, 0, 0, 0}; },
+      {"com count",
+       [](json& j) {
+         j["links"][2]["com"] = {0, 0, 0, 0};
+       },
        "links[2].com: must be an array of 3 numbers (got an array of 4 elements)"},
-      {"inertia count", [](json& j) { j["links"][1]["inertia"] = {1, 1, 1}; },
+      {"inertia count",
+       [](json& j) {
+         j["links"][1]["inertia"] = {1, 1, 1};
+       },
        "links[1].inertia: must be an array of 6 numbers (got an array of 3 elements)"},
       {"inertia entry type", [](json& j) { j["links"][1]["inertia"][4] = "x"; },
        "links[1].inertia[4]: must be a number (got a string (\"x\"))"},
@@ -154,8 +186,7 @@ TEST_CASE("model JSON: every kind of error names its field", "[tool][json]") {
       {"inertia indefinite", [](json& j) { j["links"][0]["inertia"] = {-1, 2, 2, 0, 0, 0}; },
        "links[0].inertia: tensor is not positive semi-definite (principal moments -1, 2, 2)"},
       {"payload mass missing", [](json& j) { j["payload"].erase("mass"); }, "payload.mass: missing (required)"},
-      {"payload mass negative", [](json& j) { j["payload"]["mass"] = -0.5; },
-       "payload.mass: must be >= 0 (got -0.5)"},
+      {"payload mass negative", [](json& j) { j["payload"]["mass"] = -0.5; }, "payload.mass: must be >= 0 (got -0.5)"},
       {"payload not an object", [](json& j) { j["payload"] = 1.2; },
        "payload: must be an object with keys mass, com, inertia (got 1.2)"},
       {"drives count", [](json& j) { j["drives"] = json::array({json::object()}); },
@@ -177,7 +208,10 @@ TEST_CASE("model JSON: every kind of error names its field", "[tool][json]") {
        },
        "links[2].inertia: link 3 with the payload has no moment of inertia about joint 3's axis and drives[2] has no "
        "rotor inertia: the mass matrix is singular"},
-      {"not an object", [](json& j) { j = json::array({1, 2}); },
+      {"not an object",
+       [](json& j) {
+         j = json::array({1, 2});
+       },
        ": the model must be a JSON object (got an array of 2 elements)"},
   };
   for (const Case& c : cases) {
@@ -204,10 +238,11 @@ TEST_CASE("model JSON: syntax errors - number overflow and duplicate keys", "[to
   CHECK(parse_error("{\"scheme\": 1,\n \"lengths\": [1, 1, 1],\n}") ==
         ": invalid JSON: parse error at line 3, column 1: syntax error while parsing object key - unexpected '}'; "
         "expected string literal");
-  CHECK(parse_error("") .find("invalid JSON: parse error at line 1, column 1") != std::string::npos);
+  CHECK(parse_error("").find("invalid JSON: parse error at line 1, column 1") != std::string::npos);
   CHECK(parse_error("{\"lengths\": [1, 1e999, 1]}") == ": invalid JSON: number overflow parsing '1e999'");
   CHECK(parse_error("{\"scheme\": 1, \"scheme\": 2}") == "scheme: duplicate key");
-  CHECK(parse_error("{\"links\": [{}, {\"mass\": 1, \"com\": [0, 0, 0], \"mass\": 2}]}") == "links[1].mass: duplicate key");
+  CHECK(parse_error("{\"links\": [{}, {\"mass\": 1, \"com\": [0, 0, 0], \"mass\": 2}]}") ==
+        "links[1].mass: duplicate key");
   CHECK(parse_error("{\"a\": [[1], {\"b\": {\"c\": 1, \"c\": 2}}]}") == "a[1].b.c: duplicate key");
   CHECK(parse_error("{\"a\": 1} // comment").find("invalid JSON") != std::string::npos);
   CHECK(parse_error("{\"a\": {\"b\": 1}, \"c\": {\"b\": 2}}").empty());  // the same key in different objects is fine
@@ -228,8 +263,10 @@ TEST_CASE("model JSON: read_model_file puts the file name first - on one line", 
   json j = full_model();
   j["links"][1]["mass"] = -1;
   CHECK(message(j.dump(2)) == (dir / "model.json").string() + ": links[1].mass: must be > 0 (got -1)");
-  CHECK(message("[1, 2]") == (dir / "model.json").string() + ": the model must be a JSON object (got an array of 2 elements)");
-  CHECK(message("{\"scheme\": 1,") .rfind((dir / "model.json").string() + ": invalid JSON: parse error at line 1", 0) == 0);
+  CHECK(message("[1, 2]") ==
+        (dir / "model.json").string() + ": the model must be a JSON object (got an array of 2 elements)");
+  CHECK(message("{\"scheme\": 1,").rfind((dir / "model.json").string() + ": invalid JSON: parse error at line 1", 0) ==
+        0);
   try {
     rpr_tool::read_model_file((dir / "missing.json").string());
     FAIL("no error");
@@ -241,7 +278,143 @@ TEST_CASE("model JSON: read_model_file puts the file name first - on one line", 
 TEST_CASE("model JSON: pretty printing keeps number arrays on one line", "[tool][json]") {
   const std::string text = rpr_tool::pretty_json(model_to_json(rpr_tool::builtin_model(2)));
   CHECK(text.find("\"lengths\": [0.8, 0.5, 0.35]") != std::string::npos);
-  CHECK(text.find("{\"rotor_inertia\": 0.00013, \"gear_ratio\": 120.0, \"viscous\": 0.0002, \"coulomb\": 0.03}") !=
+  CHECK(text.find("{\"position\": [-2.9, 2.9], \"velocity\": 3.0, \"acceleration\": 15.0}") != std::string::npos);
+  CHECK(text.find("\"gearbox\": {\"rated_torque\": 24.0, \"peak_torque\": 54.0, \"max_input_speed\": ") !=
         std::string::npos);
   CHECK(json::parse(text) == json::parse(model_to_json(rpr_tool::builtin_model(2)).dump()));
+}
+
+TEST_CASE("model JSON: limits, efficiency and ratings - defaults, one-sided ranges, every bad value named",
+          "[tool][json]") {
+  // Absent: no limits, efficiency 1, no ratings (the minimal model), and the writer says so.
+  const ModelDescription minimal = rpr_tool::read_model_file(rpr_tool_test::data_file("model_minimal.json").string());
+  for (int j = 0; j < 3; ++j) {
+    const rpr::Drived& d = minimal.parameters.drives[static_cast<std::size_t>(j)];
+    CHECK(d.efficiency == 1.0);
+    CHECK_FALSE(d.motor.any());
+    CHECK_FALSE(d.gearbox.any());
+    CHECK_FALSE(minimal.parameters.limits[static_cast<std::size_t>(j)].has_position_range());
+    CHECK(std::isinf(minimal.parameters.limits[static_cast<std::size_t>(j)].velocity));
+  }
+  const json written = json::parse(model_to_json(minimal).dump());
+  CHECK(written["limits"] == json::parse("[{}, {}, {}]"));
+  CHECK(written["drives"][0] ==
+        json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0, "efficiency": 1.0})"));
+
+  // The issue's layout, partial entries and a one-sided range (null: no bound on that side).
+  json j = full_model();
+  j["limits"] = json::parse(R"([{"position": [-3.0, 3.0], "velocity": 2.5, "acceleration": 12.0},
+                                {"position": [null, 0.7]}, {}])");
+  j["drives"][0] = json::parse(R"({"gear_ratio": 100, "rotor_inertia": 3e-5, "viscous": 1e-5, "coulomb": 0.01,
+      "efficiency": 0.9,
+      "motor": {"rated_torque": 0.32, "peak_torque": 0.95, "max_speed": 630, "torque_constant": 0.052,
+                "resistance": 1.1, "supply_voltage": 48, "thermal_resistance": 2.5, "thermal_time_constant": 900,
+                "max_temperature": 120, "ambient_temperature": 25},
+      "gearbox": {"rated_torque": 25, "peak_torque": 60, "max_input_speed": 700}})");
+  j["drives"][1] = json::parse(R"({"gear_ratio": 2000, "motor": {"rated_torque": 0.2}})");
+  const ModelDescription m = model_from_json(j);
+  const rpr::Parametersd& p = m.parameters;
+  CHECK(p.limits[0].lower == -3.0);
+  CHECK(p.limits[0].upper == 3.0);
+  CHECK(p.limits[0].velocity == 2.5);
+  CHECK(p.limits[0].acceleration == 12.0);
+  CHECK(std::isinf(p.limits[1].lower));
+  CHECK(p.limits[1].upper == 0.7);
+  CHECK(p.drives[0].efficiency == 0.9);
+  CHECK(p.drives[0].motor.thermal_time_constant == 900.0);
+  CHECK(p.drives[0].motor.ambient_temperature == 25.0);
+  CHECK(p.drives[0].gearbox.max_input_speed == 700.0);
+  CHECK(p.drives[1].motor.rated_torque == 0.2);
+  CHECK_FALSE(p.drives[1].motor.peak_torque.has_value());
+  CHECK(p.drives[1].motor.ambient_temperature == 25.0);  // the default
+  const json back = json::parse(model_to_json(m).dump());
+  CHECK(back["limits"][1] == json::parse(R"({"position": [null, 0.7]})"));
+  CHECK(back["drives"][1]["motor"] == json::parse(R"({"rated_torque": 0.2, "ambient_temperature": 25.0})"));
+  CHECK_FALSE(back["drives"][1].contains("gearbox"));
+  CHECK(model_to_json(model_from_json(back)) == model_to_json(m));
+
+  // A bad value of every new field: the error names it.
+  struct Case {
+    std::function<void(json&)> mutate;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](json& k) { k["limits"] = json::array({json::object()}); },
+       "limits: must be an array of 3 limit objects (got an array of 1 element)"},
+      {[](json& k) {
+         k["limits"][0]["positon"] = {0, 1};
+       },
+       "limits[0].positon: unknown key (limits[0] has position, velocity, acceleration)"},
+      {[](json& k) { k["limits"][1]["position"] = {0.5}; },
+       "limits[1].position: must be an array of 2 numbers [lower, upper] (got an array of 1 element)"},
+      {[](json& k) {
+         k["limits"][1]["position"] = {0.5, "x"};
+       },
+       "limits[1].position[1]: must be a number (got a string (\"x\"))"},
+      {[](json& k) {
+         k["limits"][1]["position"] = {0.6, 0.2};
+       },
+       "limits[1].position: lower must be < upper (got [0.6, 0.2])"},
+      {[](json& k) {
+         k["limits"][2]["position"] = {-1e300, 1};
+       },
+       "limits[2].position[0]: must have a magnitude <= 10000 rad or m, the physical range of a position limit (got "
+       "-1e+300)"},
+      {[](json& k) { k["limits"][0]["velocity"] = 0; }, "limits[0].velocity: must be > 0 (got 0)"},
+      {[](json& k) { k["limits"][0]["velocity"] = nullptr; }, "limits[0].velocity: must be a number (got null)"},
+      {[](json& k) { k["limits"][2]["acceleration"] = -1; }, "limits[2].acceleration: must be > 0 (got -1)"},
+      {[](json& k) { k["drives"][0]["efficiency"] = 0; }, "drives[0].efficiency: must be > 0 (got 0)"},
+      {[](json& k) { k["drives"][0]["efficiency"] = 1.1; },
+       "drives[0].efficiency: must be in [0.01, 1], the physical range of a transmission efficiency (got 1.1)"},
+      {[](json& k) { k["drives"][1]["efficiency"] = "0.9"; },
+       "drives[1].efficiency: must be a number (got a string (\"0.9\"))"},
+      {[](json& k) { k["drives"][0]["motor"] = 1; },
+       "drives[0].motor: must be an object with keys rated_torque, peak_torque, max_speed, torque_constant, "
+       "resistance, supply_voltage, thermal_resistance, thermal_time_constant, max_temperature, ambient_temperature "
+       "(got 1)"},
+      {[](json& k) { k["drives"][0]["motor"]["rated_torq"] = 1; },
+       "drives[0].motor.rated_torq: unknown key (drives[0].motor has rated_torque, peak_torque, max_speed, "
+       "torque_constant, resistance, supply_voltage, thermal_resistance, thermal_time_constant, max_temperature, "
+       "ambient_temperature)"},
+      {[](json& k) { k["drives"][0]["motor"]["rated_torque"] = -0.3; },
+       "drives[0].motor.rated_torque: must be > 0 (got -0.3)"},
+      {[](json& k) { k["drives"][0]["motor"]["peak_torque"] = 0.1; },
+       "drives[0].motor.peak_torque: must be >= rated_torque (got 0.1 < 0.8)"},
+      {[](json& k) { k["drives"][0]["motor"]["max_speed"] = 1e9; },
+       "drives[0].motor.max_speed: must be in [0.001, 100000] rad/s, the physical range of a motor speed (got 1e+09)"},
+      {[](json& k) { k["drives"][0]["motor"]["torque_constant"] = 0; },
+       "drives[0].motor.torque_constant: must be > 0 (got 0)"},
+      {[](json& k) { k["drives"][0]["motor"]["resistance"] = -1; }, "drives[0].motor.resistance: must be > 0 (got -1)"},
+      {[](json& k) { k["drives"][0]["motor"]["supply_voltage"] = true; },
+       "drives[0].motor.supply_voltage: must be a number (got a boolean)"},
+      {[](json& k) { k["drives"][0]["motor"]["thermal_resistance"] = 0; },
+       "drives[0].motor.thermal_resistance: must be > 0 (got 0)"},
+      {[](json& k) { k["drives"][0]["motor"]["thermal_time_constant"] = -900; },
+       "drives[0].motor.thermal_time_constant: must be > 0 (got -900)"},
+      {[](json& k) { k["drives"][0]["motor"]["max_temperature"] = 20; },
+       "drives[0].motor.max_temperature: must be > ambient_temperature (got 20 <= 25)"},
+      {[](json& k) { k["drives"][0]["motor"]["ambient_temperature"] = 1000; },
+       "drives[0].motor.ambient_temperature: must be in [-100, 200] deg C, the physical range of an ambient "
+       "temperature (got 1000)"},
+      {[](json& k) { k["drives"][0]["gearbox"] = json::array(); },
+       "drives[0].gearbox: must be an object with keys rated_torque, peak_torque, max_input_speed (got an array of 0 "
+       "elements)"},
+      {[](json& k) { k["drives"][0]["gearbox"]["rated_torque"] = 0; },
+       "drives[0].gearbox.rated_torque: must be > 0 (got 0)"},
+      {[](json& k) { k["drives"][0]["gearbox"]["peak_torque"] = 1; },
+       "drives[0].gearbox.peak_torque: must be >= rated_torque (got 1 < 39)"},
+      {[](json& k) { k["drives"][0]["gearbox"]["max_input_speed"] = -1; },
+       "drives[0].gearbox.max_input_speed: must be > 0 (got -1)"},
+      {[](json& k) { k["drives"][0]["gearbox"]["backlash"] = 1; },
+       "drives[0].gearbox.backlash: unknown key (drives[0].gearbox has rated_torque, peak_torque, max_input_speed)"},
+      {[](json& k) { k["drives"][0]["gear_ratio"] = -1e-300; },
+       "drives[0].gear_ratio: must have a magnitude in [0.001, 100000], the physical range of a gear ratio (got "
+       "-1e-300)"},
+  };
+  for (const Case& c : cases) {
+    json k = full_model();
+    c.mutate(k);
+    INFO(k.dump());
+    CHECK(error_of(k) == c.message);
+  }
 }
