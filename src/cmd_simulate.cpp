@@ -1,11 +1,10 @@
 // rpr simulate: forward simulation (rpr::Simulator, SUNDIALS CVODE by default) from t = 0 under zero, constant,
 // tabulated (open-loop) or computed-torque motor torques (docs/tool.md, "rpr simulate").
-#include <rpr/simulation.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <rpr/simulation.hpp>
 #include <type_traits>
 
 #include "cli_common.hpp"
@@ -19,8 +18,9 @@ namespace {
 struct SimulateOptions {
   ModelChoice model;
   std::string q0, dq0, atol, torque, motor_csv, track, kp = "400,400,400", kd = "40,40,40", out;
-  std::string integrator = "cvode_bdf", friction = "smooth";
-  double duration = 0, rtol = 1e-8, dt_out = 0.01;
+  std::string integrator = "cvode_bdf", friction = "smooth", end_stops = "stop";
+  double duration = 0, rtol = 1e-8, dt_out = 0.01, restitution = 0;
+  CLI::Option* restitution_option = nullptr;
   CLI::Option* duration_option = nullptr;
   CLI::Option* kp_option = nullptr;
   CLI::Option* kd_option = nullptr;
@@ -55,6 +55,18 @@ MotorTable read_motor_csv(const std::string& path) {
   return m;
 }
 
+/// One line per end-stop hit: which joint, which stop, when, how fast; and where a run stopped at one.
+void print_end_stop_events(const rpr::SimulationResult& result, const rpr::SimulationOptions& options) {
+  for (const rpr::LimitEvent& e : result.limit_events) {
+    const rpr::JointLimit& l = options.limits[static_cast<std::size_t>(e.joint)];
+    std::printf("end stop: joint %d hit its %s stop (q%d = %s) at t = %s s, at %s %s\n", e.joint + 1,
+                e.upper ? "upper" : "lower", e.joint + 1, format_g(e.upper ? l.upper : l.lower).c_str(),
+                format_g(e.t).c_str(), format_g(std::abs(e.qd(e.joint))).c_str(), e.joint == 1 ? "m/s" : "rad/s");
+  }
+  if (result.stopped_at_limit)
+    std::printf("end stop: the run stopped at the hit (--end-stops stop), t = %s s\n", format_g(result.t).c_str());
+}
+
 rpr::Integrator integrator_of(const std::string& name) {
   if (name == "cvode_adams") return rpr::Integrator::cvode_adams;
   if (name == "rk4") return rpr::Integrator::rk4;
@@ -73,6 +85,12 @@ int run(const SimulateOptions& o) {
   require_positive_option(o.dt_out, "--dt-out");
   rpr::SimulationOptions options;
   options.integrator = integrator_of(o.integrator);
+  if (o.restitution_option->count() > 0 && o.end_stops != "bounce")
+    throw UsageError("--restitution goes with --end-stops bounce");
+  if (!(o.restitution >= 0 && o.restitution <= 1))
+    throw UsageError("--restitution: must be a number in [0, 1] (got " + format_g(o.restitution) + ")");
+  options.on_limit = o.end_stops == "bounce" ? rpr::LimitAction::bounce : rpr::LimitAction::stop;
+  options.restitution = o.restitution;
   options.friction = o.friction == "exact" ? rpr::FrictionSign::exact : rpr::FrictionSign::smooth;
   options.rtol = o.rtol;
   if (!o.atol.empty()) {
@@ -114,6 +132,8 @@ int run(const SimulateOptions& o) {
   if (!o.model.given()) throw UsageError("--model FILE or --scheme N is required");
 
   const ModelDescription m = o.model.load();
+  // The model's position limits are the end stops (its velocity and acceleration limits are not).
+  if (o.end_stops != "none") options.limits = m.parameters.limits;
   double T = o.duration;
   rpr::Vector3d x0 = q0.value_or(rpr::Vector3d::Zero()), v0 = dq0.value_or(rpr::Vector3d::Zero());
   MotorTable table;
@@ -167,7 +187,9 @@ int run(const SimulateOptions& o) {
              s.motor_torque(2)});
     out.commit();
     std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
-                format_g(T).c_str(), result.samples.size(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
+                format_g(result.t).c_str(), result.samples.size(), o.out.c_str(), result.q(0), result.q(1),
+                result.q(2));
+    print_end_stop_events(result, options);
     return 0;
   });
 }
@@ -204,6 +226,13 @@ void add_simulate_command(CLI::App& app, Action& action) {
   cmd->add_option("--friction", opt->friction,
                   "Coulomb friction sign: smooth (default; the model's friction_regularisation) or exact")
       ->check(CLI::IsMember({"smooth", "exact"}));
+  cmd->add_option("--end-stops", opt->end_stops,
+                  "The model's position limits are end stops: stop (default: the run ends at the first hit), bounce "
+                  "(an impact with --restitution, then on), or none (no end stops)")
+      ->check(CLI::IsMember({"stop", "bounce", "none"}));
+  opt->restitution_option = cmd->add_option(
+      "--restitution", opt->restitution,
+      "Coefficient of restitution of --end-stops bounce, in [0, 1] (default 0: the joint comes to rest on the stop)");
   cmd->add_option("--out", opt->out, "Output CSV: t,q1,q2,q3,dq1,dq2,dq3,motor1,motor2,motor3")->required();
   cmd->callback([&action, opt]() { action = [opt]() { return run(*opt); }; });
 }

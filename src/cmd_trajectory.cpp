@@ -1,7 +1,9 @@
 // rpr trajectory: a smooth point-to-point motion in joint space, between joint targets or gripper positions
 // (closed-form inverse kinematics), written as a full trajectory CSV (docs/tool.md, "rpr trajectory").
+#include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "cli_common.hpp"
 #include "ik.hpp"
@@ -15,8 +17,10 @@ namespace {
 struct TrajectoryOptions {
   ModelChoice model;
   std::string from, to, from_xyz, to_xyz, vmax, amax, profile = "quintic", out;
-  double duration = 0, dt = 0.01;
+  double duration = 0, dt = 0.01, dwell = 0;
+  bool fastest = false;
   CLI::Option* duration_option = nullptr;
+  CLI::Option* dwell_option = nullptr;
 };
 
 std::string triple(const rpr::Vector3d& v) {
@@ -27,9 +31,15 @@ int run(const TrajectoryOptions& o) {
   ProfileSpec spec;
   spec.kind = o.profile == "trapezoidal" ? ProfileKind::trapezoidal : ProfileKind::quintic;
   if (o.duration_option->count() > 0) {
+    if (o.fastest) throw UsageError("--duration and --fastest exclude each other");
     require_positive_option(o.duration, "--duration");
     spec.duration = o.duration;
   }
+  if (o.fastest && !o.model.given())
+    throw UsageError("--fastest needs the model's drives: give --model FILE or --scheme N");
+  if (o.dwell_option->count() > 0 && !o.fastest) throw UsageError("--dwell goes with --fastest");
+  if (!(std::isfinite(o.dwell) && o.dwell >= 0))
+    throw UsageError("--dwell: must be a number >= 0 (got " + format_g(o.dwell) + ")");
   require_positive_option(o.dt, "--dt");
   if (!o.vmax.empty()) spec.vmax = parse_positive_triplet(o.vmax, "--vmax");
   if (!o.amax.empty()) spec.amax = parse_positive_triplet(o.amax, "--amax");
@@ -46,11 +56,24 @@ int run(const TrajectoryOptions& o) {
   if (!o.to.empty()) to = parse_triplet(o.to, "--to");
   ModelDescription m;
   if (o.model.given()) m = o.model.load();
-  if (!o.from_xyz.empty())
-    from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
+  if (!o.from_xyz.empty()) from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
   if (!o.to_xyz.empty()) to = solve_gripper_ik(m, to_target, from, "--to-xyz");
 
-  const PointToPoint motion = plan_point_to_point(from, to, spec);
+  PointToPoint motion;
+  std::string limited_by;
+  if (o.fastest) {
+    rpr::DriveCheckOptions checks;
+    checks.dwell = o.dwell;
+    const FastestMotion fastest = rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
+      return fastest_point_to_point(model, from, to, spec, o.dt, checks);
+    });
+    motion = fastest.motion;
+    limited_by = fastest.limiting ? "limited by " + profile_detail::describe(*fastest.limiting) + " at " +
+                                        format_g(fastest.failing_duration) + " s"
+                                  : std::string("limited by --vmax/--amax");
+  } else {
+    motion = plan_point_to_point(from, to, spec);
+  }
   if (motion.T / o.dt > 1e7)
     throw UsageError("--dt: " + format_g(o.dt) + " s gives more than 10^7 samples over " + format_g(motion.T) + " s");
   const Trajectory traj = sample_point_to_point(from, motion, o.dt);
@@ -60,6 +83,9 @@ int run(const TrajectoryOptions& o) {
 
   std::printf("rpr trajectory: %s from q = %s to q = %s in %s s, %zu samples -> %s\n", o.profile.c_str(),
               triple(from).c_str(), triple(to).c_str(), format_g(motion.T).c_str(), traj.size(), o.out.c_str());
+  if (o.fastest)
+    std::printf("fastest: %s s, the shortest duration (to 0.1 %%) for which every drive check passes; %s\n",
+                format_g(motion.T).c_str(), limited_by.c_str());
   if (o.model.given())
     rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
       std::printf("gripper from %s to %s [m]\n", triple(rpr::gripper_position(model, from)).c_str(),
@@ -92,6 +118,12 @@ void add_trajectory_command(CLI::App& app, Action& action) {
   cmd->add_option("--vmax", opt->vmax, "Speed limits per joint a,b,c [rad/s, m/s, rad/s]");
   cmd->add_option("--amax", opt->amax, "Acceleration limits per joint a,b,c [rad/s^2, m/s^2, rad/s^2]");
   cmd->add_option("--dt", opt->dt, "Sample interval [s] (default 0.01); the last sample is at the end time");
+  cmd->add_flag("--fastest", opt->fastest,
+                "The shortest duration (to 0.1 %) for which every drive check of the model passes (ratings and "
+                "joint limits; docs/tool.md, \"Definitions\"); prints the check that limits it");
+  opt->dwell_option =
+      cmd->add_option("--dwell", opt->dwell,
+                      "With --fastest: the cycle checked is the motion and this many seconds at rest at its end");
   cmd->add_option("--out", opt->out, "Output trajectory CSV")->required();
   cmd->callback([&action, opt]() { action = [opt]() { return run(*opt); }; });
 }

@@ -10,6 +10,7 @@
 
 #include "csv.hpp"
 #include "errors.hpp"
+#include "rpr/sizing/drive_checks.hpp"
 #include "trajectory.hpp"
 
 namespace rpr_tool {
@@ -19,9 +20,9 @@ enum class ProfileKind { quintic, trapezoidal };
 /// \brief What shapes the motion: a duration, per-joint limits, or both (docs/tool.md, "rpr trajectory").
 struct ProfileSpec {
   ProfileKind kind = ProfileKind::quintic;
-  std::optional<double> duration;      ///< [s]
-  std::optional<rpr::Vector3d> vmax;   ///< per joint, > 0 [rad/s, m/s, rad/s]
-  std::optional<rpr::Vector3d> amax;   ///< per joint, > 0 [rad/s^2, m/s^2, rad/s^2]
+  std::optional<double> duration;     ///< [s]
+  std::optional<rpr::Vector3d> vmax;  ///< per joint, > 0 [rad/s, m/s, rad/s]
+  std::optional<rpr::Vector3d> amax;  ///< per joint, > 0 [rad/s^2, m/s^2, rad/s^2]
 };
 
 /// \brief One joint's rest-to-rest motion over [0, T] by distance \p delta (signed).
@@ -70,7 +71,7 @@ inline double min_duration(ProfileKind kind, double D, const std::optional<doubl
   if (D == 0) return 0;
   if (kind == ProfileKind::quintic) {
     double T = 0;
-    if (V) T = std::max(T, 15.0 * D / (8.0 * *V));              // peak speed 15 D / (8 T)
+    if (V) T = std::max(T, 15.0 * D / (8.0 * *V));                        // peak speed 15 D / (8 T)
     if (A) T = std::max(T, std::sqrt(10.0 * D / (std::sqrt(3.0) * *A)));  // peak acceleration 10 D / (sqrt(3) T^2)
     return T;
   }
@@ -92,8 +93,7 @@ struct PointToPoint {
 /// (the slowest joint sets it, the others are slowed to arrive with it). Throws InputError if the duration is too
 /// short for a limit (naming the joint and the shortest duration) or if nothing moves and no duration is given,
 /// UsageError if the options fix no duration.
-inline PointToPoint plan_point_to_point(const rpr::Vector3d& from, const rpr::Vector3d& to,
-                                                       const ProfileSpec& spec) {
+inline PointToPoint plan_point_to_point(const rpr::Vector3d& from, const rpr::Vector3d& to, const ProfileSpec& spec) {
   using namespace profile_detail;
   auto limit = [](const std::optional<rpr::Vector3d>& v, int j) {
     return v ? std::optional<double>((*v)(j)) : std::nullopt;
@@ -144,10 +144,9 @@ inline PointToPoint plan_point_to_point(const rpr::Vector3d& from, const rpr::Ve
   return out;
 }
 
-/// \brief Samples the motion at t = 0, dt, 2 dt, ... and at its end T (the last step may be shorter; a step
-/// shorter than 1e-9 dt is merged into the one before).
-inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointToPoint& motion, double dt) {
-  Trajectory traj;
+/// \brief Calls \p f(t, q, qd, qdd) at t = 0, dt, 2 dt, ... and at the motion's end T (the last step may be shorter;
+/// a step shorter than 1e-9 dt is merged into the one before).
+template <typename F> void for_each_sample(const rpr::Vector3d& from, const PointToPoint& motion, double dt, F&& f) {
   const double T = motion.T;
   const long steps = std::max(1L, static_cast<long>(std::ceil(T / dt - 1e-9)));
   for (long k = 0; k <= steps; ++k) {
@@ -159,12 +158,153 @@ inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointTo
       qd(j) = p.yd;
       qdd(j) = p.ydd;
     }
-    traj.t.push_back(t);
-    traj.q.push_back(q);
-    traj.qd.push_back(qd);
-    traj.qdd.push_back(qdd);
+    f(t, q, qd, qdd);
   }
+}
+
+/// \brief Samples the motion at t = 0, dt, 2 dt, ... and at its end T (for_each_sample()).
+inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointToPoint& motion, double dt) {
+  Trajectory traj;
+  for_each_sample(from, motion, dt,
+                  [&](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd, const rpr::Vector3d& qdd) {
+                    traj.t.push_back(t);
+                    traj.q.push_back(q);
+                    traj.qd.push_back(qd);
+                    traj.qdd.push_back(qdd);
+                  });
   return traj;
+}
+
+/// \brief The shortest motion the drives allow, and the check that limits it.
+struct FastestMotion {
+  PointToPoint motion;
+  rpr::DriveCheckReport report;  ///< the checks of the motion found (all pass)
+  /// the worst check of the longest failing motion found, within 0.1 % of the duration (none: --vmax/--amax limit it)
+  std::optional<rpr::WorstCheck> limiting;
+  double failing_duration = 0;  ///< the duration of that motion [s]
+  int evaluations = 0;          ///< motions checked by the search
+};
+
+namespace profile_detail {
+
+/// The drive checks of the motion of duration \p T, sampled every min(dt, T / 2000) (at least T / 10^6): finer than
+/// the output where the motion is short, so that the peaks between output samples are seen.
+template <int N>
+rpr::DriveCheckReport check_motion(const rpr::Model<double, N>& model, const rpr::Vector3d& from,
+                                   const PointToPoint& motion, double dt, const rpr::DriveCheckOptions& options) {
+  const double T = motion.T;
+  const double step = std::max(std::min(dt, T / 2000.0), T / 1e6);
+  rpr::DriveCheckAccumulator<N> acc(model, options);
+  do {
+    for_each_sample(from, motion, step,
+                    [&](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd, const rpr::Vector3d& qdd) {
+                      acc.add(t, q, qd, qdd);
+                    });
+  } while (acc.next_pass());
+  return acc.report();
+}
+
+/// "drive 2 rms_torque 118 %".
+inline std::string describe(const rpr::WorstCheck& w) {
+  return "drive " + std::to_string(w.drive + 1) + " " + w.check.name() + " " +
+         format_short(100.0 * w.check.value / w.check.limit) + " %";
+}
+
+}  // namespace profile_detail
+
+/// \brief The shortest duration, to 0.1 %, of the profile \p spec from \p from to \p to for which every drive check
+/// of \p model passes (rpr::DriveCheckAccumulator), and the check that limits it.
+///
+/// The search: from the shortest duration \p spec's limits allow (or 1 s without them), doubling until the checks
+/// pass (up to 10^4 s) or halving until they fail, then bisection between a failing and a passing duration, which
+/// assumes that every longer motion passes too. Throws InputError naming the failing check when even the motion of
+/// 10^4 s fails (e.g. a holding torque above the rated torque, or a target outside the joint range), or when no check
+/// bounds the duration. \p spec.duration must be empty.
+template <int N>
+FastestMotion fastest_point_to_point(const rpr::Model<double, N>& model, const rpr::Vector3d& from,
+                                     const rpr::Vector3d& to, ProfileSpec spec, double dt,
+                                     const rpr::DriveCheckOptions& options) {
+  using profile_detail::check_motion;
+  using profile_detail::describe;
+  const double longest = 1e4, shortest = 1e-6;
+  FastestMotion out;
+  double T_kin = 0;  // the shortest duration --vmax/--amax allow
+  for (int j = 0; j < 3; ++j) {
+    auto limit = [j](const std::optional<rpr::Vector3d>& v) {
+      return v ? std::optional<double>((*v)(j)) : std::nullopt;
+    };
+    T_kin = std::max(
+        T_kin, profile_detail::min_duration(spec.kind, std::abs(to(j) - from(j)), limit(spec.vmax), limit(spec.amax)));
+  }
+  if ((to - from).cwiseAbs().maxCoeff() == 0)
+    throw InputError("--fastest: the start and the target are the same: there is no motion to make fast");
+  auto plan = [&](double T) {
+    ProfileSpec s = spec;
+    s.duration = T;
+    return plan_point_to_point(from, to, s);
+  };
+  auto evaluate = [&](double T, rpr::DriveCheckReport& report) {
+    ++out.evaluations;
+    report = check_motion(model, from, plan(T), dt, options);
+    return report.fits();
+  };
+  rpr::DriveCheckReport at_pass, at_fail, r;
+  double T_pass = 0, T_fail = 0;
+  double T = T_kin > 0 ? T_kin : 1.0;
+  if (evaluate(T, r)) {
+    T_pass = T;
+    at_pass = r;
+    while (true) {
+      if (T_kin > 0 && T_pass <= T_kin) {  // the --vmax/--amax limits, not a drive check, set the duration
+        out.motion = plan(T_pass);
+        out.report = at_pass;
+        return out;
+      }
+      T = std::max(0.5 * T_pass, T_kin);
+      if (T < shortest)
+        throw InputError(
+            "--fastest: every check passes however short the motion: the model has no ratings or "
+            "limits that bound its duration (give drives[j].motor ratings or limits[j])");
+      if (!evaluate(T, r)) {
+        T_fail = T;
+        at_fail = r;
+        break;
+      }
+      T_pass = T;
+      at_pass = r;
+    }
+  } else {
+    T_fail = T;
+    at_fail = r;
+    while (true) {
+      T = 2.0 * T_fail;
+      if (T > longest)
+        throw InputError("--fastest: even a motion of " + format_g(T_fail) +
+                         " s does not fit the drives: " + describe(*at_fail.worst()));
+      if (evaluate(T, r)) {
+        T_pass = T;
+        at_pass = r;
+        break;
+      }
+      T_fail = T;
+      at_fail = r;
+    }
+  }
+  while ((T_pass - T_fail) > 2.5e-4 * T_pass) {
+    T = 0.5 * (T_pass + T_fail);
+    if (evaluate(T, r)) {
+      T_pass = T;
+      at_pass = r;
+    } else {
+      T_fail = T;
+      at_fail = r;
+    }
+  }
+  out.motion = plan(T_pass);
+  out.report = at_pass;
+  out.limiting = at_fail.worst();
+  out.failing_duration = T_fail;
+  return out;
 }
 
 }  // namespace rpr_tool

@@ -435,6 +435,73 @@ TEST_CASE("cli: a bad value of every new model key - exit 1 - the field named, l
   }
 }
 
+TEST_CASE("cli: trajectory --fastest - the analytic shortest quintic for a velocity limit, and its errors",
+          "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_fastest");
+  // The minimal model (no ratings) with a speed limit on joint 1 only: the shortest quintic over D is
+  // T = 15 D / (8 v), where its peak speed 15 D / (8 T) reaches v.
+  json j = json::parse(rpr_tool_test::read_file(rpr_tool_test::data_file("model_minimal.json")));
+  const double v = 2.0, D = 1.5;
+  j["limits"] = json::parse(R"([{"velocity": 2.0}, {}, {}])");
+  write_file(dir / "model.json", j.dump());
+  RunResult r;
+  expect_success(dir, "trajectory --model model.json --from 0,0,0 --to 1.5,0,0 --fastest --dt 0.001 --out fast.csv",
+                 &r);
+  const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "fast.csv").string());
+  const double T = 15.0 * D / (8.0 * v);
+  CHECK(traj.t.back() == Approx(T).epsilon(1e-3));
+  CHECK(traj.t.back() >= T * (1 - 1e-9));  // the duration found passes
+  CHECK(r.out.find("limited by drive 1 velocity") != std::string::npos);
+  double peak = 0;
+  for (const rpr::Vector3d& qd : traj.qd) peak = std::max(peak, std::abs(qd(0)));
+  CHECK(peak <= v);
+  CHECK(peak == Approx(v).epsilon(1e-3));
+  // An acceleration limit as well, tighter: T = sqrt(10 D / (sqrt(3) a)).
+  j["limits"] = json::parse(R"([{"velocity": 2.0, "acceleration": 1.0}, {}, {}])");
+  write_file(dir / "model.json", j.dump());
+  expect_success(dir, "trajectory --model model.json --from 0,0,0 --to 1.5,0,0 --fastest --dt 0.001 --out fast.csv",
+                 &r);
+  CHECK(rpr_tool::read_trajectory_csv((dir / "fast.csv").string()).t.back() ==
+        Approx(std::sqrt(10.0 * D / (std::sqrt(3.0) * 1.0))).epsilon(1e-3));
+  CHECK(r.out.find("limited by drive 1 acceleration") != std::string::npos);
+  // --vmax tighter than the model's limits: it sets the duration.
+  expect_success(dir, "trajectory --model model.json --from 0,0,0 --to 1.5,0,0 --fastest --vmax 0.5,1,1 --out f.csv",
+                 &r);
+  CHECK(r.out.find("limited by --vmax/--amax") != std::string::npos);
+  CHECK(rpr_tool::read_trajectory_csv((dir / "f.csv").string()).t.back() == Approx(15.0 * D / (8.0 * 0.5)));
+  // The built-in arm: its checks pass at the duration found, and the limiting check is named.
+  expect_success(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 1.5,0.6,0.8 --fastest --out b.csv", &r);
+  CHECK(r.out.find("fastest: ") != std::string::npos);
+  CHECK(r.out.find("limited by drive ") != std::string::npos);
+  // Errors: a slide that cannot hold its weight fails however slow; a target outside the range; no model; no
+  // limits at all; --duration with --fastest.
+  json weak = builtin_json(1);
+  weak["drives"][1]["motor"]["rated_torque"] = 0.05;
+  weak["drives"][1]["motor"]["peak_torque"] = 0.5;
+  write_file(dir / "weak.json", weak.dump());
+  expect_failure(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv", 1,
+                 "--fastest: even a motion of ", true);
+  const RunResult failed = run_rpr(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv");
+  CHECK(failed.err.find("does not fit the drives: drive 2 rms_torque ") != std::string::npos);
+  expect_failure(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 0.5,0.95,0 --fastest --out x.csv", 1,
+                 "--fastest: even a motion of ", true);
+  const RunResult outside = run_rpr(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 0.5,0.95,0 --fastest --out x.csv");
+  CHECK(outside.err.find("drive 2 position ") != std::string::npos);
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1,0,0 --fastest --out x.csv", 2,
+                 "rpr trajectory: --fastest needs the model's drives: give --model FILE or --scheme N (see rpr "
+                 "trajectory --help)");
+  expect_failure(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 1,0.3,0 --fastest --duration 1 --out x.csv", 2,
+                 "rpr trajectory: --duration and --fastest exclude each other (see rpr trajectory --help)");
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1,0,0 --duration 1 --dwell 2 --out x.csv", 2,
+                 "rpr trajectory: --dwell goes with --fastest (see rpr trajectory --help)");
+  expect_failure(dir,
+                 "trajectory --model '" + rpr_tool_test::data_file("model_minimal.json").string() +
+                     "' --from 0,0,0 --to 1,0,0 --fastest --out x.csv",
+                 1,
+                 "--fastest: every check passes however short the motion: the model has no ratings or limits that "
+                 "bound its duration (give drives[j].motor ratings or limits[j])");
+}
+
 #ifdef RPR_TOOL_HAS_SIMULATE
 
 namespace {
@@ -582,8 +649,48 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
   expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1,
                  "model.json: lengths: missing (required)");
   // A run that fails: exit 3, one line, no output.
-  expect_failure(dir, "simulate --scheme 1 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 3,
+  expect_failure(dir, "simulate --scheme 1 --q0 0,0.4,0 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 3,
                  "rpr simulate: simulation failed: ", true);
+}
+
+TEST_CASE("cli: simulate - the model's position limits are end stops", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_end_stops");
+  // Scheme 2 without drives: the slide falls freely from 0 onto its stop at -0.1 at t1 = sqrt(2 * 0.1 / g).
+  json j = json::parse(rpr_tool_test::read_file(rpr_tool_test::data_file("model_minimal.json")));
+  j["limits"] = json::parse(R"([{}, {"position": [-0.1, 1.0]}, {}])");
+  write_file(dir / "model.json", j.dump());
+  const double t1 = std::sqrt(2 * 0.1 / 9.81);
+  RunResult r;
+  expect_success(dir, "simulate --model model.json --duration 0.5 --out stop.csv", &r);
+  CHECK(r.out.find("end stop: joint 2 hit its lower stop (q2 = -0.1) at t = ") != std::string::npos);
+  CHECK(r.out.find("the run stopped at the hit (--end-stops stop)") != std::string::npos);
+  const rpr_tool::CsvTable stop = rpr_tool::read_csv((dir / "stop.csv").string());
+  CHECK(stop.rows.back()[0] == Approx(t1).epsilon(1e-6));
+  CHECK(stop.rows.back()[2] == Approx(-0.1).margin(1e-9));
+  // Bounce with e = 0.5: it leaves at half the speed and lands again after t1 more (2 * 0.5 g t1 / g).
+  expect_success(dir, "simulate --model model.json --duration 0.3 --end-stops bounce --restitution 0.5 --out b.csv",
+                 &r);
+  const std::size_t first = r.out.find("end stop: joint 2 hit its lower stop");
+  REQUIRE(first != std::string::npos);
+  const std::size_t second = r.out.find("end stop: joint 2 hit its lower stop", first + 1);
+  REQUIRE(second != std::string::npos);
+  auto time_after = [&](std::size_t at) { return std::stod(r.out.substr(r.out.find("at t = ", at) + 7)); };
+  CHECK(time_after(first) == Approx(t1).epsilon(1e-6));
+  CHECK(time_after(second) == Approx(2 * t1).epsilon(1e-5));
+  CHECK(rpr_tool::read_csv((dir / "b.csv").string()).rows.back()[0] == 0.3);
+  // none: it falls through.
+  expect_success(dir, "simulate --model model.json --duration 0.5 --end-stops none --out none.csv", &r);
+  CHECK(r.out.find("end stop") == std::string::npos);
+  CHECK(rpr_tool::read_csv((dir / "none.csv").string()).rows.back()[2] == Approx(-9.81 * 0.125).margin(1e-7));
+  // Usage and input errors.
+  expect_failure(dir, "simulate --model model.json --duration 1 --restitution 0.5 --out s.csv", 2,
+                 "rpr simulate: --restitution goes with --end-stops bounce (see rpr simulate --help)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --end-stops bounce --restitution 2 --out s.csv", 2,
+                 "rpr simulate: --restitution: must be a number in [0, 1] (got 2) (see rpr simulate --help)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --end-stops wall --out s.csv", 2,
+                 "rpr simulate: --end-stops: wall not in {stop,bounce,none} (see rpr simulate --help)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --q0 0,2,0 --out s.csv", 1,
+                 "rpr simulate: q0[1]: is above limits[1].upper (2 > 1)");
 }
 
 #endif  // RPR_TOOL_HAS_SIMULATE
