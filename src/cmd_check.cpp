@@ -100,14 +100,28 @@ nlohmann::ordered_json derived_figures(const ModelDescription& m) {
     return 0;
   });
   // The gripper's distance from joint 1's axis and its height: the links bound one of them (rpr::reach), the
-  // other is set by the slide, unbounded without joint limits ("slide").
+  // other is set by the slide. One type per field, as the Python package's reach(): the bounded coordinate's name,
+  // its interval and the interval's formulas.
   const rpr::Reach r = rpr::with_model(m.scheme, m.parameters, [](const auto& model) { return rpr::reach(model); });
-  const bool radius = r.bounded == rpr::Reach::Coordinate::radius;
   nlohmann::ordered_json reach;
-  reach["radius"] = radius ? range(r.lower, r.upper) : nlohmann::ordered_json("slide");
-  reach["height"] = radius ? nlohmann::ordered_json("slide") : range(r.lower, r.upper);
+  reach["bounded"] = r.bounded == rpr::Reach::Coordinate::radius ? "radius" : "height";
+  reach["range"] = range(r.lower, r.upper);
+  reach["formula"] = nlohmann::ordered_json::array({r.lower_formula, r.upper_formula});
   d["reach"] = reach;
   return d;
+}
+
+/// Throws InputError naming the first derived figure in \p j that is not finite (JSON would write it as null).
+void require_finite_figures(const nlohmann::ordered_json& j, const std::string& path, const std::string& model) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>()))
+    throw InputError(model + ": derived." + path +
+                     " is not finite: the model's masses, inertias or lengths overflow it");
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it)
+      require_finite_figures(*it, path + (path.empty() ? "" : ".") + it.key(), model);
+  if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i)
+      require_finite_figures(j[i], path + "[" + std::to_string(i) + "]", model);
 }
 
 }  // namespace
@@ -134,6 +148,7 @@ void add_check_command(CLI::App& app, Action& action) {
       nlohmann::ordered_json doc;
       doc["model"] = model_to_json(m);
       doc["derived"] = derived_figures(m);
+      require_finite_figures(doc["derived"], "", opt->model.file.empty() ? "the built-in model" : opt->model.file);
       if (!opt->out.empty()) {
         AtomicOutput out(opt->out);
         std::fputs(pretty_json(doc["model"]).c_str(), out.file());

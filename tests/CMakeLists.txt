@@ -18,6 +18,7 @@ add_executable(rpr_tests
   test_non_finite.cpp
   test_sizing.cpp
   test_trig.cpp
+  test_adaptive_rk.cpp
   test_validation.cpp)
 # src/: the tests read the model objects of tests/data/*.json with the tool's reader (src/model_json.hpp).
 target_include_directories(rpr_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -33,6 +34,16 @@ if(TARGET rpr::simulation)
   catch_discover_tests(rpr_simulation_tests)
 else()
   message(STATUS "rpr: no SUNDIALS: the CVODE simulation tests (rpr_simulation_tests) are skipped")
+endif()
+
+# The ```cpp blocks of README.md and docs/*.md, compiled and run (tests/snippets); not again under the sanitizers.
+if(NOT RPR_SANITIZE)
+  add_subdirectory(snippets)
+endif()
+
+# The sampled-control example runs as a test: one hit of the stop, the joint off it again at the end.
+if(TARGET sampled_control)
+  add_test(NAME example.sampled_control COMMAND sampled_control)
 endif()
 
 # The command-line tool (tests/tool).

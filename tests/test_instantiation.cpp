@@ -86,6 +86,9 @@ template <typename S, int N> void call_every_function() {
   (void)rpr::inverse_mass_matrix(model, q);
   (void)rpr::inverse_dynamics_derivatives(model, q, qd, qdd, smooth);
   (void)rpr::forward_dynamics_derivatives(model, q, qd, qdd, smooth);
+  // algorithm/linearization.hpp
+  (void)rpr::linearize(model, q, qd, qdd);
+  (void)rpr::linearize(model, q, qd, qdd, rpr::InputSide::joint, smooth);
   // algorithm/energy.hpp
   (void)rpr::kinetic_energy(model, q, qd);
   (void)rpr::potential_energy(model, q);
@@ -140,6 +143,13 @@ template <int N> void call_every_double_function() {
   // simulation/fixed_step_simulator.hpp (no SUNDIALS)
   rpr::FixedStepSimulator<rpr::Model<double, N>> simulator(model);
   (void)simulator.run(0.0, 1.0, q, qd, 0.1, rpr::zero_torque());
+  simulator.start(0.0, q, qd);
+  (void)simulator.step(1e-3, qd);
+  (void)simulator.time();
+  (void)simulator.q();
+  (void)simulator.qd();
+  (void)simulator.limit_events();
+  (void)simulator.stats();
 }
 
 }  // namespace rpr_test

@@ -96,7 +96,9 @@ TEST_CASE("cli: check prints the model with its defaults and derived figures", "
   const json& d = doc["derived"];
   CHECK(d["total_mass"].get<double>() == Approx(19.0));
   CHECK(d["gripper_at_zero"] == json::array({0.0, 0.7, 0.0}));  // l2 + l3 along +y, at q2 = 0
-  CHECK(d["reach"]["radius"] == json::array({0.10000000000000003, 0.7}));
+  CHECK(d["reach"]["bounded"] == "radius");
+  CHECK(d["reach"]["range"] == json::array({0.10000000000000003, 0.7}));
+  CHECK(d["reach"]["formula"] == json::array({"|l2 - l3|", "l2 + l3"}));
   CHECK(d["mass_matrix_at_zero"].size() == 3);
 
   // --out writes the filled-in model, which reads back to the same model.
@@ -280,6 +282,36 @@ TEST_CASE("cli: a bad trajectory CSV - exit 1 - one line naming file and line - 
   write_file(dir / "traj.csv", head + good);
   expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out no/such/dir/loads.csv", 1,
                  "no/such/dir/loads.csv: cannot create the output file: No such file or directory");
+}
+
+TEST_CASE("cli: nothing non-finite is written - exit 1 - one line naming the sample, the quantity, the input",
+          "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_non_finite");
+  const std::string head = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n0,0,0.3,0,0,0,0,0,0,0\n";
+  // An acceleration of 1e308: the inverse dynamics overflow.
+  write_file(dir / "traj.csv", head + "0.01,0,0.3,0,0,0,0,1e308,0,0\n0.02,0,0.3,0,0,0,0,0,0,0\n");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out loads.csv", 1,
+                 "traj.csv:3 (t = 0.01 s): tau1 is not finite (inf): the inverse dynamics overflow with this sample's "
+                 "ddq1 = 1e+308 (its largest input)");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv", 1, "traj.csv:3 (t = 0.01 s): tau1 is not finite", true);
+  // Finite loads whose square overflows in the RMS sum.
+  write_file(dir / "traj.csv", head + "0.01,0,0.3,0,0,0,0,1e160,0,0\n");
+  expect_failure(dir, "loads --scheme 1 --trajectory traj.csv --out loads.csv", 1,
+                 "traj.csv:3 (t = 0.01 s): the integral of motor1^2 dt (for its RMS) overflows (motor1 = ", true);
+  // A trajectory whose accelerations overflow within the ranges of the command line.
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1e6,0,0 --duration 1e-160 --dt 2.5e-161 --out t.csv", 1,
+                 "rpr trajectory: sample 2 (t = 2.5e-161 s): ddq1 is not finite (inf): joint 1 moves 1000000 rad in "
+                 "1e-160 s");
+  // Out of the command line's ranges: usage errors (exit 2).
+  const std::string see = " (see rpr trajectory --help)";
+  const std::vector<std::pair<std::string, std::string>> out_of_range = {
+      {"--from 0,0.3,0 --to 1e308,0.6,0.8 --duration 1.5",
+       "--to: value 1 must have a magnitude of at most 1e6 (got 1e+308)"},
+      {"--from 0,0,0 --to 1,1,1 --duration 2e9", "--duration: must be at most 1e9 s (got 2000000000)"},
+      {"--from 0,0,0 --to 1,1,1 --duration 10 --dt 1e-9", "--dt: 1e-09 s gives more than 10^9 samples over 10 s"},
+  };
+  for (const auto& c : out_of_range)
+    expect_failure(dir, "trajectory " + c.first + " --out t.csv", 2, "rpr trajectory: " + c.second + see);
 }
 
 TEST_CASE("cli: usage errors - exit 2 - one line", "[tool][cli]") {
@@ -551,6 +583,19 @@ TEST_CASE("cli: simulate - free fall of the slide and constant torques", "[tool]
     CHECK(sim.rows[k][7] == 0);
   }
   CHECK(sim.rows.back()[0] == 0.5);
+  // The same fall with each adaptive Runge-Kutta method: its rows from the dense output, on the analytic parabola.
+  for (const char* integrator : {"dopri5", "dop853"}) {
+    INFO(integrator);
+    expect_success(dir, "simulate " + minimal + " --duration 0.5 --integrator " + integrator + " --out rk.csv");
+    const rpr_tool::CsvTable rk = rpr_tool::read_csv((dir / "rk.csv").string());
+    REQUIRE(rk.rows.size() == 51);
+    for (std::size_t k = 0; k < rk.rows.size(); ++k) {
+      const double t = 0.01 * static_cast<double>(k);
+      CHECK(rk.rows[k][0] == Approx(t).margin(1e-12));
+      CHECK(rk.rows[k][2] == Approx(-9.81 * t * t / 2).margin(1e-7));
+      CHECK(rk.rows[k][5] == Approx(-9.81 * t).margin(1e-7));
+    }
+  }
   // Constant torques are applied as given; --dt-out sets the rows.
   expect_success(dir,
                  "simulate --scheme 1 --q0 0,0.4,0 --torque 0.1,0.06,-0.01 --duration 0.2 --dt-out 0.05 --out c.csv");
@@ -584,6 +629,12 @@ TEST_CASE("cli: round trip - trajectory then loads then open-loop simulate repro
       CHECK(sim.rows.size() == 101);
       CHECK(sim.rows.back()[0] == 1.0);  // the duration defaults to the motor CSV's last time
       CHECK(max_position_error(sim, traj) < 1e-4);
+      if (frictionless) {  // an explicit adaptive method on the same non-stiff problem
+        expect_success(dir, "simulate --model " + model + " --q0 " + from +
+                                " --motor-csv loads.csv --integrator dop853 --rtol 1e-10 --atol 1e-12 --dt-out 0.01 "
+                                "--out sim853.csv");
+        CHECK(max_position_error(rpr_tool::read_csv((dir / "sim853.csv").string()), traj) < 1e-4);
+      }
     }
   }
 }
@@ -609,6 +660,68 @@ TEST_CASE("cli: simulate --track follows a trajectory by computed torque", "[too
                  "--duration 3 --out soft.csv");
 }
 
+TEST_CASE("cli: simulate --track with the controller's own model and at a control rate", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_track_belief_rate");
+  expect_success(dir, "trajectory --scheme 3 --from 0,0.2,0 --to 1,0.5,0.8 --duration 1 --dt 0.001 --out traj.csv");
+  const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "traj.csv").string());
+  const std::string exact = write_model(dir, 3, false);
+  json wrong = builtin_json(3);
+  wrong["payload"]["mass"] = 3.0 * wrong["payload"]["mass"].get<double>() + 0.5;  // the controller's wrong belief
+  write_file(dir / "wrong_payload.json", wrong.dump(2));
+  const auto error_of = [&](const std::string& file) {
+    return max_position_error(rpr_tool::read_csv((dir / file).string()), traj);
+  };
+
+  // The controller's model equal to the plant's: the same run, to the byte.
+  expect_success(dir, "simulate --model " + exact + " --track traj.csv --out plant.csv");
+  expect_success(dir,
+                 "simulate --model " + exact + " --track traj.csv --controller-model " + exact + " --out belief.csv");
+  CHECK(rpr_tool_test::read_file(dir / "plant.csv") == rpr_tool_test::read_file(dir / "belief.csv"));
+  CHECK(error_of("plant.csv") < 1e-8);
+  // A wrong payload in the controller's model: a tracking error that the feedback bounds.
+  expect_success(dir, "simulate --model " + exact + " --track traj.csv --controller-model wrong_payload.json " +
+                          "--out wrong.csv");
+  CHECK(error_of("wrong.csv") > 1e-3);
+  CHECK(error_of("wrong.csv") < 0.2);
+
+  // Sampled control: the rows at the control instants of --dt-out, the error of the held torques shrinking with the
+  // period toward the continuous controller's.
+  double previous = 1;
+  for (const char* rate : {"100", "1000", "10000"}) {
+    const std::string out = std::string("rate") + rate + ".csv";
+    expect_success(dir, "simulate --model " + exact + " --track traj.csv --control-rate " + rate + " --out " + out);
+    const rpr_tool::CsvTable table = rpr_tool::read_csv((dir / out).string());
+    CHECK(table.rows.size() == 101);
+    const double e = error_of(out);
+    INFO("rate " << rate << " Hz: error " << e);
+    CHECK(e < previous / 3);
+    CHECK(e > 10 * error_of("plant.csv"));
+    previous = e;
+  }
+  CHECK(previous < 1e-5);
+  // The same sampled control on an explicit integrator: the same motion to the integrators' accuracy.
+  expect_success(dir, "simulate --model " + exact +
+                          " --track traj.csv --control-rate 1000 --integrator dop853 "
+                          "--rtol 1e-10 --out rate1000_dop853.csv");
+  const rpr_tool::CsvTable a = rpr_tool::read_csv((dir / "rate1000.csv").string());
+  const rpr_tool::CsvTable b = rpr_tool::read_csv((dir / "rate1000_dop853.csv").string());
+  REQUIRE(a.rows.size() == b.rows.size());
+  for (std::size_t r = 0; r < a.rows.size(); ++r)
+    for (std::size_t c = 0; c < 4; ++c) CHECK(std::abs(a.rows[r][c] - b.rows[r][c]) < 1e-6);
+
+  const std::string see = " (see rpr simulate --help)";
+  expect_failure(dir, "simulate --scheme 3 --duration 1 --control-rate 100 --out s.csv", 2,
+                 "rpr simulate: --control-rate goes with --track" + see);
+  expect_failure(dir, "simulate --scheme 3 --duration 1 --controller-model " + exact + " --out s.csv", 2,
+                 "rpr simulate: --controller-model goes with --track" + see);
+  expect_failure(dir, "simulate --scheme 3 --track traj.csv --control-rate 30 --out s.csv", 2,
+                 "rpr simulate: --dt-out (0.01 s) must be a whole number of control periods (1 / 30 Hz)" + see);
+  expect_failure(dir, "simulate --scheme 3 --track traj.csv --control-rate 0 --out s.csv", 2,
+                 "rpr simulate: --control-rate: must be a number > 0 (got 0)" + see);
+  expect_failure(dir, "simulate --scheme 2 --track traj.csv --controller-model " + exact + " --out s.csv", 1,
+                 exact + ": scheme 3: the controller's model must be of the plant's scheme 2");
+}
+
 TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_simulate_errors");
   write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
@@ -632,7 +745,7 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
        "rpr simulate: give at most one of --torque, --motor-csv and --track" + see},
       {"simulate --scheme 1 --duration 1 --kp 1,1,1 --out s.csv", "rpr simulate: --kp and --kd go with --track" + see},
       {"simulate --scheme 1 --duration 1 --integrator euler --out s.csv",
-       "rpr simulate: --integrator: euler not in {cvode_bdf,cvode_adams,rk4,semi_implicit_euler}" + see},
+       "rpr simulate: --integrator: euler not in {cvode_bdf,cvode_adams,dopri5,dop853,rk4,semi_implicit_euler}" + see},
   };
   for (const auto& c : usage) expect_failure(dir, c.first, 2, c.second);
   expect_failure(dir, "simulate --scheme 1 --motor-csv motors.csv --out s.csv", 1,
@@ -648,9 +761,47 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
   write_file(dir / "model.json", "{\"scheme\": 2}");
   expect_failure(dir, "simulate --model model.json --duration 1 --out s.csv", 1,
                  "model.json: lengths: missing (required)");
-  // A run that fails: exit 3, one line, no output.
-  expect_failure(dir, "simulate --scheme 1 --q0 0,0.4,0 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 3,
-                 "rpr simulate: simulation failed: ", true);
+  // Numbers on the command line out of their ranges.
+  expect_failure(dir, "simulate --scheme 1 --q0 1e7,0,0 --duration 1 --out s.csv", 2,
+                 "rpr simulate: --q0: value 1 must have a magnitude of at most 1e6 (got 10000000)" + see);
+  expect_failure(dir, "simulate --scheme 1 --torque 1e300,1e300,1e300 --duration 1 --out s.csv", 2,
+                 "rpr simulate: --torque: value 1 must have a magnitude of at most 1e6 (got 1e+300)" + see);
+  expect_failure(dir, "simulate --scheme 1 --rtol 1e-20 --duration 1 --out s.csv", 2,
+                 "rpr simulate: --rtol: must lie in [1e-15, 1] (got 1e-20)" + see);
+  expect_failure(dir, "simulate --scheme 1 --duration 1e10 --out s.csv", 2,
+                 "rpr simulate: --duration: must be at most 1e9 s (got 10000000000)" + see);
+  expect_failure(dir, "simulate --scheme 1 --duration 1e9 --dt-out 0.1 --out s.csv", 2,
+                 "rpr simulate: --dt-out: 0.1 s gives more than 10^9 rows over 1000000000 s" + see);
+}
+
+TEST_CASE("cli: simulate - a failed run keeps the samples it reached in <out>.partial.csv", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_simulate_partial");
+  // Torques that jump to 1e300 N m after t = 0.5 s: the state becomes non-finite in the next step (no end stops:
+  // the arm starts at q = 0, below the slide's range).
+  write_file(dir / "motors.csv", "t,motor1,motor2,motor3\n0,0,0,0\n0.5,0,0,0\n0.50001,1e300,1e300,1e300\n");
+  write_file(dir / "sim.csv", "an older result\n");
+  const RunResult r = run_rpr(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --out sim.csv");
+  INFO(r.err);
+  CHECK(r.exit_code == 3);
+  REQUIRE(r.err_lines().size() == 1);
+  const std::string line = r.err_lines()[0];
+  CHECK(line.rfind("rpr simulate: simulation failed: RPR_NON_FINITE_STATE: ", 0) == 0);
+  const std::string tail = "; the 51 samples up to t = 0.5 s are in sim.partial.csv";
+  CHECK(line.size() > tail.size());
+  CHECK(line.substr(line.size() - tail.size()) == tail);
+  // The file of a complete run is left as it was; the partial one has the samples up to the failure.
+  CHECK(rpr_tool_test::read_file(dir / "sim.csv") == "an older result\n");
+  auto files = rpr_tool_test::list_dir(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"motors.csv", "sim.csv", "sim.partial.csv"});
+  const rpr_tool::CsvTable partial = rpr_tool::read_csv((dir / "sim.partial.csv").string());
+  REQUIRE(partial.rows.size() == 51);
+  CHECK(partial.rows.back()[0] == 0.5);
+  // The same run up to t = 0.5 s succeeds and gives the same rows.
+  expect_success(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --duration 0.5 --out sim.csv");
+  const rpr_tool::CsvTable full = rpr_tool::read_csv((dir / "sim.csv").string());
+  REQUIRE(full.rows.size() == partial.rows.size());
+  for (std::size_t k = 0; k < full.rows.size(); ++k) CHECK(full.rows[k] == partial.rows[k]);
 }
 
 TEST_CASE("cli: simulate - the model's position limits are end stops", "[tool][cli][simulate]") {

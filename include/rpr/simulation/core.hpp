@@ -20,10 +20,10 @@
 #include <utility>
 #include <vector>
 
-#include "rpr/algorithm/derivatives.hpp"
-#include "rpr/core/format.hpp"
 #include "rpr/algorithm/forward_dynamics.hpp"
 #include "rpr/algorithm/inverse_dynamics.hpp"
+#include "rpr/algorithm/linearization.hpp"
+#include "rpr/core/format.hpp"
 #include "rpr/model/validation.hpp"
 #include "rpr/simulation/end_stops.hpp"
 #include "rpr/simulation/options.hpp"
@@ -90,47 +90,26 @@ inline OutputTimes output_list(const std::vector<double>& times) {
   return OutputTimes(times);
 }
 
-/// \brief The 6x6 Jacobian of \f$\dot x = (\dot q, \ddot q)\f$ from the partials of the accelerations:
-/// \f[ \frac{\partial \dot x}{\partial x} = \begin{bmatrix} 0 & I \\ A & B \end{bmatrix},\quad
-///     A = \frac{\partial \ddot q}{\partial q}
-///       + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial q},\quad
-///     B = \frac{\partial \ddot q}{\partial \dot q}
-///       + \frac{\partial \ddot q}{\partial \tau}\frac{\partial \tau}{\partial \dot q} \f]
-/// \param qdd_q \f$\partial\ddot q/\partial q\f$ at fixed tau (forward_dynamics_derivatives' d_dq).
-/// \param qdd_qd \f$\partial\ddot q/\partial\dot q\f$ at fixed tau (d_dqd).
-/// \param qdd_tau \f$\partial\ddot q/\partial\tau = M^{-1}\f$ (DynamicsDerivatives::d_dthird).
-/// \param tau_q \f$\partial\tau/\partial q\f$ of the control (zero for an open-loop torque).
-/// \param tau_qd \f$\partial\tau/\partial\dot q\f$ of the control.
-inline Eigen::Matrix<double, 6, 6> state_jacobian(const Matrix3d& qdd_q, const Matrix3d& qdd_qd,
-                                                  const Matrix3d& qdd_tau, const Matrix3d& tau_q,
-                                                  const Matrix3d& tau_qd) {
-  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
-  J.topRightCorner<3, 3>().setIdentity();
-  J.bottomLeftCorner<3, 3>() = qdd_q + qdd_tau * tau_q;
-  J.bottomRightCorner<3, 3>() = qdd_qd + qdd_tau * tau_qd;
-  return J;
-}
-
-/// \brief Forward difference quotients of the joint-side control torques \f$\tau(t, q, \dot q)\f$, increments
+/// \brief Forward difference quotients of a control law \f$u(t, q, \dot q)\f$, increments
 /// \f$\sqrt{\epsilon}\max(|x_i|, 1)\f$.
-/// \param tau_of callable (t, q, qd) -> Vector3d; may throw.
+/// \param u_of callable (t, q, qd) -> Vector3d; may throw.
 /// \param t time.
 /// \param q joint positions.
 /// \param qd joint velocities.
-/// \param tau0 tau_of(t, q, qd).
-/// \param tau_q receives \f$\partial\tau/\partial q\f$.
-/// \param tau_qd receives \f$\partial\tau/\partial\dot q\f$.
+/// \param u0 u_of(t, q, qd).
+/// \param u_q receives \f$\partial u/\partial q\f$.
+/// \param u_qd receives \f$\partial u/\partial\dot q\f$.
 template <typename F>
-void control_difference_quotients(F&& tau_of, double t, const Vector3d& q, const Vector3d& qd, const Vector3d& tau0,
-                                  Matrix3d& tau_q, Matrix3d& tau_qd) {
+void control_difference_quotients(F&& u_of, double t, const Vector3d& q, const Vector3d& qd, const Vector3d& u0,
+                                  Matrix3d& u_q, Matrix3d& u_qd) {
   const double s = std::sqrt(std::numeric_limits<double>::epsilon());
   for (int i = 0; i < 3; ++i) {
     Vector3d qp = q, qdp = qd;
     const double hq = s * std::max(std::abs(q(i)), 1.0), hqd = s * std::max(std::abs(qd(i)), 1.0);
     qp(i) += hq;
     qdp(i) += hqd;
-    tau_q.col(i) = (tau_of(t, qp, qd) - tau0) / (qp(i) - q(i));
-    tau_qd.col(i) = (tau_of(t, q, qdp) - tau0) / (qdp(i) - qd(i));
+    u_q.col(i) = (u_of(t, qp, qd) - u0) / (qp(i) - q(i));
+    u_qd.col(i) = (u_of(t, q, qdp) - u0) / (qdp(i) - qd(i));
   }
 }
 
@@ -163,6 +142,8 @@ template <class ModelT> class SimulationCore {
   using RootMask = std::array<bool, 6>;
   /// Called with (t, q, qd) after every accepted step.
   using StepCallback = std::function<void(double, const Vector3d&, const Vector3d&)>;
+  /// Called with every sample, which is then not kept in the result.
+  using SampleCallback = std::function<void(const Sample&)>;
 
   explicit SimulationCore(const ModelT& m) : model(m) {}
   SimulationCore(const SimulationCore&) = delete;
@@ -173,6 +154,7 @@ template <class ModelT> class SimulationCore {
   ModelT model;
   SimulationOptions opt;
   StepCallback step_cb;
+  SampleCallback sample_cb;
   int nroots = 0;                    // end-stop slots: one per finite limit
   std::array<int, 6> slot_joint{};   // joint of each
   std::array<bool, 6> slot_upper{};  // its side
@@ -188,12 +170,23 @@ template <class ModelT> class SimulationCore {
   std::exception_ptr failure_exception;
   bool rhs_not_finite = false;  // the last right-hand side was not finite (recoverable for CVODE)
   double rhs_not_finite_t = 0;
-  double good_t = 0;  // last good state
+  double last_sample_t = 0;  // time of the last sample (of out.sample_count)
+  double good_t = 0;         // last good state
   Vector6 good_x = Vector6::Zero();
+  long steps_before = 0;  // steps of this run or stepping before the current call (max_steps counts per call)
+
+  // ---- state of the stepping (start(), step()) ------------------------------------------------------------------
+  enum class Stepping { off, running, stopped, failed };
+  Stepping stepping = Stepping::off;
+  SimulationResult stepped;                // t, q, qd reached, the events and statistics since start(); no samples
+  Vector3d held_motor = Vector3d::Zero();  // the motor torque of the current period
+  const MotorTorqueFunction held_motor_fn{
+      [this](double, const Vector3d&, const Vector3d&) -> Vector3d { return held_motor; }};
 
   /// Takes options already validated: the end-stop slots of the finite limits.
   void apply_options(const SimulationOptions& o) {
     opt = o;
+    stepping = Stepping::off;
     nroots = 0;
     for (int j = 0; j < 3; ++j) {
       if (std::isfinite(opt.limits[j].lower)) {
@@ -214,34 +207,13 @@ template <class ModelT> class SimulationCore {
   template <class Integrate>
   void simulate(const OutputTimes& times, const Vector3d& q0, const Vector3d& qd0, const MotorTorqueFunction& motor_fn,
                 SimulationResult& out, Integrate&& integrate) {
-    require_finite_vector(q0, "q0");
-    require_finite_vector(qd0, "qd0");
     if (!motor_fn) throw ParameterError("motor", "is an empty function");
-    for (int j = 0; j < 3; ++j) {
-      const std::string f = "q0[" + std::to_string(j) + "]";
-      if (q0(j) < opt.limits[j].lower)
-        throw ParameterError(f, "is below limits[" + std::to_string(j) + "].lower (" + format_number(q0(j)) + " < " +
-                                    format_number(opt.limits[j].lower) + ")");
-      if (q0(j) > opt.limits[j].upper)
-        throw ParameterError(f, "is above limits[" + std::to_string(j) + "].upper (" + format_number(q0(j)) + " > " +
-                                    format_number(opt.limits[j].upper) + ")");
-    }
+    reset_run(q0, qd0, out);
     out.samples.clear();
-    if (times.size() < 10000000) out.samples.reserve(times.size() + 1);
-    out.limit_events.clear();
-    out.stats = SimulationStats{};
-    out.stopped_at_limit = false;
-
+    out.sample_count = 0;
+    if (!sample_cb && times.size() < 10000000) out.samples.reserve(times.size() + 1);
     motor = &motor_fn;
     MotorScope scope{*this};
-    held = HeldJoints{};
-    base = SimulationStats{};
-    rhs_calls = root_calls = 0;
-    failed = false;
-    failure_reason.clear();
-    failure_exception = nullptr;
-    rhs_not_finite = false;
-
     const double t = times[0];
     Vector6 x;
     x << q0, qd0;
@@ -252,6 +224,131 @@ template <class ModelT> class SimulationCore {
     if (s < 0) fail_callback(out);
     if (s > 0) return stop_at(t, x, out);
     integrate(times, t, x, out);
+  }
+
+  /// Checks the initial state (finite, inside the limits or on one) and resets the state of the run and \p out
+  /// (but its samples); ends any stepping.
+  void reset_run(const Vector3d& q0, const Vector3d& qd0, SimulationResult& out) {
+    require_finite_vector(q0, "q0");
+    require_finite_vector(qd0, "qd0");
+    for (int j = 0; j < 3; ++j) {
+      const std::string f = "q0[" + std::to_string(j) + "]";
+      if (q0(j) < opt.limits[j].lower)
+        throw ParameterError(f, "is below limits[" + std::to_string(j) + "].lower (" + format_number(q0(j)) + " < " +
+                                    format_number(opt.limits[j].lower) + ")");
+      if (q0(j) > opt.limits[j].upper)
+        throw ParameterError(f, "is above limits[" + std::to_string(j) + "].upper (" + format_number(q0(j)) + " > " +
+                                    format_number(opt.limits[j].upper) + ")");
+    }
+    stepping = Stepping::off;
+    out.limit_events.clear();
+    out.stats = SimulationStats{};
+    out.stopped_at_limit = false;
+    held = HeldJoints{};
+    base = SimulationStats{};
+    rhs_calls = root_calls = 0;
+    steps_before = 0;
+    failed = false;
+    failure_reason.clear();
+    failure_exception = nullptr;
+    rhs_not_finite = false;
+  }
+
+  // ---- sampled control: BasicSimulator::start() and step() -------------------------------------------------------
+
+  /// Starts stepping from (t0, q0, qd0) under the held motor torque; the contacts at t0 are found by the first step,
+  /// with its torque.
+  void start_stepping(double t0, const Vector3d& q0, const Vector3d& qd0) {
+    require_finite(t0, "t0");
+    reset_run(q0, qd0, stepped);
+    stepped.samples.clear();
+    stepped.sample_count = 0;
+    motor = &held_motor_fn;
+    held_motor.setZero();
+    stepped.t = good_t = t0;
+    stepped.q = q0;
+    stepped.qd = qd0;
+    good_x << q0, qd0;
+    stepping = Stepping::running;
+  }
+
+  /// One period of sampled control: the motor torque \p u held from time() to time() + dt. \p advance(t, x, target,
+  /// restart) integrates from (t, x) to target (restart: the state or the held joints changed at t, so a solver
+  /// with a history starts again) and returns true if the run stopped at a limit, (t, x) then being the hit.
+  template <class Advance> StepStatus step_stepping(double dt, const Vector3d& u, Advance&& advance) {
+    require_stepping();
+    if (!(std::isfinite(dt) && dt > 0)) require_positive(dt, "dt");  // the messages are built only on failure
+    if (!u.allFinite()) require_finite_vector(u, "motor_torques");
+    const double target = stepped.t + dt;
+    if (!(target > stepped.t))
+      throw ParameterError("dt",
+                           "does not advance t = " + format_number(stepped.t) + " (got " + format_number(dt) + ")");
+    stepping = Stepping::failed;  // until this period is complete
+    held_motor = u;
+    steps_before = stats().steps;
+    const std::size_t events_before = stepped.limit_events.size();
+    double t = stepped.t;
+    Vector6 x, x_before;
+    x << stepped.q, stepped.qd;
+    x_before = x;
+    const HeldJoints held_before = held;
+    good_t = t;
+    good_x = x;
+    const int s = input_changed(t, x, stepped);
+    if (s < 0) fail_callback(stepped);
+    const bool stopped = s > 0 || advance(t, x, target, held != held_before || x != x_before);
+    stepped.t = stopped ? t : target;
+    stepped.q = x.template head<3>();
+    stepped.qd = x.template tail<3>();
+    stepped.stats = stats();
+    stepped.stopped_at_limit = stopped;
+    good_t = stepped.t;
+    good_x = x;
+    stepping = stopped ? Stepping::stopped : Stepping::running;
+    if (stopped) return StepStatus::stopped;
+    return stepped.limit_events.size() > events_before ? StepStatus::hit : StepStatus::reached;
+  }
+
+  /// Throws rpr::Error unless stepping is under way (start() called, not stopped at a limit, not failed).
+  void require_stepping() const {
+    switch (stepping) {
+      case Stepping::running:
+        return;
+      case Stepping::off:
+        throw Error("step: call start(t0, q0, qd0) first (run() and set_options() end the stepping)");
+      case Stepping::stopped: {
+        const LimitEvent& e = stepped.limit_events.back();
+        throw Error("step: stopped at a limit (LimitAction::stop): joint " + std::to_string(e.joint + 1) + " hit its " +
+                    (e.upper ? "upper" : "lower") + " limit at t = " + format_number(e.t) +
+                    "; call start() to go on from a new state");
+      }
+      case Stepping::failed:
+        break;
+    }
+    throw Error("step: the last step failed with a SimulationError; call start() to go on from a new state");
+  }
+
+  /// The state of the stepping (t, q, qd, events, statistics); rpr::Error before start().
+  const SimulationResult& stepping_state() const {
+    if (stepping == Stepping::off) throw Error("call start(t0, q0, qd0) first (run() and set_options() end it)");
+    return stepped;
+  }
+
+  /// At a change of the input at (t, x): a held joint whose stop no longer has to push is released, and a free joint
+  /// on a stop that moves or is pushed into it hits it (initial_contacts()). Returns as handle_hits().
+  int input_changed(double t, Vector6& x, SimulationResult& out) {
+    if (any_held(held)) {
+      RootValues g{};
+      if (root_values(t, x.data(), g.data()) != 0) return -1;
+      RootMask release{};
+      bool any = false;
+      for (int i = 0; i < nroots; ++i) {
+        const StopSide side = slot_upper[i] ? StopSide::upper : StopSide::lower;
+        any |= (release[i] = held[slot_joint[i]] == side && g[i] <= 0);
+      }
+      if (any && handle_hits(t, x, release, out) < 0) return -1;
+    }
+    return initial_contacts(t, x, out);
   }
 
   // ---- the model's right-hand side and end-stop functions (noexcept: called from C) -----------------------------
@@ -337,23 +434,22 @@ template <class ModelT> class SimulationCore {
     return 0;
   }
 
-  /// The analytic Jacobian of x' into \p J (6x6, column-major): forward_dynamics_derivatives for the model,
-  /// difference quotients for the control. 0, 1 (not finite), -1 (callback failed).
+  /// The analytic Jacobian of x' into \p J (6x6, column-major), A + B du/dx: A and B of the model's linearization
+  /// (linearize(), motor-side input), the control's du/dx by difference quotients. 0, 1 (not finite), -1 (callback
+  /// failed).
   int analytic_jacobian(double t, const double* x, double* J) noexcept {
     const Vector3d q(x[0], x[1], x[2]), qd(x[3], x[4], x[5]);
     Vector3d m;
     if (!call_motor(t, q, qd, m)) return -1;
     try {
-      const Vector3d tau = rpr::joint_torques(model, m);
-      const auto d = rpr::forward_dynamics_derivatives(model, q, qd, tau, opt.friction);
-      Matrix3d tau_q, tau_qd;
-      const auto tau_of = [this](double tt, const Vector3d& qq, const Vector3d& vv) -> Vector3d {
-        return rpr::joint_torques(model, (*motor)(tt, qq, vv));
-      };
-      control_difference_quotients(tau_of, t, q, qd, tau, tau_q, tau_qd);
-      const Eigen::Matrix<double, 6, 6> Jx = state_jacobian(d.d_dq, d.d_dqd, d.d_dthird, tau_q, tau_qd);
+      const StateSpace<double> lin = rpr::linearize(model, q, qd, m, InputSide::motor, opt.friction);
+      Matrix3d m_q, m_qd;
+      control_difference_quotients(*motor, t, q, qd, m, m_q, m_qd);
+      Eigen::Matrix<double, 3, 6> du_dx;
+      du_dx << m_q, m_qd;
+      const Matrix6d Jx = lin.A + lin.B * du_dx;
       if (!Jx.allFinite()) return 1;
-      Eigen::Map<Eigen::Matrix<double, 6, 6>> out(J);
+      Eigen::Map<Matrix6d> out(J);
       out = Jx;
     } catch (...) {
       record_failure(Cause::motor_callback_threw, "the motor torque callback threw", std::current_exception(), t);
@@ -456,12 +552,22 @@ template <class ModelT> class SimulationCore {
 
   // ---- output, statistics and failure ---------------------------------------------------------------------------
 
-  /// Appends the sample of state \p x at time t, with the motor torque there.
+  /// The sample of state \p x at time t, with the motor torque there: appended to the result, or handed to the
+  /// sample callback (if it throws, the run fails).
   void emit(double t, const Vector6& x, SimulationResult& out) {
     const Vector3d q = x.template head<3>(), qd = x.template tail<3>();
     Vector3d m;
     if (!call_motor(t, q, qd, m)) fail_callback(out);
-    out.samples.push_back(Sample{t, q, qd, m});
+    last_sample_t = t;
+    ++out.sample_count;
+    if (!sample_cb) return out.samples.push_back(Sample{t, q, qd, m});
+    try {
+      sample_cb(Sample{t, q, qd, m});
+    } catch (...) {
+      --out.sample_count;
+      record_failure(Cause::sample_callback_threw, "the sample callback threw", std::current_exception(), t);
+      fail_callback(out);
+    }
   }
 
   /// Calls the step callback after an accepted step; if it throws, the run fails.
@@ -501,7 +607,7 @@ template <class ModelT> class SimulationCore {
   /// The run ends at a hit under LimitAction::stop: the sample at the hit, then finish().
   void stop_at(double t, const Vector6& x, SimulationResult& out) {
     out.stopped_at_limit = true;
-    if (out.samples.empty() || out.samples.back().t != t) emit(t, x, out);
+    if (out.sample_count == 0 || last_sample_t != t) emit(t, x, out);
     finish(t, x, out);
   }
 
@@ -522,6 +628,7 @@ template <class ModelT> class SimulationCore {
         {Cause::motor_callback_threw, "RPR_MOTOR_CALLBACK_THREW"},
         {Cause::motor_callback_non_finite, "RPR_MOTOR_CALLBACK_NON_FINITE"},
         {Cause::step_callback_threw, "RPR_STEP_CALLBACK_THREW"},
+        {Cause::sample_callback_threw, "RPR_SAMPLE_CALLBACK_THREW"},
         {Cause::non_finite_state, "RPR_NON_FINITE_STATE"},
     };
     for (const auto& n : names)

@@ -5,6 +5,7 @@
 /// Plain data; nothing here needs SUNDIALS.
 #pragma once
 
+#include <cstddef>
 #include <exception>
 #include <functional>
 #include <memory>
@@ -68,14 +69,29 @@ struct LimitEvent {
 
 /// \brief The outcome of a simulation run (Simulator::run, FixedStepSimulator::run).
 struct SimulationResult {
-  /// The requested output times, in order; after an end-stop LimitAction::stop one more sample at the hit.
+  /// The requested output times, in order; after an end-stop LimitAction::stop one more sample at the hit. Empty
+  /// when a sample callback takes the samples (BasicSimulator::set_sample_callback).
   std::vector<Sample> samples;
+  /// The number of samples produced (those in \c samples, or those handed to the sample callback).
+  std::size_t sample_count = 0;
   double t = 0;  ///< time reached: the end time, or the hit under LimitAction::stop
   Vector3d q{Vector3d::Zero()}, qd{Vector3d::Zero()};  ///< state at t
   SimulationStats stats;
   /// Every end-stop hit, in time order (impacts under LimitAction::bounce, the one hit under stop).
   std::vector<LimitEvent> limit_events;
   bool stopped_at_limit = false;  ///< the run ended at a hit under LimitAction::stop
+};
+
+/// \brief How one period of sampled control (BasicSimulator::step) ended.
+///
+/// Marked [[nodiscard]]: a loop that ignores the status of step() gets a compiler warning, and a step() after
+/// StepStatus::stopped throws rpr::Error, so a stop at a limit cannot go unnoticed.
+enum class [[nodiscard]] StepStatus{
+    reached,  ///< the end of the period was reached without a new end-stop hit in it
+    hit,      ///< the end of the period was reached; joints hit their stops in it (LimitAction::bounce), each hit once
+              ///< in BasicSimulator::limit_events()
+    stopped,  ///< a joint hit its stop under LimitAction::stop: the state is the one at the hit, time() is the hit's
+              ///< time (at or before the end of the period); stepping is over until the next start()
 };
 
 /// \brief A simulation run that failed: the integrator gave up, a callback threw or returned a non-finite value, or
@@ -92,6 +108,7 @@ class SimulationError : public Error {
     motor_callback_threw,       ///< the MotorTorqueFunction threw (callback_exception() holds it)
     motor_callback_non_finite,  ///< the MotorTorqueFunction returned a NaN or an infinity
     step_callback_threw,        ///< the step callback threw (callback_exception() holds it)
+    sample_callback_threw,      ///< the sample callback threw (callback_exception() holds it)
     non_finite_state,           ///< a fixed-step integrator produced a non-finite state or acceleration
   };
 
