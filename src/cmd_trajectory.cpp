@@ -67,7 +67,7 @@ int run(const TrajectoryOptions& o) {
       return fastest_point_to_point(model, from, to, spec, o.dt, checks);
     });
     motion = fastest.motion;
-    limited_by = fastest.limiting ? "limited by " + profile_detail::describe(*fastest.limiting) + " at " +
+    limited_by = fastest.limiting ? "limited by " + describe_check(*fastest.limiting) + " at " +
                                         format_g(fastest.failing_duration) + " s"
                                   : std::string("limited by --vmax/--amax");
   } else {

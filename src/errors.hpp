@@ -13,7 +13,8 @@ enum ExitCode : int {
   kExitInput = 1,       ///< a well-formed command that cannot be done: bad file, invalid model, unreachable target
   kExitUsage = 2,       ///< a malformed command line: unknown or missing options, malformed or out-of-range values
   kExitSimulation = 3,  ///< the simulation did not reach its end time
-  kExitInternal = 4,    ///< an unexpected error (a bug: please report it)
+  kExitDoesNotFit = 4,  ///< rpr loads --require-fit: a drive check failed (the outputs are written)
+  kExitInternal = 5,    ///< an unexpected error (a bug: please report it)
 };
 
 /// \brief Bad input: a file that cannot be read or parsed, an invalid model, an impossible request (exit code 1).

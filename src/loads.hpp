@@ -23,8 +23,8 @@
 
 namespace rpr_tool {
 
-/// \brief The loads at one sample: joint-side tau, motor torque M_D = tau / n, motor speed n qd [rad/s] and power
-/// M_D n qd [W].
+/// \brief The loads at one sample: joint-side tau, motor torque M_D through the gear's efficiency (tau / (n eta) when
+/// the motor drives the load, eta tau / n when the load drives back), motor speed n qd [rad/s] and power M_D n qd [W].
 struct LoadSample {
   double t = 0;
   rpr::Vector3d tau{rpr::Vector3d::Zero()}, motor{rpr::Vector3d::Zero()}, speed{rpr::Vector3d::Zero()},
@@ -32,8 +32,10 @@ struct LoadSample {
 };
 
 /// \brief The loads of one sample of motion (q, qd, qdd):
-/// \f[ \tau = M(q)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q),\quad M_D = \tau / n,\quad
+/// \f[ \tau = M(q)\ddot q + C(q,\dot q)\dot q + G(q) + F(\dot q),\quad
+///     M_D = \tau / (n\eta)\ (\tau\dot q \ge 0),\ \eta\tau / n\ (\tau\dot q < 0),\quad
 ///     \omega_D = n \dot q,\quad P = M_D\,\omega_D \f]
+/// (rpr::motor_torques_with_efficiency).
 /// \param model the manipulator.
 /// \param n the gear ratios of its drives.
 /// \param s the sample.
@@ -43,7 +45,7 @@ LoadSample load_at(const ModelT& model, const rpr::Vector3d& n, const Trajectory
   LoadSample l;
   l.t = s.t;
   l.tau = rpr::inverse_dynamics(model, s.q, s.qd, s.qdd, friction);
-  l.motor = rpr::motor_torques(model, l.tau);
+  l.motor = rpr::motor_torques_with_efficiency(model, l.tau, s.qd);
   l.speed = n.cwiseProduct(s.qd);
   l.power = l.motor.cwiseProduct(l.speed);
   return l;

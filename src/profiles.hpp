@@ -175,6 +175,12 @@ inline Trajectory sample_point_to_point(const rpr::Vector3d& from, const PointTo
   return traj;
 }
 
+/// \brief A failing check as the verdicts name it: "drive 2 rms_torque 118 %" (value / limit).
+inline std::string describe_check(const rpr::WorstCheck& w) {
+  return "drive " + std::to_string(w.drive + 1) + " " + w.check.name() + " " +
+         format_short(100.0 * w.check.value / w.check.limit) + " %";
+}
+
 /// \brief The shortest motion the drives allow, and the check that limits it.
 struct FastestMotion {
   PointToPoint motion;
@@ -202,11 +208,6 @@ rpr::DriveCheckReport check_motion(const rpr::Model<double, N>& model, const rpr
   return acc.report();
 }
 
-/// "drive 2 rms_torque 118 %".
-inline std::string describe(const rpr::WorstCheck& w) {
-  return "drive " + std::to_string(w.drive + 1) + " " + w.check.name() + " " +
-         format_short(100.0 * w.check.value / w.check.limit) + " %";
-}
 
 }  // namespace profile_detail
 
@@ -223,7 +224,6 @@ FastestMotion fastest_point_to_point(const rpr::Model<double, N>& model, const r
                                      const rpr::Vector3d& to, ProfileSpec spec, double dt,
                                      const rpr::DriveCheckOptions& options) {
   using profile_detail::check_motion;
-  using profile_detail::describe;
   const double longest = 1e4, shortest = 1e-6;
   FastestMotion out;
   double T_kin = 0;  // the shortest duration --vmax/--amax allow
@@ -278,7 +278,7 @@ FastestMotion fastest_point_to_point(const rpr::Model<double, N>& model, const r
       T = 2.0 * T_fail;
       if (T > longest)
         throw InputError("--fastest: even a motion of " + format_g(T_fail) +
-                         " s does not fit the drives: " + describe(*at_fail.worst()));
+                         " s does not fit the drives: " + describe_check(*at_fail.worst()));
       if (evaluate(T, r)) {
         T_pass = T;
         at_pass = r;

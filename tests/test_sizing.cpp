@@ -377,6 +377,15 @@ TEST_CASE("sizing: the accumulator - passes, constant state, equal to check_driv
   CHECK_THROWS_WITH(bad.add(0.0, q, z, z),
                     "drive checks: sample 2 (t = 0 s): t is not after the previous sample's (0 s)");
   CHECK_THROWS_WITH(bad.add(0.2, q, z, rpr::Vector3d(1e305, 0, 0)), Catch::Contains("overflow (tau[0] = "));
+  // A position so far outside a tiny range that the margin overflows: named by the report.
+  rpr::Parametersd tiny = rpr::example_parameters(1);
+  tiny.limits[0] = rpr::JointLimit::position(0.0, 1e-300);
+  std::vector<rpr::MotionSample> far(2);
+  far[1].t = 1.0;
+  far[0].q = far[1].q = rpr::Vector3d(1e8, 0.4, 0);
+  CHECK_THROWS_WITH(rpr::check_drives(rpr::Model1d(tiny), far),
+                    Catch::StartsWith("drive checks: drive 1 position: the value 1e+08 against the limit 5e-301") &&
+                        Catch::EndsWith("overflows the margin"));
   rpr::DriveCheckOptions negative;
   negative.dwell = -1;
   CHECK_THROWS_AS(rpr::DriveCheckAccumulator<1>(model, negative), rpr::ParameterError);

@@ -11,7 +11,8 @@ replaced, options dropped or repeated. It runs the program in a fresh directory 
   printed on stdout are finite;
 - exit 1, 2 or 3: exactly one line on stderr, no output file, no temporary left; after exit 3 (a failed simulation)
   the samples reached may be in <out>.partial.csv, which then holds only finite numbers;
-- never anything else: no other exit code (4 is an internal error), no signal, no sanitizer report, no hang.
+- never anything else: no other exit code (4 is "does not fit", which needs --require-fit; 5 an internal error), no
+  signal, no sanitizer report, no hang.
 
 Usage: fuzz_cli.py --rpr PATH [--cases N] [--seed S] [--work DIR] [--jobs J] [--timeout SECONDS]
 """

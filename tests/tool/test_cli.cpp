@@ -366,7 +366,6 @@ TEST_CASE("cli: impossible requests - exit 1 - no output", "[tool][cli]") {
                  "the start and the target are the same: give --duration for a motion at rest");
 }
 
-
 TEST_CASE("cli: check - limits, ratings, the holding check, the ignored lengths, the ranges", "[tool][cli]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_check_sizing");
   RunResult r;
@@ -453,7 +452,9 @@ TEST_CASE("cli: a bad value of every new model key - exit 1 - the field named, l
        "drives[2].gearbox.max_input_speed: must be > 0 (got 0)"},
       {with([](json& j) { j["drives"][2]["gearbox"]["torque"] = 1; }),
        "drives[2].gearbox.torque: unknown key (drives[2].gearbox has rated_torque, peak_torque, max_input_speed)"},
-      {with([](json& j) { j["limits"][1]["position"] = {0.8, 0.05}; }),
+      {with([](json& j) {
+         j["limits"][1]["position"] = {0.8, 0.05};
+       }),
        "limits[1].position: lower must be < upper (got [0.8, 0.05])"},
       {with([](json& j) { j["limits"][0]["velocity"] = -2; }), "limits[0].velocity: must be > 0 (got -2)"},
       {with([](json& j) { j["limits"][2]["acceleration"] = 1e300; }),
@@ -465,6 +466,105 @@ TEST_CASE("cli: a bad value of every new model key - exit 1 - the field named, l
     expect_failure(dir, "loads --model model.json --trajectory traj.csv --out loads.csv", 1, "model.json: " + c.second);
     expect_failure(dir, "check --model model.json --out checked.json", 1, "model.json: " + c.second);
   }
+}
+
+TEST_CASE("cli: loads - the drive checks by hand, the verdict, --summary, --require-fit, --dwell", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_loads_checks");
+  // The minimal model (scheme 2) held at rest: the slide carries links 2 and 3, tau2 = (5 + 2) g, and its motor,
+  // holding (the motor drives the load), gives M_D = tau2 / (n eta) = 68.67 / 80.
+  json j = json::parse(rpr_tool_test::read_file(rpr_tool_test::data_file("model_minimal.json")));
+  j["drives"] = json::parse(R"([{}, {"gear_ratio": 100, "efficiency": 0.8,
+      "motor": {"rated_torque": 0.5, "peak_torque": 1.0, "torque_constant": 0.1, "resistance": 1.0}}, {}])");
+  write_file(dir / "model.json", j.dump());
+  std::string traj = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n";
+  for (int k = 0; k <= 4; ++k) traj += csv_line({0.5 * k, 0, 0.3, 0, 0, 0, 0, 0, 0, 0});
+  write_file(dir / "rest.csv", traj);
+  const double tau2 = 7.0 * 9.81, m = tau2 / 80.0, current = m / 0.1, copper = 1.0 * current * current;
+  {
+    const rpr_tool::ModelDescription model = rpr_tool::read_model_file((dir / "model.json").string());
+    REQUIRE(rpr::with_model(2, model.parameters, [](const auto& mo) {
+              return rpr::gravity_torque(mo, rpr::Vector3d(0, 0.3, 0))(1);
+            }) == Approx(tau2).epsilon(1e-14));
+  }
+  RunResult r;
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --out loads.csv --summary summary.json", &r);
+  CHECK(r.out.find("drive checks over the cycle of 2 s (margin = (limit - value) / limit):") != std::string::npos);
+  CHECK(r.out.find("\ndoes not fit: drive 2 rms_torque 171.6") != std::string::npos);
+  CHECK(r.out.find("\nfits\n") == std::string::npos);
+  // The loads CSV has the motor torque through the efficiency.
+  const rpr_tool::CsvTable loads = rpr_tool::read_csv((dir / "loads.csv").string());
+  CHECK(loads.rows[2][5] == Approx(m).epsilon(1e-14));
+  const json summary = json::parse(rpr_tool_test::read_file(dir / "summary.json"));
+  CHECK(summary["fits"] == false);
+  REQUIRE(summary["drives"].size() == 3);
+  CHECK(summary["drives"][0]["checks"].empty());
+  const json& f = summary["drives"][1]["figures"];
+  CHECK(f["peak_torque"].get<double>() == Approx(m).epsilon(1e-14));
+  CHECK(f["rms_torque"].get<double>() == Approx(m).epsilon(1e-14));
+  CHECK(f["rms_current"].get<double>() == Approx(current).epsilon(1e-14));
+  CHECK(f["peak_voltage"].get<double>() == Approx(1.0 * current).epsilon(1e-14));
+  CHECK(f["copper_loss_energy"].get<double>() == Approx(2.0 * copper).epsilon(1e-14));
+  CHECK(f["regenerated_energy"] == 0.0);
+  const json& c = summary["drives"][1]["checks"];
+  REQUIRE(c.size() == 2);
+  CHECK(c[0]["name"] == "peak_torque");
+  CHECK(c[0]["value"].get<double>() == Approx(m).epsilon(1e-14));
+  CHECK(c[0]["limit"] == 1.0);
+  CHECK(c[0]["margin"].get<double>() == Approx(1.0 - m).epsilon(1e-13));
+  CHECK(c[0]["ok"] == true);
+  CHECK(c[1]["name"] == "rms_torque");
+  CHECK(c[1]["margin"].get<double>() == Approx((0.5 - m) / 0.5).epsilon(1e-13));
+  CHECK(c[1]["ok"] == false);
+  // --require-fit: exit 4, and the outputs are still written.
+  fs::remove(dir / "summary.json");
+  const RunResult failed =
+      run_rpr(dir, "loads --model model.json --trajectory rest.csv --summary summary.json --require-fit");
+  CHECK(failed.exit_code == 4);
+  CHECK(failed.err.empty());
+  CHECK(fs::exists(dir / "summary.json"));
+  // --dwell: 2 s more at rest; the copper loss per cycle doubles, the RMS does not change.
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --dwell 2 --summary dwell.json", &r);
+  CHECK(r.out.find("drive checks over the cycle of 4 s, 2 s of it at rest") != std::string::npos);
+  const json dwell = json::parse(rpr_tool_test::read_file(dir / "dwell.json"));
+  CHECK(dwell["duration"] == 4.0);
+  CHECK(dwell["drives"][1]["figures"]["copper_loss_energy"].get<double>() == Approx(4.0 * copper).epsilon(1e-14));
+  CHECK(dwell["drives"][1]["figures"]["rms_torque"].get<double>() == Approx(m).epsilon(1e-14));
+  // Thermal ratings: a second pass over the file; at a constant loss the steady cycle is at T_amb + R_th P.
+  j["drives"][1]["motor"]["rated_torque"] = 0.9;
+  j["drives"][1]["motor"]["thermal_resistance"] = 2.0;
+  j["drives"][1]["motor"]["thermal_time_constant"] = 100.0;
+  j["drives"][1]["motor"]["max_temperature"] = 120.0;
+  write_file(dir / "model.json", j.dump());
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --summary hot.json", &r);
+  const json hot = json::parse(rpr_tool_test::read_file(dir / "hot.json"));
+  const json& hc = hot["drives"][1]["checks"];
+  REQUIRE(hc.size() == 3);
+  CHECK(hc[2]["name"] == "winding_temperature");
+  CHECK(hc[2]["value"].get<double>() == Approx(25.0 + 2.0 * copper).epsilon(1e-12));
+  CHECK(hc[2]["ok"] == false);
+  CHECK(r.out.find("\ndoes not fit: drive 2 winding_temperature ") != std::string::npos);
+  // Everything within the ratings: "fits", exit 0 with --require-fit.
+  j["drives"][1]["motor"]["thermal_resistance"] = 0.5;
+  write_file(dir / "model.json", j.dump());
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --require-fit", &r);
+  CHECK(r.out.find("\nfits\n") != std::string::npos);
+  // Without ratings or limits: no checks table.
+  expect_success(
+      dir, "loads --model '" + rpr_tool_test::data_file("model_minimal.json").string() + "' --trajectory rest.csv", &r);
+  CHECK(r.out.find("drive checks") == std::string::npos);
+  // The README's main job: the built-in arm's drives are checked.
+  expect_success(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 1.5,0.6,0.8 --duration 1.5 --out traj.csv");
+  expect_success(dir, "loads --scheme 1 --trajectory traj.csv", &r);
+  CHECK(r.out.find("drive checks over the cycle of 1.5 s") != std::string::npos);
+  CHECK((r.out.find("\nfits\n") != std::string::npos || r.out.find("\ndoes not fit: ") != std::string::npos));
+  // A position so far outside its range that the check's percentage overflows: exit 1, nothing written.
+  write_file(dir / "far.csv",
+             "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n0,1e308,0.3,0,0,0,0,0,0,0\n1,1e308,0.3,0,0,0,0,0,0,0\n");
+  expect_failure(dir, "loads --scheme 1 --trajectory far.csv --out far_loads.csv", 1,
+                 "far.csv: drive 1 position: the value 1e+308 is too far beyond its limit 2.9 for a percentage");
+  // Usage errors.
+  expect_failure(dir, "loads --model model.json --trajectory rest.csv --dwell -1", 2,
+                 "rpr loads: --dwell: must lie in [0, 1000000000] (got -1) (see rpr loads --help)");
 }
 
 TEST_CASE("cli: trajectory --fastest - the analytic shortest quintic for a velocity limit, and its errors",
@@ -513,7 +613,8 @@ TEST_CASE("cli: trajectory --fastest - the analytic shortest quintic for a veloc
   write_file(dir / "weak.json", weak.dump());
   expect_failure(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv", 1,
                  "--fastest: even a motion of ", true);
-  const RunResult failed = run_rpr(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv");
+  const RunResult failed =
+      run_rpr(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv");
   CHECK(failed.err.find("does not fit the drives: drive 2 rms_torque ") != std::string::npos);
   expect_failure(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 0.5,0.95,0 --fastest --out x.csv", 1,
                  "--fastest: even a motion of ", true);
@@ -543,6 +644,8 @@ std::string write_model(const fs::path& dir, int scheme, bool frictionless) {
   json j = builtin_json(scheme);
   if (frictionless)
     for (auto& d : j["drives"]) d["viscous"] = d["coulomb"] = 0.0;
+  // The simulator's transmissions are lossless: loads' motor torques reproduce the motion only with efficiency 1.
+  for (auto& d : j["drives"]) d["efficiency"] = 1.0;
   const std::string name = "model" + std::to_string(scheme) + (frictionless ? "_frictionless" : "") + ".json";
   write_file(dir / name, j.dump(2));
   return name;
@@ -780,7 +883,8 @@ TEST_CASE("cli: simulate - a failed run keeps the samples it reached in <out>.pa
   // the arm starts at q = 0, below the slide's range).
   write_file(dir / "motors.csv", "t,motor1,motor2,motor3\n0,0,0,0\n0.5,0,0,0\n0.50001,1e300,1e300,1e300\n");
   write_file(dir / "sim.csv", "an older result\n");
-  const RunResult r = run_rpr(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --out sim.csv");
+  const RunResult r =
+      run_rpr(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --out sim.csv");
   INFO(r.err);
   CHECK(r.exit_code == 3);
   REQUIRE(r.err_lines().size() == 1);
@@ -798,7 +902,8 @@ TEST_CASE("cli: simulate - a failed run keeps the samples it reached in <out>.pa
   REQUIRE(partial.rows.size() == 51);
   CHECK(partial.rows.back()[0] == 0.5);
   // The same run up to t = 0.5 s succeeds and gives the same rows.
-  expect_success(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --duration 0.5 --out sim.csv");
+  expect_success(
+      dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --duration 0.5 --out sim.csv");
   const rpr_tool::CsvTable full = rpr_tool::read_csv((dir / "sim.csv").string());
   REQUIRE(full.rows.size() == partial.rows.size());
   for (std::size_t k = 0; k < full.rows.size(); ++k) CHECK(full.rows[k] == partial.rows[k]);

@@ -28,8 +28,8 @@ TEST_CASE("inverse kinematics: every solution reaches the target - the nearest i
       p.lengths = {len(rng), len(rng), len(rng)};
       const rpr::Vector3d q(angle(rng), slide(rng), angle(rng));
       const rpr::Vector3d target = fk(scheme, p, q);
-      const rpr::IkSolutions<double> sols = rpr::with_model(
-          scheme, p, [&](const auto& m) { return rpr::inverse_kinematics(m, target); });
+      const rpr::IkSolutions<double> sols =
+          rpr::with_model(scheme, p, [&](const auto& m) { return rpr::inverse_kinematics(m, target); });
       INFO("scheme " << scheme << " q = " << q.transpose());
       REQUIRE(sols.count > 0);
       for (int i = 0; i < sols.count; ++i) CHECK((fk(scheme, p, sols.q[i]) - target).norm() < 1e-9);
@@ -165,7 +165,8 @@ TEST_CASE("profiles: trapezoidal - synchronised joints within their limits", "[t
   CHECK_THROWS_AS(rpr_tool::plan_point_to_point(from, to, v), rpr_tool::UsageError);
 }
 
-TEST_CASE("loads: the table is the library's inverse dynamics and motor torques", "[tool][loads]") {
+TEST_CASE("loads: the table is the library's inverse dynamics and motor torques through the efficiency",
+          "[tool][loads]") {
   for (int scheme = 1; scheme <= 3; ++scheme) {
     const rpr_tool::ModelDescription m = rpr_tool::builtin_model(scheme);
     rpr_tool::ProfileSpec spec;
@@ -178,11 +179,14 @@ TEST_CASE("loads: the table is the library's inverse dynamics and motor torques"
       for (std::size_t k = 0; k < traj.size(); ++k) {
         const rpr::Vector3d tau = rpr::inverse_dynamics(model, traj.q[k], traj.qd[k], traj.qdd[k]);
         CHECK(loads.tau[k] == tau);
-        CHECK(loads.motor[k] == rpr::motor_torques(model, tau));
+        CHECK(loads.motor[k] == rpr::motor_torques_with_efficiency(model, tau, traj.qd[k]));
         for (int j = 0; j < 3; ++j) {
-          const double n = model.parameters().drives[static_cast<std::size_t>(j)].gear_ratio;
-          CHECK(loads.speed[k](j) == n * traj.qd[k](j));
-          CHECK(loads.power[k](j) == Approx(tau(j) * traj.qd[k](j)).margin(1e-12));
+          const rpr::Drived& d = model.parameters().drives[static_cast<std::size_t>(j)];
+          CHECK(loads.speed[k](j) == d.gear_ratio * traj.qd[k](j));
+          // The motor's power is the joint's divided by eta where it drives the load, times eta where it brakes.
+          const double joint_power = tau(j) * traj.qd[k](j);
+          CHECK(loads.power[k](j) ==
+                Approx(joint_power >= 0 ? joint_power / d.efficiency : joint_power * d.efficiency).margin(1e-12));
         }
       }
       return 0;

@@ -229,7 +229,8 @@ template <int N> class DriveCheckAccumulator {
   int pass() const { return pass_; }
 
   /// \brief The figures and checks; only after next_pass() returned false.
-  /// \throws Error if the passes are not done.
+  /// \throws Error if the passes are not done, or if a check's margin overflows (a value more than about 1e308 times
+  ///         its limit; the message names the drive and the check).
   DriveCheckReport report() const;
 
  private:
@@ -348,9 +349,9 @@ inline double thermal_peak(double theta0, double theta1, double p0, double p1, d
   // dtheta/dt = (R_th P - theta) / tau_th: rising at the start and falling at the end means a turn inside.
   if (h > 0 && theta0 < r_th * p0 && theta1 > r_th * p1) {
     const double s = (p1 - p0) / h;
-    const double rise = r_th * p0 - theta0;       // > 0: warming at the start
-    const double D = r_th * s * tau_th - rise;    // theta0 - R_th (P0 - s tau_th)
-    const double ratio_minus_one = rise / D;      // the logarithm's argument minus 1, without cancellation
+    const double rise = r_th * p0 - theta0;     // > 0: warming at the start
+    const double D = r_th * s * tau_th - rise;  // theta0 - R_th (P0 - s tau_th)
+    const double ratio_minus_one = rise / D;    // the logarithm's argument minus 1, without cancellation
     if (ratio_minus_one > -1 && ratio_minus_one < 0) {
       const double u = std::min(std::max(-tau_th * std::log1p(ratio_minus_one), 0.0), h);
       peak = std::max(peak, r_th * (p0 + s * u));
@@ -586,7 +587,12 @@ template <int N> DriveCheckReport DriveCheckAccumulator<N>::report() const {
     DriveReport& out = r.drives[jj];
     out.figures = f;
     auto check = [&](DriveCheckKind kind, double value, double limit, std::optional<double> time) {
-      out.checks.push_back(DriveCheck{kind, value, limit, (limit - value) / limit, value <= limit, time});
+      const double margin = (limit - value) / limit;
+      if (!std::isfinite(margin))
+        throw Error("drive checks: drive " + std::to_string(j + 1) + " " + check_name(kind) + ": the value " +
+                    detail::format_number(value) + " against the limit " + detail::format_number(limit) +
+                    " overflows the margin");
+      out.checks.push_back(DriveCheck{kind, value, limit, margin, value <= limit, time});
     };
     const MotorRating& m = p.motor;
     const GearboxRating& g = p.gearbox;
