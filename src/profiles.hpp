@@ -208,7 +208,6 @@ rpr::DriveCheckReport check_motion(const rpr::Model<double, N>& model, const rpr
   return acc.report();
 }
 
-
 }  // namespace profile_detail
 
 /// \brief The shortest duration, to 0.1 %, of the profile \p spec from \p from to \p to for which every drive check

@@ -191,8 +191,8 @@ TEMPLATE_TEST_CASE("fixed-step simulator: a step of sampled control is a run ove
   constexpr int N = TestType::scheme;
   using ModelT = rpr::Model<double, N>;
   const ModelT model(rpr::example_parameters(N));
-  for (const auto integrator : {rpr::Integrator::rk4, rpr::Integrator::semi_implicit_euler, rpr::Integrator::dopri5,
-                                rpr::Integrator::dop853}) {
+  for (const auto integrator :
+       {rpr::Integrator::rk4, rpr::Integrator::semi_implicit_euler, rpr::Integrator::dopri5, rpr::Integrator::dop853}) {
     rpr::SimulationOptions o;
     o.integrator = integrator;
     o.fixed_step = 3e-4;  // not a divisor of the period (for the fixed-step integrators)

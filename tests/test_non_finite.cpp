@@ -118,7 +118,8 @@ TEST_CASE("non-finite input: the drive checks propagate it where they do not che
   CHECK(rpr::motor_torque_with_efficiency(9.0, kInf, 50.0, 0.9) == Approx(9.0 / 45.0));
   CHECK(rpr::motor_torque_with_efficiency(9.0, -kInf, 50.0, 0.9) == Approx(0.9 * 9.0 / 50.0));
   const rpr::Model1d model(rpr::example_parameters(1));
-  const rpr::Vector3d m = rpr::motor_torques_with_efficiency(model, rpr::Vector3d(1.0, kNaN, 2.0), rpr::Vector3d::Ones());
+  const rpr::Vector3d m =
+      rpr::motor_torques_with_efficiency(model, rpr::Vector3d(1.0, kNaN, 2.0), rpr::Vector3d::Ones());
   CHECK(std::isfinite(m(0)));
   CHECK(std::isnan(m(1)));
   CHECK(std::isfinite(m(2)));
@@ -143,10 +144,12 @@ TEST_CASE("non-finite input: the drive checks propagate it where they do not che
   for (double bad : {kNaN, kInf}) {
     std::vector<rpr::MotionSample> spoiled = samples;
     spoiled[2].qd(1) = bad;
-    CHECK_THROWS_WITH(rpr::check_drives(model, spoiled), Catch::StartsWith("drive checks: sample 3 (t = 0.2 s): qd[1]"));
+    CHECK_THROWS_WITH(rpr::check_drives(model, spoiled),
+                      Catch::StartsWith("drive checks: sample 3 (t = 0.2 s): qd[1]"));
     spoiled = samples;
     spoiled[1].t = bad;
-    CHECK_THROWS_WITH(rpr::check_drives(model, spoiled), Catch::Contains("sample 2") && Catch::Contains("t is not finite"));
+    CHECK_THROWS_WITH(rpr::check_drives(model, spoiled),
+                      Catch::Contains("sample 2") && Catch::Contains("t is not finite"));
     rpr::DriveCheckOptions options;
     options.dwell = bad;
     CHECK_THROWS_AS(rpr::check_drives(model, samples, options), rpr::ParameterError);

@@ -155,8 +155,8 @@ template <class Engine> class BasicSimulator {
   /// is given time() + dt as its new stop time (it starts again only after an end-stop event), the fixed-step
   /// integrators continue with steps of SimulationOptions::fixed_step from time(), the last one landing on
   /// time() + dt, and the adaptive Runge-Kutta integrators (dopri5, dop853) start their step size again each period,
-  /// where the held torques jump. The end-stop state (which joints rest on their stops) is kept, so a joint resting on a stop is
-  /// one hit, not one per period. At the start of the period a joint resting on a stop that the new torque no
+  /// where the held torques jump. The end-stop state (which joints rest on their stops) is kept, so a joint resting on
+  /// a stop is one hit, not one per period. At the start of the period a joint resting on a stop that the new torque no
   /// longer presses onto it is released.
   /// \param dt the period [s] (> 0).
   /// \param motor_torques the motor torques M_D [N m] (motor side, finite), held over the period.

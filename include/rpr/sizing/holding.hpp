@@ -40,9 +40,9 @@ struct HoldingLoad {
 /// At rest tau qd = 0 counts as the motor driving the load (docs/tool.md, "Definitions"). Q is the box of the
 /// position ranges; a revolute joint without one ranges over a full turn [-pi, pi] (G is 2 pi periodic), the slide
 /// without one over the values where G does not depend on it (where it does, HoldingLoad::bounded is false). The
-/// search: a grid of options.grid_points per joint, then a compass search from every local maximum of the grid with the step
-/// halved down to options.tolerance times each range, inside the box. The check (DriveCheckKind::holding_torque) is
-/// made where the motor's rated torque is given: holding is continuous duty.
+/// search: a grid of options.grid_points per joint, then a compass search from every local maximum of the grid with the
+/// step halved down to options.tolerance times each range, inside the box. The check (DriveCheckKind::holding_torque)
+/// is made where the motor's rated torque is given: holding is continuous duty.
 ///
 /// Non-finite input: the model's parameters are finite (Model validates them); the options are checked.
 /// \param model the manipulator with its joint limits and drives.
