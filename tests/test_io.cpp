@@ -351,7 +351,8 @@ TEST_CASE("io: import names the joint or link that matches no scheme, and why", 
   SECTION("a transmission's two ratios differ") {
     UrdfRobot r = s1;
     r.transmissions[1].mechanical_reduction = 7.0;
-    CHECK(message(r) == "transmission 'joint2_transmission': mechanicalReduction 7 and drake:gear_ratio 2000 differ");
+    CHECK(message(r) == "transmission 'joint2_transmission': mechanicalReduction 7 and drake:gear_ratio " +
+                            rpr::detail::format_number(*s1.transmissions[1].gear_ratio) + " differ");
   }
   SECTION("an inertia that no body has, named by its link") {
     UrdfRobot r = s1;

@@ -153,7 +153,10 @@ namespace detail {
 
 /// The bounds must be ordered ranges and positive velocities and efforts (ParameterError names the joint).
 inline void check_bounds(const JointBounds& b) {
-  check_limits(b.position);
+  JointLimits ranges;  // the position ranges checked as the model's limits are
+  for (std::size_t j = 0; j < 3; ++j)
+    ranges[j] = JointLimit(b.position.lower(static_cast<int>(j)), b.position.upper(static_cast<int>(j)));
+  check_limits(ranges);
   for (int j = 0; j < 3; ++j) {
     const std::string index = "[" + std::to_string(j) + "]";
     if (std::isnan(b.position.lower(j)) || std::isnan(b.position.upper(j)))
