@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "cli_common.hpp"
 #include "ik.hpp"
@@ -16,8 +17,10 @@ namespace {
 struct TrajectoryOptions {
   ModelChoice model;
   std::string from, to, from_xyz, to_xyz, vmax, amax, profile = "quintic", out;
-  double duration = 0, dt = 0.01;
+  double duration = 0, dt = 0.01, dwell = 0;
+  bool fastest = false;
   CLI::Option* duration_option = nullptr;
+  CLI::Option* dwell_option = nullptr;
 };
 
 std::string triple(const rpr::Vector3d& v) {
@@ -28,9 +31,14 @@ int run(const TrajectoryOptions& o) {
   ProfileSpec spec;
   spec.kind = o.profile == "trapezoidal" ? ProfileKind::trapezoidal : ProfileKind::quintic;
   if (o.duration_option->count() > 0) {
+    if (o.fastest) throw UsageError("--duration and --fastest exclude each other");
     require_duration_option(o.duration, "--duration");
     spec.duration = o.duration;
   }
+  if (o.fastest && !o.model.given())
+    throw UsageError("--fastest needs the model's drives: give --model FILE or --scheme N");
+  if (o.dwell_option->count() > 0 && !o.fastest) throw UsageError("--dwell goes with --fastest");
+  require_option_in(o.dwell, 0, kMaxDuration, "--dwell");
   require_positive_option(o.dt, "--dt");
   if (!o.vmax.empty()) spec.vmax = parse_positive_triplet(o.vmax, "--vmax");
   if (!o.amax.empty()) spec.amax = parse_positive_triplet(o.amax, "--amax");
@@ -50,7 +58,21 @@ int run(const TrajectoryOptions& o) {
   if (!o.from_xyz.empty()) from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
   if (!o.to_xyz.empty()) to = solve_gripper_ik(m, to_target, from, "--to-xyz");
 
-  const PointToPoint motion = plan_point_to_point(from, to, spec);
+  PointToPoint motion;
+  std::string limited_by;
+  if (o.fastest) {
+    rpr::DriveCheckOptions checks;
+    checks.dwell = o.dwell;
+    const FastestMotion fastest = rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
+      return fastest_point_to_point(model, from, to, spec, o.dt, checks);
+    });
+    motion = fastest.motion;
+    limited_by = fastest.limiting ? "limited by " + describe_check(*fastest.limiting) + " at " +
+                                        format_g(fastest.failing_duration) + " s"
+                                  : std::string("limited by --vmax/--amax");
+  } else {
+    motion = plan_point_to_point(from, to, spec);
+  }
   require_row_count(motion.T, o.dt, "--dt", "samples");
   // Streamed: each sample is checked, then written; a sample that is not finite ends the command (and removes the
   // temporary) with a message naming it, the quantity and the motion that gave it.
@@ -75,6 +97,9 @@ int run(const TrajectoryOptions& o) {
 
   std::printf("rpr trajectory: %s from q = %s to q = %s in %s s, %zu samples -> %s\n", o.profile.c_str(),
               triple(from).c_str(), triple(to).c_str(), format_g(motion.T).c_str(), count, o.out.c_str());
+  if (o.fastest)
+    std::printf("fastest: %s s, the shortest duration (to 0.1 %%) for which every drive check passes; %s\n",
+                format_g(motion.T).c_str(), limited_by.c_str());
   if (o.model.given())
     rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
       std::printf("gripper from %s to %s [m]\n", triple(rpr::gripper_position(model, from)).c_str(),
@@ -107,6 +132,12 @@ void add_trajectory_command(CLI::App& app, Action& action) {
   cmd->add_option("--vmax", opt->vmax, "Speed limits per joint a,b,c [rad/s, m/s, rad/s]");
   cmd->add_option("--amax", opt->amax, "Acceleration limits per joint a,b,c [rad/s^2, m/s^2, rad/s^2]");
   cmd->add_option("--dt", opt->dt, "Sample interval [s] (default 0.01); the last sample is at the end time");
+  cmd->add_flag("--fastest", opt->fastest,
+                "The shortest duration (to 0.1 %) for which every drive check of the model passes (ratings and "
+                "joint limits; docs/tool.md, \"Definitions\"); prints the check that limits it");
+  opt->dwell_option =
+      cmd->add_option("--dwell", opt->dwell,
+                      "With --fastest: the cycle checked is the motion and this many seconds at rest at its end");
   cmd->add_option("--out", opt->out, "Output trajectory CSV")->required();
   cmd->callback([&action, opt]() { action = [opt]() { return run(*opt); }; });
 }

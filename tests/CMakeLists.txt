@@ -16,6 +16,8 @@ add_executable(rpr_tests
   test_fixed_step_simulator.cpp
   test_pinocchio.cpp
   test_regressor.cpp
+  test_non_finite.cpp
+  test_sizing.cpp
   test_trig.cpp
   test_adaptive_rk.cpp
   test_validation.cpp)

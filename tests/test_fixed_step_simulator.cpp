@@ -18,9 +18,13 @@ using rpr::Vector3d;
 
 namespace {
 
+/// The example arm of \p scheme with frictionless drives of fixed ratios and rotor inertias (harmonic gears of 120 and
+/// -80, a ball screw of 2000 rad/m), on which the times and counts of these tests are computed.
 rpr::Parametersd frictionless(int scheme) {
   rpr::Parametersd p = rpr::example_parameters(scheme);
-  for (auto& d : p.drives) d.viscous = d.coulomb = 0;
+  p.drives[0] = rpr::Drived().with_rotor_inertia(1.3e-4).with_gear_ratio(120.0);
+  p.drives[1] = rpr::Drived().with_rotor_inertia(4.0e-5).with_gear_ratio(2000.0);
+  p.drives[2] = rpr::Drived().with_rotor_inertia(3.3e-5).with_gear_ratio(-80.0);
   return p;
 }
 
@@ -187,8 +191,8 @@ TEMPLATE_TEST_CASE("fixed-step simulator: a step of sampled control is a run ove
   constexpr int N = TestType::scheme;
   using ModelT = rpr::Model<double, N>;
   const ModelT model(rpr::example_parameters(N));
-  for (const auto integrator : {rpr::Integrator::rk4, rpr::Integrator::semi_implicit_euler, rpr::Integrator::dopri5,
-                                rpr::Integrator::dop853}) {
+  for (const auto integrator :
+       {rpr::Integrator::rk4, rpr::Integrator::semi_implicit_euler, rpr::Integrator::dopri5, rpr::Integrator::dop853}) {
     rpr::SimulationOptions o;
     o.integrator = integrator;
     o.fixed_step = 3e-4;  // not a divisor of the period (for the fixed-step integrators)

@@ -18,12 +18,13 @@ namespace {
 
 template <int N> using Sim = rpr::Simulator<rpr::Model<double, N>>;
 
+/// The example arm of \p scheme with frictionless drives of fixed ratios and rotor inertias (harmonic gears of 120 and
+/// -80, a ball screw of 2000 rad/m), on which the times and tolerances of these tests are computed.
 rpr::Parametersd frictionless(int scheme) {
   rpr::Parametersd p = rpr::example_parameters(scheme);
-  for (auto& d : p.drives) {
-    d.viscous = 0;
-    d.coulomb = 0;
-  }
+  p.drives[0] = rpr::Drived().with_rotor_inertia(1.3e-4).with_gear_ratio(120.0);
+  p.drives[1] = rpr::Drived().with_rotor_inertia(4.0e-5).with_gear_ratio(2000.0);
+  p.drives[2] = rpr::Drived().with_rotor_inertia(3.3e-5).with_gear_ratio(-80.0);
   return p;
 }
 
@@ -120,9 +121,9 @@ TEST_CASE("scheme 3: the hanging end link swings on the free slide with the line
   rpr::Parametersd p = rpr::paper_uniform_parameters<double>(
       3, {0.8, 0.5, 0.4}, {12.0, 6.0, 2.5},
       {Vector3d(0.5, 0.5, 0.1), Vector3d(0.02, 0.15, 0.15), Vector3d(0.035, 0.035, 0.004)}, 0.8);
-  p.drives[0] = rpr::Drived{1e-4, 120.0, 0.0, 0.0};
-  p.drives[1] = rpr::Drived{3e-5, 1000.0, 0.0, 0.0};
-  p.drives[2] = rpr::Drived{2e-5, 50.0, 0.0, 0.0};
+  p.drives[0] = rpr::Drived().with_rotor_inertia(1e-4).with_gear_ratio(120.0);
+  p.drives[1] = rpr::Drived().with_rotor_inertia(3e-5).with_gear_ratio(1000.0);
+  p.drives[2] = rpr::Drived().with_rotor_inertia(2e-5).with_gear_ratio(50.0);
   const rpr::Model3d model(p);
   const Vector3d q_eq(0.0, 0.3, -M_PI / 2);
   REQUIRE(rpr::gravity_torque(model, q_eq).norm() < 1e-12);

@@ -23,12 +23,6 @@
 #include "rpr/io/xml.hpp"
 
 #include "rpr/control/computed_torque.hpp"
-
-#include "rpr/simulation/end_stops.hpp"
-#include "rpr/simulation/fixed_step.hpp"
-#include "rpr/simulation/fixed_step_simulator.hpp"
-#include "rpr/simulation/options.hpp"
-#include "rpr/simulation/result.hpp"
 #include "rpr/core/errors.hpp"
 #include "rpr/core/format.hpp"
 #include "rpr/core/scalar.hpp"
@@ -44,3 +38,10 @@
 #include "rpr/model/presets.hpp"
 #include "rpr/model/validation.hpp"
 #include "rpr/schemes/registry.hpp"
+#include "rpr/simulation/end_stops.hpp"
+#include "rpr/simulation/fixed_step.hpp"
+#include "rpr/simulation/fixed_step_simulator.hpp"
+#include "rpr/simulation/options.hpp"
+#include "rpr/simulation/result.hpp"
+#include "rpr/sizing/drive_checks.hpp"
+#include "rpr/sizing/holding.hpp"

@@ -29,8 +29,14 @@ std::optional<rpr::JointLimits> joint_limits(const std::optional<ArrayLike>& low
                                              const std::optional<ArrayLike>& upper) {
   if (!lower && !upper) return std::nullopt;
   rpr::JointLimits l;
-  if (lower) l.lower = vector_of<3>(*lower, "lower");
-  if (upper) l.upper = vector_of<3>(*upper, "upper");
+  if (lower) {
+    const rpr::Vector3d v = vector_of<3>(*lower, "lower");
+    for (int j = 0; j < 3; ++j) l[static_cast<std::size_t>(j)].lower = v(j);
+  }
+  if (upper) {
+    const rpr::Vector3d v = vector_of<3>(*upper, "upper");
+    for (int j = 0; j < 3; ++j) l[static_cast<std::size_t>(j)].upper = v(j);
+  }
   return l;
 }
 

@@ -18,7 +18,8 @@ def test_example_arms_are_the_tool_s_built_in_models():
         assert m.scheme == scheme
         d = m.to_dict()
         assert d["scheme"] == scheme and d["payload"]["mass"] == 1.2
-        assert list(d) == ["scheme", "lengths", "gravity", "links", "payload", "drives", "friction_regularisation"]
+        assert list(d) == ["scheme", "lengths", "gravity", "links", "payload", "drives", "limits",
+                           "friction_regularisation"]
         assert m.lengths == [0.8, 0.5, 0.35]
         assert m.total_mass == pytest.approx(18.0 + 7.5 + 2.8 + 1.2)
 

@@ -98,8 +98,10 @@ TEST_CASE("cli: check prints the model with its defaults and derived figures", "
   CHECK(m["payload"] ==
         json::parse(R"({"mass": 0.0, "com": [0.0, 0.0, 0.0], "inertia": [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]})"));
   for (int j = 0; j < 3; ++j)
-    CHECK(m["drives"][j] ==
-          json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0})"));
+    CHECK(
+        m["drives"][j] ==
+        json::parse(R"({"rotor_inertia": 0.0, "gear_ratio": 1.0, "viscous": 0.0, "coulomb": 0.0, "efficiency": 1.0})"));
+  CHECK(m["limits"] == json::parse("[{}, {}, {}]"));
   CHECK(m["friction_regularisation"] == 0.001);
   const json& d = doc["derived"];
   CHECK(d["total_mass"].get<double>() == Approx(19.0));
@@ -374,6 +376,275 @@ TEST_CASE("cli: impossible requests - exit 1 - no output", "[tool][cli]") {
                  "the start and the target are the same: give --duration for a motion at rest");
 }
 
+TEST_CASE("cli: check - limits, ratings, the holding check, the ignored lengths, the ranges", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_check_sizing");
+  RunResult r;
+  expect_success(dir, "check --scheme 1", &r);
+  const json doc = json::parse(r.out);
+  const json& m = doc["model"];
+  CHECK(m["limits"][1]["position"] == json::array({0.05, 0.8}));
+  CHECK(m["drives"][0]["motor"]["rated_torque"] == 0.8);
+  CHECK(m["drives"][2]["gearbox"]["peak_torque"] == 54.0);
+  const json& d = doc["derived"];
+  CHECK(d["ignored_lengths"] == json::array({"l1"}));
+  // The slide holds the weight above it: (m2 + m3 + payload) g / (n eta), against the rated torque.
+  const rpr::Parametersd p = rpr_tool::builtin_model(1).parameters;
+  const double hold = (p.links[1].mass + p.links[2].mass + p.payload.mass) * 9.81;
+  const json& h = d["holding"][1];
+  CHECK(h["drive"] == 2);
+  CHECK(h["joint_torque"].get<double>() == Approx(hold));
+  CHECK(h["motor_torque"].get<double>() == Approx(hold / (p.drives[1].gear_ratio * p.drives[1].efficiency)));
+  CHECK(h["rated_torque"] == *p.drives[1].motor.rated_torque);
+  CHECK(h["ok"] == true);
+  expect_success(dir, "check --scheme 3", &r);
+  CHECK(json::parse(r.out)["derived"]["ignored_lengths"] == json::array({"l2"}));
+  // The ranges, and usage errors around them.
+  expect_success(dir, "check --ranges", &r);
+  CHECK(r.out.find("drives[j].gear_ratio: non-zero, magnitude [0.001, 100000] (a gear ratio)") != std::string::npos);
+  CHECK(r.out.find("drives[j].efficiency: > 0, [0.01, 1] (a transmission efficiency)") != std::string::npos);
+  expect_failure(dir, "check --ranges --scheme 1", 2,
+                 "rpr check: --ranges takes no model and no --out (see rpr check --help)");
+  // A holding torque above the rated torque fails the check (and is still printed).
+  json j = builtin_json(1);
+  j["drives"][1]["motor"]["rated_torque"] = 0.1;
+  j["drives"][1]["motor"]["peak_torque"] = 0.5;
+  write_file(dir / "weak.json", j.dump());
+  expect_success(dir, "check --model weak.json", &r);
+  CHECK(json::parse(r.out)["derived"]["holding"][1]["ok"] == false);
+}
+
+TEST_CASE("cli: the model file round-trips through check --out - every new key", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_round_trip_keys");
+  json j = builtin_json(2);
+  j["limits"] = json::parse(R"([{"position": [-3.0, 3.0], "velocity": 2.5, "acceleration": 12.0},
+                                {"position": [null, 0.7]}, {"velocity": 4}])");
+  j["drives"][0] = json::parse(R"({"gear_ratio": 100, "rotor_inertia": 3e-5, "viscous": 1e-5, "coulomb": 0.01,
+      "efficiency": 0.9,
+      "motor": {"rated_torque": 0.32, "peak_torque": 0.95, "max_speed": 630, "torque_constant": 0.052,
+                "resistance": 1.1, "supply_voltage": 48, "thermal_resistance": 2.5, "thermal_time_constant": 900,
+                "max_temperature": 120, "ambient_temperature": 30},
+      "gearbox": {"rated_torque": 25, "peak_torque": 60, "max_input_speed": 700}})");
+  write_file(dir / "in.json", j.dump(2));
+  RunResult r;
+  expect_success(dir, "check --model in.json --out out.json", &r);
+  const json out = json::parse(rpr_tool_test::read_file(dir / "out.json"));
+  CHECK(out["limits"] == j["limits"]);
+  CHECK(out["drives"][0]["motor"] == j["drives"][0]["motor"]);
+  CHECK(out["drives"][0]["gearbox"] == j["drives"][0]["gearbox"]);
+  CHECK(out["drives"][0]["efficiency"] == 0.9);
+  RunResult again;
+  expect_success(dir, "check --model out.json --out out2.json", &again);
+  CHECK(again.out == r.out);
+  CHECK(rpr_tool_test::read_file(dir / "out2.json") == rpr_tool_test::read_file(dir / "out.json"));
+}
+
+TEST_CASE("cli: a bad value of every new model key - exit 1 - the field named, loads included", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_bad_new_keys");
+  write_file(dir / "traj.csv", "t,q1,q2,q3\n0,0,0.3,0\n1,0.5,0.4,0.2\n");
+  auto with = [](const std::function<void(json&)>& f) {
+    json j = builtin_json(1);
+    f(j);
+    return j.dump(2);
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // A gear ratio no datasheet has: it would give infinite motor torques.
+      {with([](json& j) { j["drives"][0]["gear_ratio"] = -1e-300; }),
+       "drives[0].gear_ratio: must have a magnitude in [0.001, 100000], the physical range of a gear ratio (got "
+       "-1e-300)"},
+      {with([](json& j) { j["links"][1]["mass"] = 1e30; }),
+       "links[1].mass: must be in [1e-06, 10000] kg, the physical range of a link's mass (got 1e+30)"},
+      {with([](json& j) { j["drives"][2]["efficiency"] = 0; }), "drives[2].efficiency: must be > 0 (got 0)"},
+      {with([](json& j) { j["drives"][0]["motor"]["rated_torque"] = -1; }),
+       "drives[0].motor.rated_torque: must be > 0 (got -1)"},
+      {with([](json& j) { j["drives"][0]["motor"]["thermal_time_constant"] = "long"; }),
+       "drives[0].motor.thermal_time_constant: must be a number (got a string (\"long\"))"},
+      {with([](json& j) { j["drives"][2]["gearbox"]["max_input_speed"] = 0; }),
+       "drives[2].gearbox.max_input_speed: must be > 0 (got 0)"},
+      {with([](json& j) { j["drives"][2]["gearbox"]["torque"] = 1; }),
+       "drives[2].gearbox.torque: unknown key (drives[2].gearbox has rated_torque, peak_torque, max_input_speed)"},
+      {with([](json& j) {
+         j["limits"][1]["position"] = {0.8, 0.05};
+       }),
+       "limits[1].position: lower must be < upper (got [0.8, 0.05])"},
+      {with([](json& j) { j["limits"][0]["velocity"] = -2; }), "limits[0].velocity: must be > 0 (got -2)"},
+      {with([](json& j) { j["limits"][2]["acceleration"] = 1e300; }),
+       "limits[2].acceleration: must be in [1e-09, 1e+07] rad/s^2 or m/s^2, the physical range of an acceleration "
+       "limit (got 1e+300)"},
+  };
+  for (const auto& c : cases) {
+    write_file(dir / "model.json", c.first);
+    expect_failure(dir, "loads --model model.json --trajectory traj.csv --out loads.csv", 1, "model.json: " + c.second);
+    expect_failure(dir, "check --model model.json --out checked.json", 1, "model.json: " + c.second);
+  }
+}
+
+TEST_CASE("cli: loads - the drive checks by hand, the verdict, --summary, --require-fit, --dwell", "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_loads_checks");
+  // The minimal model (scheme 2) held at rest: the slide carries links 2 and 3, tau2 = (5 + 2) g, and its motor,
+  // holding (the motor drives the load), gives M_D = tau2 / (n eta) = 68.67 / 80.
+  json j = json::parse(rpr_tool_test::read_file(rpr_tool_test::data_file("model_minimal.json")));
+  j["drives"] = json::parse(R"([{}, {"gear_ratio": 100, "efficiency": 0.8,
+      "motor": {"rated_torque": 0.5, "peak_torque": 1.0, "torque_constant": 0.1, "resistance": 1.0}}, {}])");
+  write_file(dir / "model.json", j.dump());
+  std::string traj = "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n";
+  for (int k = 0; k <= 4; ++k) traj += csv_line({0.5 * k, 0, 0.3, 0, 0, 0, 0, 0, 0, 0});
+  write_file(dir / "rest.csv", traj);
+  const double tau2 = 7.0 * 9.81, m = tau2 / 80.0, current = m / 0.1, copper = 1.0 * current * current;
+  {
+    const rpr_tool::ModelDescription model = rpr_tool::read_model_file((dir / "model.json").string());
+    REQUIRE(rpr::with_model(2, model.parameters, [](const auto& mo) {
+              return rpr::gravity_torque(mo, rpr::Vector3d(0, 0.3, 0))(1);
+            }) == Approx(tau2).epsilon(1e-14));
+  }
+  RunResult r;
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --out loads.csv --summary summary.json", &r);
+  CHECK(r.out.find("drive checks over the cycle of 2 s (margin = (limit - value) / limit):") != std::string::npos);
+  CHECK(r.out.find("\ndoes not fit: drive 2 rms_torque 171.6") != std::string::npos);
+  CHECK(r.out.find("\nfits\n") == std::string::npos);
+  // The loads CSV has the motor torque through the efficiency.
+  const rpr_tool::CsvTable loads = rpr_tool::read_csv((dir / "loads.csv").string());
+  CHECK(loads.rows[2][5] == Approx(m).epsilon(1e-14));
+  const json summary = json::parse(rpr_tool_test::read_file(dir / "summary.json"));
+  CHECK(summary["fits"] == false);
+  REQUIRE(summary["drives"].size() == 3);
+  CHECK(summary["drives"][0]["checks"].empty());
+  const json& f = summary["drives"][1]["figures"];
+  CHECK(f["peak_torque"].get<double>() == Approx(m).epsilon(1e-14));
+  CHECK(f["rms_torque"].get<double>() == Approx(m).epsilon(1e-14));
+  CHECK(f["rms_current"].get<double>() == Approx(current).epsilon(1e-14));
+  CHECK(f["peak_voltage"].get<double>() == Approx(1.0 * current).epsilon(1e-14));
+  CHECK(f["copper_loss_energy"].get<double>() == Approx(2.0 * copper).epsilon(1e-14));
+  CHECK(f["regenerated_energy"] == 0.0);
+  const json& c = summary["drives"][1]["checks"];
+  REQUIRE(c.size() == 2);
+  CHECK(c[0]["name"] == "peak_torque");
+  CHECK(c[0]["value"].get<double>() == Approx(m).epsilon(1e-14));
+  CHECK(c[0]["limit"] == 1.0);
+  CHECK(c[0]["margin"].get<double>() == Approx(1.0 - m).epsilon(1e-13));
+  CHECK(c[0]["ok"] == true);
+  CHECK(c[1]["name"] == "rms_torque");
+  CHECK(c[1]["margin"].get<double>() == Approx((0.5 - m) / 0.5).epsilon(1e-13));
+  CHECK(c[1]["ok"] == false);
+  // --require-fit: exit 4, and the outputs are still written.
+  fs::remove(dir / "summary.json");
+  const RunResult failed =
+      run_rpr(dir, "loads --model model.json --trajectory rest.csv --summary summary.json --require-fit");
+  CHECK(failed.exit_code == 4);
+  CHECK(failed.err.empty());
+  CHECK(fs::exists(dir / "summary.json"));
+  // --dwell: 2 s more at rest; the copper loss per cycle doubles, the RMS does not change.
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --dwell 2 --summary dwell.json", &r);
+  CHECK(r.out.find("drive checks over the cycle of 4 s, 2 s of it at rest") != std::string::npos);
+  const json dwell = json::parse(rpr_tool_test::read_file(dir / "dwell.json"));
+  CHECK(dwell["duration"] == 4.0);
+  CHECK(dwell["drives"][1]["figures"]["copper_loss_energy"].get<double>() == Approx(4.0 * copper).epsilon(1e-14));
+  CHECK(dwell["drives"][1]["figures"]["rms_torque"].get<double>() == Approx(m).epsilon(1e-14));
+  // Thermal ratings: a second pass over the file; at a constant loss the steady cycle is at T_amb + R_th P.
+  j["drives"][1]["motor"]["rated_torque"] = 0.9;
+  j["drives"][1]["motor"]["thermal_resistance"] = 2.0;
+  j["drives"][1]["motor"]["thermal_time_constant"] = 100.0;
+  j["drives"][1]["motor"]["max_temperature"] = 120.0;
+  write_file(dir / "model.json", j.dump());
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --summary hot.json", &r);
+  const json hot = json::parse(rpr_tool_test::read_file(dir / "hot.json"));
+  const json& hc = hot["drives"][1]["checks"];
+  REQUIRE(hc.size() == 3);
+  CHECK(hc[2]["name"] == "winding_temperature");
+  CHECK(hc[2]["value"].get<double>() == Approx(25.0 + 2.0 * copper).epsilon(1e-12));
+  CHECK(hc[2]["ok"] == false);
+  CHECK(r.out.find("\ndoes not fit: drive 2 winding_temperature ") != std::string::npos);
+  // Everything within the ratings: "fits", exit 0 with --require-fit.
+  j["drives"][1]["motor"]["thermal_resistance"] = 0.5;
+  write_file(dir / "model.json", j.dump());
+  expect_success(dir, "loads --model model.json --trajectory rest.csv --require-fit", &r);
+  CHECK(r.out.find("\nfits\n") != std::string::npos);
+  // Without ratings or limits: no checks table.
+  expect_success(
+      dir, "loads --model '" + rpr_tool_test::data_file("model_minimal.json").string() + "' --trajectory rest.csv", &r);
+  CHECK(r.out.find("drive checks") == std::string::npos);
+  // The README's main job: the built-in arm's drives are checked.
+  expect_success(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 1.5,0.6,0.8 --duration 1.5 --out traj.csv");
+  expect_success(dir, "loads --scheme 1 --trajectory traj.csv", &r);
+  CHECK(r.out.find("drive checks over the cycle of 1.5 s") != std::string::npos);
+  CHECK((r.out.find("\nfits\n") != std::string::npos || r.out.find("\ndoes not fit: ") != std::string::npos));
+  // A position so far outside its range that the check's percentage overflows: exit 1, nothing written.
+  write_file(dir / "far.csv",
+             "t,q1,q2,q3,dq1,dq2,dq3,ddq1,ddq2,ddq3\n0,1e308,0.3,0,0,0,0,0,0,0\n1,1e308,0.3,0,0,0,0,0,0,0\n");
+  expect_failure(dir, "loads --scheme 1 --trajectory far.csv --out far_loads.csv", 1,
+                 "far.csv: drive 1 position: the value 1e+308 is too far beyond its limit 2.9 for a percentage");
+  // Usage errors.
+  expect_failure(dir, "loads --model model.json --trajectory rest.csv --dwell -1", 2,
+                 "rpr loads: --dwell: must lie in [0, 1000000000] (got -1) (see rpr loads --help)");
+}
+
+TEST_CASE("cli: trajectory --fastest - the analytic shortest quintic for a velocity limit, and its errors",
+          "[tool][cli]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_fastest");
+  // The minimal model (no ratings) with a speed limit on joint 1 only: the shortest quintic over D is
+  // T = 15 D / (8 v), where its peak speed 15 D / (8 T) reaches v.
+  json j = json::parse(rpr_tool_test::read_file(rpr_tool_test::data_file("model_minimal.json")));
+  const double v = 2.0, D = 1.5;
+  j["limits"] = json::parse(R"([{"velocity": 2.0}, {}, {}])");
+  write_file(dir / "model.json", j.dump());
+  RunResult r;
+  expect_success(dir, "trajectory --model model.json --from 0,0,0 --to 1.5,0,0 --fastest --dt 0.001 --out fast.csv",
+                 &r);
+  const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "fast.csv").string());
+  const double T = 15.0 * D / (8.0 * v);
+  CHECK(traj.t.back() == Approx(T).epsilon(1e-3));
+  CHECK(traj.t.back() >= T * (1 - 1e-9));  // the duration found passes
+  CHECK(r.out.find("limited by drive 1 velocity") != std::string::npos);
+  double peak = 0;
+  for (const rpr::Vector3d& qd : traj.qd) peak = std::max(peak, std::abs(qd(0)));
+  CHECK(peak <= v);
+  CHECK(peak == Approx(v).epsilon(1e-3));
+  // An acceleration limit as well, tighter: T = sqrt(10 D / (sqrt(3) a)).
+  j["limits"] = json::parse(R"([{"velocity": 2.0, "acceleration": 1.0}, {}, {}])");
+  write_file(dir / "model.json", j.dump());
+  expect_success(dir, "trajectory --model model.json --from 0,0,0 --to 1.5,0,0 --fastest --dt 0.001 --out fast.csv",
+                 &r);
+  CHECK(rpr_tool::read_trajectory_csv((dir / "fast.csv").string()).t.back() ==
+        Approx(std::sqrt(10.0 * D / (std::sqrt(3.0) * 1.0))).epsilon(1e-3));
+  CHECK(r.out.find("limited by drive 1 acceleration") != std::string::npos);
+  // --vmax tighter than the model's limits: it sets the duration.
+  expect_success(dir, "trajectory --model model.json --from 0,0,0 --to 1.5,0,0 --fastest --vmax 0.5,1,1 --out f.csv",
+                 &r);
+  CHECK(r.out.find("limited by --vmax/--amax") != std::string::npos);
+  CHECK(rpr_tool::read_trajectory_csv((dir / "f.csv").string()).t.back() == Approx(15.0 * D / (8.0 * 0.5)));
+  // The built-in arm: its checks pass at the duration found, and the limiting check is named.
+  expect_success(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 1.5,0.6,0.8 --fastest --out b.csv", &r);
+  CHECK(r.out.find("fastest: ") != std::string::npos);
+  CHECK(r.out.find("limited by drive ") != std::string::npos);
+  // Errors: a slide that cannot hold its weight fails however slow; a target outside the range; no model; no
+  // limits at all; --duration with --fastest.
+  json weak = builtin_json(1);
+  weak["drives"][1]["motor"]["rated_torque"] = 0.05;
+  weak["drives"][1]["motor"]["peak_torque"] = 0.5;
+  write_file(dir / "weak.json", weak.dump());
+  expect_failure(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv", 1,
+                 "--fastest: even a motion of ", true);
+  const RunResult failed =
+      run_rpr(dir, "trajectory --model weak.json --from 0,0.3,0 --to 0.5,0.4,0 --fastest --out x.csv");
+  CHECK(failed.err.find("does not fit the drives: drive 2 rms_torque ") != std::string::npos);
+  expect_failure(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 0.5,0.95,0 --fastest --out x.csv", 1,
+                 "--fastest: even a motion of ", true);
+  const RunResult outside = run_rpr(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 0.5,0.95,0 --fastest --out x.csv");
+  CHECK(outside.err.find("drive 2 position ") != std::string::npos);
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1,0,0 --fastest --out x.csv", 2,
+                 "rpr trajectory: --fastest needs the model's drives: give --model FILE or --scheme N (see rpr "
+                 "trajectory --help)");
+  expect_failure(dir, "trajectory --scheme 1 --from 0,0.3,0 --to 1,0.3,0 --fastest --duration 1 --out x.csv", 2,
+                 "rpr trajectory: --duration and --fastest exclude each other (see rpr trajectory --help)");
+  expect_failure(dir, "trajectory --from 0,0,0 --to 1,0,0 --duration 1 --dwell 2 --out x.csv", 2,
+                 "rpr trajectory: --dwell goes with --fastest (see rpr trajectory --help)");
+  expect_failure(dir,
+                 "trajectory --model '" + rpr_tool_test::data_file("model_minimal.json").string() +
+                     "' --from 0,0,0 --to 1,0,0 --fastest --out x.csv",
+                 1,
+                 "--fastest: every check passes however short the motion: the model has no ratings or limits that "
+                 "bound its duration (give drives[j].motor ratings or limits[j])");
+}
+
 #ifdef RPR_TOOL_HAS_SIMULATE
 
 namespace {
@@ -383,6 +654,8 @@ std::string write_model(const fs::path& dir, int scheme, bool frictionless) {
   json j = builtin_json(scheme);
   if (frictionless)
     for (auto& d : j["drives"]) d["viscous"] = d["coulomb"] = 0.0;
+  // The simulator's transmissions are lossless: loads' motor torques reproduce the motion only with efficiency 1.
+  for (auto& d : j["drives"]) d["efficiency"] = 1.0;
   const std::string name = "model" + std::to_string(scheme) + (frictionless ? "_frictionless" : "") + ".json";
   write_file(dir / name, j.dump(2));
   return name;
@@ -616,10 +889,12 @@ TEST_CASE("cli: simulate - bad input and usage errors", "[tool][cli][simulate]")
 
 TEST_CASE("cli: simulate - a failed run keeps the samples it reached in <out>.partial.csv", "[tool][cli][simulate]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_simulate_partial");
-  // Torques that jump to 1e300 N m after t = 0.5 s: the state becomes non-finite in the next step.
+  // Torques that jump to 1e300 N m after t = 0.5 s: the state becomes non-finite in the next step (no end stops:
+  // the arm starts at q = 0, below the slide's range).
   write_file(dir / "motors.csv", "t,motor1,motor2,motor3\n0,0,0,0\n0.5,0,0,0\n0.50001,1e300,1e300,1e300\n");
   write_file(dir / "sim.csv", "an older result\n");
-  const RunResult r = run_rpr(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --out sim.csv");
+  const RunResult r =
+      run_rpr(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --out sim.csv");
   INFO(r.err);
   CHECK(r.exit_code == 3);
   REQUIRE(r.err_lines().size() == 1);
@@ -637,10 +912,51 @@ TEST_CASE("cli: simulate - a failed run keeps the samples it reached in <out>.pa
   REQUIRE(partial.rows.size() == 51);
   CHECK(partial.rows.back()[0] == 0.5);
   // The same run up to t = 0.5 s succeeds and gives the same rows.
-  expect_success(dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --duration 0.5 --out sim.csv");
+  expect_success(
+      dir, "simulate --scheme 1 --motor-csv motors.csv --integrator rk4 --end-stops none --duration 0.5 --out sim.csv");
   const rpr_tool::CsvTable full = rpr_tool::read_csv((dir / "sim.csv").string());
   REQUIRE(full.rows.size() == partial.rows.size());
   for (std::size_t k = 0; k < full.rows.size(); ++k) CHECK(full.rows[k] == partial.rows[k]);
+}
+
+TEST_CASE("cli: simulate - the model's position limits are end stops", "[tool][cli][simulate]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_end_stops");
+  // Scheme 2 without drives: the slide falls freely from 0 onto its stop at -0.1 at t1 = sqrt(2 * 0.1 / g).
+  json j = json::parse(rpr_tool_test::read_file(rpr_tool_test::data_file("model_minimal.json")));
+  j["limits"] = json::parse(R"([{}, {"position": [-0.1, 1.0]}, {}])");
+  write_file(dir / "model.json", j.dump());
+  const double t1 = std::sqrt(2 * 0.1 / 9.81);
+  RunResult r;
+  expect_success(dir, "simulate --model model.json --duration 0.5 --out stop.csv", &r);
+  CHECK(r.out.find("end stop: joint 2 hit its lower stop (q2 = -0.1) at t = ") != std::string::npos);
+  CHECK(r.out.find("the run stopped at the hit (--end-stops stop)") != std::string::npos);
+  const rpr_tool::CsvTable stop = rpr_tool::read_csv((dir / "stop.csv").string());
+  CHECK(stop.rows.back()[0] == Approx(t1).epsilon(1e-6));
+  CHECK(stop.rows.back()[2] == Approx(-0.1).margin(1e-9));
+  // Bounce with e = 0.5: it leaves at half the speed and lands again after t1 more (2 * 0.5 g t1 / g).
+  expect_success(dir, "simulate --model model.json --duration 0.3 --end-stops bounce --restitution 0.5 --out b.csv",
+                 &r);
+  const std::size_t first = r.out.find("end stop: joint 2 hit its lower stop");
+  REQUIRE(first != std::string::npos);
+  const std::size_t second = r.out.find("end stop: joint 2 hit its lower stop", first + 1);
+  REQUIRE(second != std::string::npos);
+  auto time_after = [&](std::size_t at) { return std::stod(r.out.substr(r.out.find("at t = ", at) + 7)); };
+  CHECK(time_after(first) == Approx(t1).epsilon(1e-6));
+  CHECK(time_after(second) == Approx(2 * t1).epsilon(1e-5));
+  CHECK(rpr_tool::read_csv((dir / "b.csv").string()).rows.back()[0] == 0.3);
+  // none: it falls through.
+  expect_success(dir, "simulate --model model.json --duration 0.5 --end-stops none --out none.csv", &r);
+  CHECK(r.out.find("end stop") == std::string::npos);
+  CHECK(rpr_tool::read_csv((dir / "none.csv").string()).rows.back()[2] == Approx(-9.81 * 0.125).margin(1e-7));
+  // Usage and input errors.
+  expect_failure(dir, "simulate --model model.json --duration 1 --restitution 0.5 --out s.csv", 2,
+                 "rpr simulate: --restitution goes with --end-stops bounce (see rpr simulate --help)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --end-stops bounce --restitution 2 --out s.csv", 2,
+                 "rpr simulate: --restitution: must be a number in [0, 1] (got 2) (see rpr simulate --help)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --end-stops wall --out s.csv", 2,
+                 "rpr simulate: --end-stops: wall not in {stop,bounce,none} (see rpr simulate --help)");
+  expect_failure(dir, "simulate --model model.json --duration 1 --q0 0,2,0 --out s.csv", 1,
+                 "rpr simulate: q0[1]: is above limits[1].upper (2 > 1)");
 }
 
 #endif  // RPR_TOOL_HAS_SIMULATE

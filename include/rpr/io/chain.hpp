@@ -87,7 +87,12 @@ inline constexpr double kNoBound = 1e16;
 
 /// \brief Joint-side bounds of the three joints as a robot description states them; an infinite entry is no bound.
 struct JointBounds {
-  JointLimits position{};                                                          ///< range of q [rad, m, rad]
+  /// \brief The position ranges of the three joints as two vectors, as a description's joints carry them.
+  struct PositionRanges {
+    Vector3d lower{Vector3d::Constant(-std::numeric_limits<double>::infinity())};  ///< [rad, m, rad]
+    Vector3d upper{Vector3d::Constant(std::numeric_limits<double>::infinity())};   ///< [rad, m, rad]
+  };
+  PositionRanges position{};                                                       ///< range of q [rad, m, rad]
   Vector3d velocity{Vector3d::Constant(std::numeric_limits<double>::infinity())};  ///< of |qd| [rad/s, m/s, rad/s]
   Vector3d effort{Vector3d::Constant(std::numeric_limits<double>::infinity())};    ///< of |tau| [N m, N, N m]
 };
@@ -148,7 +153,10 @@ namespace detail {
 
 /// The bounds must be ordered ranges and positive velocities and efforts (ParameterError names the joint).
 inline void check_bounds(const JointBounds& b) {
-  check_limits(b.position);
+  JointLimits ranges;  // the position ranges checked as the model's limits are
+  for (std::size_t j = 0; j < 3; ++j)
+    ranges[j] = JointLimit(b.position.lower(static_cast<int>(j)), b.position.upper(static_cast<int>(j)));
+  check_limits(ranges);
   for (int j = 0; j < 3; ++j) {
     const std::string index = "[" + std::to_string(j) + "]";
     if (std::isnan(b.position.lower(j)) || std::isnan(b.position.upper(j)))

@@ -86,6 +86,9 @@ template <class Engine> class BasicSimulator {
   /// \param motor motor torques M_D(t, q, qd) [N m].
   /// \return the samples, the final state, statistics and end-stop events.
   /// \throws ParameterError for a bad argument (before anything runs), SimulationError when the run fails.
+  /// Non-finite input: a NaN or an infinity in t0, t_end, dt_out, q0 or qd0 is a ParameterError naming it; motor
+  /// torques that are not finite end the run with SimulationError (Cause::motor_callback_non_finite), keeping the
+  /// samples reached in partial().
   SimulationResult run(double t0, double t_end, const Vector3d& q0, const Vector3d& qd0, double dt_out,
                        const MotorTorqueFunction& motor) {
     SimulationResult result;
@@ -100,6 +103,8 @@ template <class Engine> class BasicSimulator {
   /// \param motor motor torques M_D(t, q, qd) [N m].
   /// \return the samples, the final state, statistics and end-stop events.
   /// \throws ParameterError for a bad argument, SimulationError when the run fails.
+  /// Non-finite input: a non-finite time, q0 or qd0 is a ParameterError naming it; non-finite motor torques end the
+  /// run with SimulationError (Cause::motor_callback_non_finite).
   SimulationResult run(const std::vector<double>& times, const Vector3d& q0, const Vector3d& qd0,
                        const MotorTorqueFunction& motor) {
     SimulationResult result;
@@ -150,8 +155,8 @@ template <class Engine> class BasicSimulator {
   /// is given time() + dt as its new stop time (it starts again only after an end-stop event), the fixed-step
   /// integrators continue with steps of SimulationOptions::fixed_step from time(), the last one landing on
   /// time() + dt, and the adaptive Runge-Kutta integrators (dopri5, dop853) start their step size again each period,
-  /// where the held torques jump. The end-stop state (which joints rest on their stops) is kept, so a joint resting on a stop is
-  /// one hit, not one per period. At the start of the period a joint resting on a stop that the new torque no
+  /// where the held torques jump. The end-stop state (which joints rest on their stops) is kept, so a joint resting on
+  /// a stop is one hit, not one per period. At the start of the period a joint resting on a stop that the new torque no
   /// longer presses onto it is released.
   /// \param dt the period [s] (> 0).
   /// \param motor_torques the motor torques M_D [N m] (motor side, finite), held over the period.
