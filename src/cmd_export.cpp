@@ -1,6 +1,8 @@
 // rpr export: a model as a URDF or MJCF robot description, for viewers (RViz, MuJoCo's), simulators and multibody
 // libraries (docs/interop.md).
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -59,6 +61,30 @@ rpr::JointBounds bounds_from_options(const ExportOptions& o) {
   return b;
 }
 
+/// The bounds written: each option given on the command line, else the model's own: its limits' position ranges and
+/// speeds, and as effort the largest joint force its drive's ratings allow (the gearbox's peak output torque, and the
+/// motor's peak torque through the gear, eta |n| M_peak; the smaller where both are given).
+rpr::JointBounds bounds_with_model(rpr::JointBounds b, const ExportOptions& o, const rpr::Parametersd& p) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < 3; ++j) {
+    const rpr::JointLimit& l = p.limits[static_cast<std::size_t>(j)];
+    const rpr::Drived& d = p.drives[static_cast<std::size_t>(j)];
+    if (o.lower.empty()) b.position.lower(j) = l.lower;
+    if (o.upper.empty()) b.position.upper(j) = l.upper;
+    if (o.velocity.empty()) b.velocity(j) = l.velocity;
+    if (o.effort.empty()) {
+      double effort = inf;
+      if (d.gearbox.peak_torque) effort = std::min(effort, *d.gearbox.peak_torque);
+      if (d.motor.peak_torque) effort = std::min(effort, d.efficiency * std::abs(d.gear_ratio) * *d.motor.peak_torque);
+      b.effort(j) = effort;
+    }
+    if (!(b.position.lower(j) <= b.position.upper(j)))
+      throw UsageError("--lower, --upper: joint " + std::to_string(j + 1) + ": lower " + format_g(b.position.lower(j)) +
+                       " is above upper " + format_g(b.position.upper(j)) + " (the model's limits give the other)");
+  }
+  return b;
+}
+
 }  // namespace
 
 void add_export_command(CLI::App& app, Action& action) {
@@ -75,18 +101,22 @@ void add_export_command(CLI::App& app, Action& action) {
   cmd->add_flag("--merge-payload", opt->merge_payload, "mjcf: the payload in link 3's body (default: its own body)");
   cmd->add_option("--timestep", opt->timestep, "mjcf: MuJoCo's time step [s] (default 0.002)");
   cmd->add_option("--lower", opt->lower,
-                  "Joint limits: lower ends q1,q2,q3 [rad, m, rad], each a number or none (default: none)");
-  cmd->add_option("--upper", opt->upper, "Joint limits: upper ends q1,q2,q3 [rad, m, rad] (default: none)");
+                  "Joint limits: lower ends q1,q2,q3 [rad, m, rad], each a number or none (default: the model's "
+                  "limits)");
+  cmd->add_option("--upper", opt->upper, "Joint limits: upper ends q1,q2,q3 [rad, m, rad] (default: the model's)");
   cmd->add_option("--max-velocity", opt->velocity,
-                  "urdf: joint speed limits [rad/s, m/s, rad/s], each > 0 or none (MJCF has none; default: none)");
+                  "urdf: joint speed limits [rad/s, m/s, rad/s], each > 0 or none (MJCF has none; default: the "
+                  "model's limits)");
   cmd->add_option("--max-effort", opt->effort,
-                  "Joint force limits, joint side [N m, N, N m], each > 0 or none (default: none)");
+                  "Joint force limits, joint side [N m, N, N m], each > 0 or none (default: from the model's drive "
+                  "ratings, the gearbox's peak torque and the motor's peak torque through the gear)");
   cmd->callback([&action, opt]() {
     action = [opt]() {
       if (!opt->model.given()) throw UsageError("--model FILE or --scheme N is required");
       require_positive_option(opt->timestep, "--timestep");
-      const rpr::JointBounds bounds = bounds_from_options(*opt);
+      const rpr::JointBounds given = bounds_from_options(*opt);
       const ModelDescription m = opt->model.load();
+      const rpr::JointBounds bounds = bounds_with_model(given, *opt, m.parameters);
       std::string text;
       if (opt->format == "urdf") {
         rpr::UrdfExportOptions o;

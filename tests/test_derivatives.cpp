@@ -326,7 +326,7 @@ TEMPLATE_TEST_CASE("linearize: A and B agree with central finite differences to 
   }
 }
 
-TEST_CASE("linearize: B of motor-side input is M^-1 diag(n); the upright scheme-3 arm is an equilibrium",
+TEST_CASE("linearize: B of motor-side input is M^-1 diag(n), the upright scheme-3 arm is an equilibrium",
           "[derivatives][linearize]") {
   const rpr::Model3d model(rpr::example_parameters(3));
   const rpr::Vector3d q(0.4, 0.3, -0.2), qd = rpr::Vector3d::Zero();

@@ -161,7 +161,7 @@ TEMPLATE_TEST_CASE("forward dynamics inverts inverse dynamics", "[dynamics]", RP
   }
 }
 
-TEMPLATE_TEST_CASE("friction: exact sign and zero at rest; the smooth sign is close to it", "[dynamics][friction]",
+TEMPLATE_TEST_CASE("friction: exact sign and zero at rest, the smooth sign is close to it", "[dynamics][friction]",
                    RPR_DOUBLE_CASES) {
   constexpr int N = TestType::scheme;
   std::mt19937 rng(97 + N);

@@ -362,7 +362,7 @@ TEST_CASE("io: import names the joint or link that matches no scheme, and why", 
   }
 }
 
-TEST_CASE("io: the payload and the tip may be named; links fixed to a link are part of it", "[io][urdf]") {
+TEST_CASE("io: the payload and the tip may be named, links fixed to a link are part of it", "[io][urdf]") {
   const rpr::Parametersd p = rpr::example_parameters(2);
   UrdfRobot r = rpr::urdf_robot(2, p);
   // The payload under another name is, without being named, part of link 3: the same body in all.

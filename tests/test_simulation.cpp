@@ -681,7 +681,7 @@ TEST_CASE("a 1 kHz zero-order-hold loop gives the motion of one long run with th
   }
 }
 
-TEST_CASE("stepping: a joint resting on its stop is one hit, not one per period; the drive lifts it off",
+TEST_CASE("stepping: a joint resting on its stop is one hit, not one per period, the drive lifts it off",
           "[simulation][stepping][end-stop]") {
   const rpr::Parametersd p = frictionless(2);
   const rpr::Model2d model(p);

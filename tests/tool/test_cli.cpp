@@ -961,7 +961,7 @@ TEST_CASE("cli: simulate - the model's position limits are end stops", "[tool][c
 
 #endif  // RPR_TOOL_HAS_SIMULATE
 
-TEST_CASE("cli: export writes URDF and MJCF; import reads the URDF back", "[tool][cli][interop]") {
+TEST_CASE("cli: export writes URDF and MJCF, import reads the URDF back", "[tool][cli][interop]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_export_import");
   for (int scheme = 1; scheme <= 3; ++scheme) {
     const std::string n = std::to_string(scheme);
@@ -970,8 +970,28 @@ TEST_CASE("cli: export writes URDF and MJCF; import reads the URDF back", "[tool
     expect_success(dir, "export --model model.json --format urdf --out arm.urdf", &r);
     CHECK(r.out ==
           "arm.urdf: URDF of the scheme-" + n + " model (URDF has no gravity: the model's is in <rpr:model>)\n");
-    CHECK(rpr_tool_test::read_file(dir / "arm.urdf") ==
-          rpr::to_urdf(scheme, rpr_tool::read_model_file((dir / "model.json").string()).parameters));
+    // Without bound options, the model's own: its limits, and as effort the gearbox's peak torque or the motor's
+    // peak torque through the gear (eta |n| M_peak), the smaller.
+    const rpr::Parametersd p = rpr_tool::read_model_file((dir / "model.json").string()).parameters;
+    rpr::UrdfExportOptions own;
+    for (int j = 0; j < 3; ++j) {
+      const rpr::JointLimit& l = p.limits[static_cast<std::size_t>(j)];
+      const rpr::Drived& d = p.drives[static_cast<std::size_t>(j)];
+      own.bounds.position.lower(j) = l.lower;
+      own.bounds.position.upper(j) = l.upper;
+      own.bounds.velocity(j) = l.velocity;
+      const double through_gear =
+          d.motor.peak_torque ? d.efficiency * std::abs(d.gear_ratio) * *d.motor.peak_torque : 1e300;
+      own.bounds.effort(j) = std::min(d.gearbox.peak_torque.value_or(1e300), through_gear);
+      if (own.bounds.effort(j) == 1e300) own.bounds.effort(j) = std::numeric_limits<double>::infinity();
+    }
+    CHECK(std::isfinite(own.bounds.position.upper(1)));  // the built-in arms have a slide range
+    CHECK(rpr_tool_test::read_file(dir / "arm.urdf") == rpr::to_urdf(scheme, p, own));
+    // "none" everywhere: no bounds, the library's default.
+    expect_success(dir,
+                   "export --model model.json --format urdf --out free.urdf --lower none,none,none --upper "
+                   "none,none,none --max-velocity none,none,none --max-effort none,none,none");
+    CHECK(rpr_tool_test::read_file(dir / "free.urdf") == rpr::to_urdf(scheme, p));
     // Joint limits from the command line, as the library writes them.
     expect_success(dir,
                    "export --model model.json --format urdf --out limited.urdf --lower -1,none,-2 --upper 1,0.5,none "
