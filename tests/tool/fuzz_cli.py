@@ -448,6 +448,10 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=30.0, help="seconds per run before it counts as a hang")
     a = ap.parse_args()
+    # Each case runs in its own directory: a program named by a relative path must not depend on that.
+    if os.sep in a.rpr:
+        a.rpr = os.path.abspath(a.rpr)
+    a.work = os.path.abspath(a.work)
 
     shutil.rmtree(a.work, ignore_errors=True)
     os.makedirs(a.work)
