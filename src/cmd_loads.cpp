@@ -105,30 +105,13 @@ nlohmann::ordered_json summary_json(const rpr::DriveCheckReport& r, double dwell
     const rpr::DriveFigures& f = d.figures;
     const std::string drive = "drive " + std::to_string(j + 1) + " ";
     ordered_json figures;
-    auto put = [&](const char* key, double x) { figures[key] = finite(x, drive + key); };
-    auto put_optional = [&](const char* key, const std::optional<double>& x) {
-      if (x) put(key, *x);
-    };
-    put("peak_torque", f.peak_torque);
-    put("peak_torque_time", f.peak_torque_time);
-    put("rms_torque", f.rms_torque);
-    put("peak_speed", f.peak_speed);
-    put("peak_power", f.peak_power);
-    put("peak_power_time", f.peak_power_time);
-    put("regenerated_energy", f.regenerated_energy);
-    put("peak_joint_torque", f.peak_joint_torque);
-    put("mean_cubic_joint_torque", f.mean_cubic_joint_torque);
-    put("min_position", f.min_position);
-    put("max_position", f.max_position);
-    put("peak_velocity", f.peak_velocity);
-    put("peak_acceleration", f.peak_acceleration);
-    put_optional("rms_current", f.rms_current);
-    put_optional("peak_current", f.peak_current);
-    put_optional("peak_voltage", f.peak_voltage);
-    put_optional("copper_loss_energy", f.copper_loss_energy);
-    put_optional("peak_winding_temperature", f.peak_winding_temperature);
-    put_optional("start_winding_temperature", f.start_winding_temperature);
-    put_optional("inertia_ratio", f.inertia_ratio);
+    // The figures that need ratings the model does not give are left out.
+    rpr::for_each_figure(f, [&](const char* key, const auto& x) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(x)>, double>)
+        figures[key] = finite(x, drive + key);
+      else if (x)
+        figures[key] = finite(*x, drive + key);
+    });
     ordered_json checks = ordered_json::array();
     for (const rpr::DriveCheck& c : d.checks) {
       const std::string what = drive + c.name();

@@ -87,6 +87,13 @@ struct DriveFigures {
   std::optional<double> inertia_ratio;
 };
 
+/// \brief Calls \p f(name, value) for every figure of \p figures, in the order reported by the tool's summary and the
+/// Python package ("peak_torque", "peak_torque_time", "rms_torque", ...: the member names): value is a double, or a
+/// std::optional<double> for the figures that need ratings.
+/// \param figures the figures of one drive.
+/// \param f called once per figure.
+template <typename F> void for_each_figure(const DriveFigures& figures, F&& f);
+
 /// \brief The figures and the checks of one drive.
 struct DriveReport {
   DriveFigures figures;
@@ -289,6 +296,32 @@ inline const char* check_name(DriveCheckKind kind) {
       "acceleration",        "holding_torque"};
   const auto k = static_cast<std::size_t>(kind);
   return k < std::size(names) ? names[k] : "unknown";
+}
+
+template <typename F> void for_each_figure(const DriveFigures& x, F&& f) {
+  // A figure added to DriveFigures must be added here too: its size counts the members.
+  static_assert(sizeof(DriveFigures) == 13 * sizeof(double) + 7 * sizeof(std::optional<double>),
+                "for_each_figure() visits every member of DriveFigures");
+  f("peak_torque", x.peak_torque);
+  f("peak_torque_time", x.peak_torque_time);
+  f("rms_torque", x.rms_torque);
+  f("peak_speed", x.peak_speed);
+  f("peak_power", x.peak_power);
+  f("peak_power_time", x.peak_power_time);
+  f("regenerated_energy", x.regenerated_energy);
+  f("peak_joint_torque", x.peak_joint_torque);
+  f("mean_cubic_joint_torque", x.mean_cubic_joint_torque);
+  f("min_position", x.min_position);
+  f("max_position", x.max_position);
+  f("peak_velocity", x.peak_velocity);
+  f("peak_acceleration", x.peak_acceleration);
+  f("rms_current", x.rms_current);
+  f("peak_current", x.peak_current);
+  f("peak_voltage", x.peak_voltage);
+  f("copper_loss_energy", x.copper_loss_energy);
+  f("peak_winding_temperature", x.peak_winding_temperature);
+  f("start_winding_temperature", x.start_winding_temperature);
+  f("inertia_ratio", x.inertia_ratio);
 }
 
 inline bool DriveReport::fits() const {
