@@ -6,6 +6,7 @@ Usage (with the package installed, `pip install .`; Pinocchio optional, `pip ins
 
     python3 bench/python_batch_bench.py                 # schemes 1-3, 100 000 states
     python3 bench/python_batch_bench.py --schemes 1 --rounds 9
+    RPR_CPU_LEVEL=baseline python3 bench/python_batch_bench.py    # the copy of the module for any x86-64
 
 What is timed, per scheme, on the example arm (rpr.Model.example) and random states in the ranges of rpr_bench
 (q1, q3 in [-pi, pi], q2 in [0.05, 0.6] m, qd in [-2, 2], qdd in [-5, 5]; friction with the exact sign):
@@ -102,7 +103,9 @@ def main():
     args = parser.parse_args()
 
     tools = load_pinocchio()
-    print(f"rpr {rpr.__version__}, numpy {np.__version__}, batch of {args.states} states, "
+    level = getattr(rpr, "cpu_level", "baseline")
+    print(f"rpr {rpr.__version__} (module copy for {level}; RPR_CPU_LEVEL chooses another), numpy {np.__version__}, "
+          f"batch of {args.states} states, "
           f"{args.rounds} rounds x {args.repeats} calls; load average {os.getloadavg()[0]:.2f}")
     if tools is None:
         print("pinocchio not installed (pip install pin): its column is left out")

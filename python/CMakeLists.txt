@@ -24,22 +24,67 @@ find_package(nanobind CONFIG REQUIRED)
 # Model.from_json and Model.to_dict use the model-file reader and writer of the rpr tool (src/model_json.hpp).
 find_package(nlohmann_json 3 REQUIRED)
 
+# The module is built more than once: _rpr for any x86-64 (SSE2), and for each level of RPR_PYTHON_CPU_LEVELS a copy
+# compiled for it (-march=x86-64-v3: AVX2 and FMA, -march=x86-64-v4: AVX-512), whose batch kernels run four or eight
+# lanes a packet instead of two. The
+# package imports the highest level the processor supports (python/rpr/_load.py, rpr.cpu_level), so that a wheel
+# built once runs everywhere and as fast as the machine allows. Each copy is a module of its own, with its own
+# nanobind domain (NB_DOMAIN): types of one never meet those of another, and any of them can be imported next to the
+# others. With RPR_NATIVE=ON (-march=native) only _rpr is built, for the building machine.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND NOT RPR_NATIVE)
+  set(default_levels "x86-64-v3;x86-64-v4")
+else()
+  set(default_levels "")
+endif()
+set(RPR_PYTHON_CPU_LEVELS "${default_levels}" CACHE STRING
+    "x86-64 micro-architecture levels (x86-64-v2, x86-64-v3, x86-64-v4) to build extra copies of the module for")
+
 # NOMINSIZE: nanobind would otherwise compile the module with -Os, and the dynamics run in it.
-nanobind_add_module(_rpr NOMINSIZE NB_STATIC
-  src/module.cpp
-  src/bind_model.cpp
-  src/bind_dynamics.cpp
-  src/bind_kinematics.cpp
-  src/bind_simulation.cpp)
-target_include_directories(_rpr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-# rpr_native_flags: -march=native with -DRPR_NATIVE=ON (pip install . -Ccmake.define.RPR_NATIVE=ON), for a module
-# used on the machine that builds it; the default build runs on any x86-64 (SSE2).
-target_link_libraries(_rpr PRIVATE rpr::rpr rpr_project_flags rpr_native_flags nlohmann_json::nlohmann_json)
+function(rpr_python_module name domain)
+  nanobind_add_module(${name} NOMINSIZE NB_STATIC NB_DOMAIN ${domain}
+    src/module.cpp
+    src/bind_model.cpp
+    src/bind_dynamics.cpp
+    src/bind_kinematics.cpp
+    src/bind_simulation.cpp
+    src/bind_sizing.cpp)
+  target_compile_definitions(${name} PRIVATE RPR_PY_MODULE=${name})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
+  # rpr_native_flags: -march=native with -DRPR_NATIVE=ON (pip install . -Ccmake.define.RPR_NATIVE=ON), for a module
+  # used on the machine that builds it.
+  target_link_libraries(${name} PRIVATE rpr::rpr rpr_project_flags rpr_native_flags nlohmann_json::nlohmann_json)
+  if(TARGET rpr::simulation)
+    target_link_libraries(${name} PRIVATE rpr::simulation)
+    target_compile_definitions(${name} PRIVATE RPR_PYTHON_HAS_CVODE=1)
+  endif()
+  set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/package/rpr)
+  install(TARGETS ${name} LIBRARY DESTINATION rpr COMPONENT python)
+endfunction()
+
+rpr_python_module(_rpr rpr)
+foreach(level IN LISTS RPR_PYTHON_CPU_LEVELS)
+  if(NOT level MATCHES "^x86-64-v[234]$")
+    message(FATAL_ERROR "rpr python: RPR_PYTHON_CPU_LEVELS: '${level}' is not x86-64-v2, x86-64-v3 or x86-64-v4")
+  endif()
+  string(REPLACE "-" "_" suffix "${level}")
+  rpr_python_module(_rpr_${suffix} rpr_${suffix})
+  target_compile_options(_rpr_${suffix} PRIVATE -march=${level})
+  # With AVX-512, GCC 12 warns about the self-initialised __Y of _mm512_undefined_pd() in its own intrinsics
+  # headers, inlined into Eigen's packet code: false positives (as for RPR_NATIVE in the root CMakeLists.txt).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(_rpr_${suffix} PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
+endforeach()
+message(STATUS "rpr python: module copies for the x86-64 levels: ${RPR_PYTHON_CPU_LEVELS}")
+
+# _cpu: which of those levels the processor supports, asked before any copy is imported.
+nanobind_add_module(_cpu NB_STATIC NB_DOMAIN rpr_cpu src/cpu.cpp)
+set_target_properties(_cpu PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/package/rpr)
+install(TARGETS _cpu LIBRARY DESTINATION rpr COMPONENT python)
+
 if(TARGET rpr::simulation)
   message(STATUS "rpr python: SUNDIALS found: rpr.simulate runs CVODE BDF and Adams as well as rk4 and "
                  "semi_implicit_euler (rpr.has_cvode is True)")
-  target_link_libraries(_rpr PRIVATE rpr::simulation)
-  target_compile_definitions(_rpr PRIVATE RPR_PYTHON_HAS_CVODE=1)
 else()
   message(STATUS "rpr python: SUNDIALS 6 not found: rpr.simulate runs the fixed-step integrators rk4 and "
                  "semi_implicit_euler only (rpr.has_cvode is False; Debian: libsundials-dev)")
@@ -48,14 +93,17 @@ endif()
 # The package as it is installed, in the build tree: the module next to the Python sources, so that it can be
 # imported from there (and the stub generator imports it from there).
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/package/rpr)
-set_target_properties(_rpr PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-foreach(file __init__.py _errors.py py.typed)
+foreach(file __init__.py _errors.py _load.py py.typed)
   configure_file(rpr/${file} ${package_dir}/${file} COPYONLY)
 endforeach()
 
 # Type stubs for editors and type checkers, generated from the module's signatures and docstrings.
+set(module_targets _rpr _cpu)
+foreach(level IN LISTS RPR_PYTHON_CPU_LEVELS)
+  string(REPLACE "-" "_" suffix "${level}")
+  list(APPEND module_targets _rpr_${suffix})
+endforeach()
 nanobind_add_stub(_rpr_stub MODULE rpr._rpr OUTPUT ${package_dir}/_rpr.pyi
-                  PYTHON_PATH ${CMAKE_CURRENT_BINARY_DIR}/package DEPENDS _rpr)
+                  PYTHON_PATH ${CMAKE_CURRENT_BINARY_DIR}/package DEPENDS ${module_targets})
 
-install(TARGETS _rpr LIBRARY DESTINATION rpr COMPONENT python)
 install(FILES ${package_dir}/_rpr.pyi DESTINATION rpr COMPONENT python)

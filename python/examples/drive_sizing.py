@@ -3,11 +3,11 @@
 the example arm of scheme 1 along a point-to-point motion, for payloads of 0 to 10 kg (docs/python.md).
 
 For every payload and gear ratio the script builds the model (rpr.Model.from_json on the example's dict with the
-payload and the ratio changed), evaluates inverse dynamics over the whole motion as one batch, and reads off the
-figures a drive is sized by: the peak and the RMS motor torque and the peak motor speed. A motor fits when its peak
-torque covers the peak, its rated (continuous) torque the RMS, and its top speed the peak speed. A higher ratio
-lowers the torque the load asks of the motor but raises the reflected rotor inertia I_rho n^2 and the speed, so the
-RMS torque has a minimum and the usable ratios a window, which closes as the payload grows.
+payload, the ratio and the servo's ratings put in), and asks the library's drive checks (rpr.check_drives) whether the
+motion fits: the motor torque through the gear's efficiency, its peak against the servo's peak torque, its RMS
+against the rated (continuous) torque, the peak motor speed against the top speed, and the joint limits. A higher
+ratio lowers the torque the load asks of the motor but raises the reflected rotor inertia I_rho n^2 and the speed, so
+the RMS torque has a minimum and the usable ratios a window, which closes as the payload grows.
 
     pip install matplotlib
     python3 python/examples/drive_sizing.py                      # writes drive_sizing.png
@@ -26,10 +26,12 @@ Q_END = np.array([1.5, 0.6, 0.8])
 DURATION = 1.0
 RATE = 1000.0  # samples per second
 
-# The motor considered for joint 1 (a small servo): rated torque, peak torque [N m], top speed [rad/s].
+# The motor considered for joint 1 (a small servo): rated torque, peak torque [N m], top speed [rad/s], rotor
+# inertia [kg m^2].
 MOTOR_RATED = 0.21
 MOTOR_PEAK = 0.63
 MOTOR_SPEED = 5000 * 2 * np.pi / 60
+MOTOR_ROTOR_INERTIA = 3.0e-5
 
 PAYLOADS = np.linspace(0.0, 10.0, 21)  # kg
 RATIOS = np.geomspace(20.0, 400.0, 48)  # gear ratio of joint 1
@@ -46,30 +48,31 @@ def point_to_point(q0, q1, duration, rate):
     return t, q0 + d * s, d * ds, d * dds
 
 
-def drive_figures(model, t, q, qd, qdd):
-    """Peak and RMS motor torque [N m] and peak motor speed [rad/s] of each drive over the motion."""
-    motor = rpr.motor_torques(model, rpr.inverse_dynamics(model, q, qd, qdd))
-    speed = qd * np.asarray(model.gear_ratios)
-    # RMS over time, the trapezoidal rule on M_D^2 (as `rpr loads` computes it).
-    square = motor**2
-    integral = np.sum(0.5 * (square[1:] + square[:-1]) * np.diff(t)[:, None], axis=0)
-    rms = np.sqrt(integral / (t[-1] - t[0]))
-    return np.max(np.abs(motor), axis=0), rms, np.max(np.abs(speed), axis=0)
+def servo_model(base, payload, ratio):
+    """The example arm with ``payload`` [kg], gear ratio ``ratio`` on joint 1 and the servo as drive 1's motor (its
+    ratings only: the gearbox is chosen with the ratio, so drive 1 keeps no gearbox ratings here)."""
+    d = dict(base)
+    d["payload"] = dict(base["payload"], mass=float(payload))
+    servo = {"rated_torque": MOTOR_RATED, "peak_torque": MOTOR_PEAK, "max_speed": MOTOR_SPEED}
+    drive = dict(base["drives"][0], gear_ratio=float(ratio), rotor_inertia=MOTOR_ROTOR_INERTIA, motor=servo, gearbox={})
+    d["drives"] = [drive] + base["drives"][1:]
+    return rpr.Model.from_json(d)
 
 
 def sweep():
-    """Peak and RMS motor torque and peak speed of drive 1 for every payload (rows) and gear ratio (columns)."""
+    """Peak and RMS motor torque of drive 1, the largest value / limit of its checks and that check's name, for every
+    payload (rows) and gear ratio (columns)."""
     t, q, qd, qdd = point_to_point(Q_START, Q_END, DURATION, RATE)
     base = rpr.Model.example(1).to_dict()
-    peak, rms, speed = (np.empty((len(PAYLOADS), len(RATIOS))) for _ in range(3))
+    peak, rms, usage = (np.empty((len(PAYLOADS), len(RATIOS))) for _ in range(3))
+    limiting = np.empty((len(PAYLOADS), len(RATIOS)), dtype=object)
     for i, payload in enumerate(PAYLOADS):
         for k, ratio in enumerate(RATIOS):
-            d = dict(base)
-            d["payload"] = dict(base["payload"], mass=float(payload))
-            d["drives"] = [dict(base["drives"][0], gear_ratio=float(ratio))] + base["drives"][1:]
-            p, r, s = drive_figures(rpr.Model.from_json(d), t, q, qd, qdd)
-            peak[i, k], rms[i, k], speed[i, k] = p[0], r[0], s[0]
-    return peak, rms, speed
+            drive = rpr.check_drives(servo_model(base, payload, ratio), t, q, qd, qdd)["drives"][0]
+            peak[i, k] = drive["figures"]["peak_torque"]
+            rms[i, k] = drive["figures"]["rms_torque"]
+            usage[i, k], limiting[i, k] = max((c["value"] / c["limit"], name) for name, c in drive["checks"].items())
+    return peak, rms, usage, limiting
 
 
 def main():
@@ -77,13 +80,18 @@ def main():
     parser.add_argument("--out", default="drive_sizing.png", help="the figure (PNG)")
     args = parser.parse_args()
 
-    peak, rms, speed = sweep()
-    # How far each motor limit is used: the motor fits where all three are at most 1.
-    usage = np.maximum.reduce([peak / MOTOR_PEAK, rms / MOTOR_RATED, speed / MOTOR_SPEED])
+    peak, rms, usage, limiting = sweep()
+    # usage: how far the most used rating or limit of drive 1 is used; the servo fits where it is at most 1.
     for i, payload in enumerate(PAYLOADS):
-        fits = RATIOS[usage[i] <= 1]
+        inside = np.flatnonzero(usage[i] <= 1)
         best = RATIOS[np.argmin(rms[i])]
-        window = f"{fits.min():.0f} .. {fits.max():.0f}" if fits.size else "none"
+        window = "none"
+        if inside.size:
+            lo, hi = inside.min(), inside.max()
+            window = f"{RATIOS[lo]:.0f} .. {RATIOS[hi]:.0f}"
+            below = limiting[i, lo - 1] if lo > 0 else "-"
+            above = limiting[i, hi + 1] if hi + 1 < len(RATIOS) else "-"
+            window += f" (below it {below} fails, above it {above})"
         print(f"payload {payload:4.1f} kg: lowest RMS torque {rms[i].min():.3f} N m at ratio {best:.0f}; "
               f"ratios that fit the motor: {window}")
 
@@ -113,14 +121,14 @@ def main():
     right.set_xlabel("gear ratio of joint 1")
     right.set_ylabel("payload [kg]")
     right.set_title("the motor fits inside the black line")
-    fig.colorbar(mesh, ax=right, label="largest of peak, RMS, speed over the motor's")
+    fig.colorbar(mesh, ax=right, label="largest value / limit of the drive checks")
     for ax in (left, right):
         ax.set_xticks([20, 30, 50, 100, 200, 400])
         ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     states = int(round(DURATION * RATE)) + 1
     fig.suptitle(f"Drive 1 of the scheme-1 example arm, q = {Q_START.tolist()} to {Q_END.tolist()} in {DURATION} s: "
-                 f"{peak.size} models x {states} states of inverse dynamics")
+                 f"rpr.check_drives on {peak.size} models x {states} samples")
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
     print(f"figure: {args.out}")

@@ -7,8 +7,33 @@ arrays; a batch runs in C++ without the GIL, optionally over threads. docs/pytho
     import rpr
     m = rpr.Model.example(1)
     tau = rpr.inverse_dynamics(m, [0, 0.3, 0], [0, 0, 0], [0, 0, 0])
+
+The compiled module comes in copies for x86-64 levels; the highest the processor supports is imported (cpu_level
+names it: "baseline" or e.g. "x86-64-v3"; the environment variable RPR_CPU_LEVEL chooses one).
 """
 
-from ._errors import Error, IkError, ParameterError, SimulationError
-from ._rpr import *  # noqa: F401,F403
-from ._rpr import __version__, has_cvode  # noqa: F401
+from typing import TYPE_CHECKING
+
+from ._errors import Error, IkError, ParameterError, SimulationError  # noqa: F401
+from ._load import load as _load
+
+_rpr, cpu_level = _load(__name__)
+
+if TYPE_CHECKING:
+    from ._rpr import *  # noqa: F401,F403
+    from ._rpr import __version__, has_cvode  # noqa: F401
+else:
+    globals().update({name: getattr(_rpr, name) for name in dir(_rpr) if not name.startswith("_")})
+    __version__ = _rpr.__version__
+
+
+def _model_from_state(state):
+    """A Model from its pickled state, in whichever copy of the module this process runs."""
+    model = Model.__new__(Model)
+    model.__setstate__(state)
+    return model
+
+
+# A Model pickles through the package, not through the copy of the module that made it, so that it unpickles on a
+# machine that runs another copy.
+Model.__reduce__ = lambda self: (_model_from_state, (self.__getstate__(),))

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <chrono>
+#include <cstdint>
 #include <ctime>
 #include <string>
 #include <type_traits>
@@ -26,27 +27,26 @@ using namespace nb::literals;
 using rpr::detail::BatchMap;
 using rpr::simd::Lanes;
 
-/// Entry \p j of the kWidth states from \p i on of a strided argument, as lanes (Eigen's strided packet loads). With
-/// \p COrder the argument is a C-ordered (N, 3) array and its strides are constants, which makes the loads cheaper
-/// (the stride of a gather is then known to the compiler: measured 10-25 % of the whole batch with AVX-512).
-template <bool COrder> EIGEN_ALWAYS_INLINE Lanes gather(const VectorArray& v, std::size_t i, int j) {
-  const std::ptrdiff_t state = COrder ? 3 : v.state_stride, entry = COrder ? 1 : v.entry_stride;
-  const double* p = v.data + static_cast<std::ptrdiff_t>(i) * state + j * entry;
+/// Entry \p j of the kWidth states from \p i on of an argument of any strides, as lanes (Eigen's strided packet
+/// loads).
+EIGEN_ALWAYS_INLINE Lanes gather(const VectorArray& v, std::size_t i, int j) {
+  const double* p = v.data + static_cast<std::ptrdiff_t>(i) * v.state_stride + j * v.entry_stride;
   Lanes l;
   for (int k = 0; k < Lanes::P; ++k)
-    l.v[k] = Eigen::internal::pgather<double, rpr::simd::Packet>(p + k * Lanes::S * state, state);
+    l.v[k] = Eigen::internal::pgather<double, rpr::simd::Packet>(p + k * Lanes::S * v.state_stride, v.state_stride);
   return l;
 }
 
-/// The lanes into entry \p j of kWidth states of a C-ordered (N, 3) result, from state \p i on.
-EIGEN_ALWAYS_INLINE void scatter(const Lanes& l, double* out, std::size_t i, int j) {
-  for (int k = 0; k < Lanes::P; ++k)
-    Eigen::internal::pscatter<double, rpr::simd::Packet>(out + 3 * (i + k * Lanes::S) + j, l.v[k], 3);
-}
+/// The three entries of the kWidth states from \p p on of a C-ordered (N, 3) array (entry j of state s at
+/// p[3 s + j]) into \p x, and back. With AVX-512, three contiguous loads (stores) of 8 states and six two-source
+/// permutes, which measured 4-12 % faster over the whole batch than a strided load (store) per entry; else strided
+/// loads and stores, whose constant stride the compiler knows (with AVX2 the permutes gained nothing).
+EIGEN_ALWAYS_INLINE void load_c_order(const double* p, rpr::Vector3<Lanes>& x);
+EIGEN_ALWAYS_INLINE void store_c_order(const rpr::Vector3<Lanes>& y, double* p);
 
 /// Runs the library's batch kernel \p kernel (rpr::detail::LaneKernel: inverse or forward dynamics of kWidth states
-/// on the lanes, rpr/batch/batch.hpp) over the states [begin, end) of arguments of any strides, read by strided
-/// packet loads, into a C-ordered (N, 3) result. rpr::inverse_dynamics_batch reads structure of arrays only: a NumPy
+/// on the lanes, rpr/batch/batch.hpp) over the states [begin, end) of arguments of any strides, read in place
+/// (load_c_order where all are C-ordered, else strided packet loads), into a C-ordered (N, 3) result. rpr::inverse_dynamics_batch reads structure of arrays only: a NumPy
 /// (N, 3) array in C order would have to be copied into that layout first, which costs about a third of the time of
 /// the whole batch; read in place, it costs a few per cent.
 template <bool COrder, typename Kernel>
@@ -56,10 +56,14 @@ void run_packets(const VectorArray* const (&in)[3], double* out, std::size_t beg
   rpr::Vector3<Lanes> x[3], y;
   std::size_t i = begin;
   for (; i + W <= end; i += W) {
-    for (int a = 0; a < 3; ++a)
-      for (int j = 0; j < 3; ++j) x[a](j) = gather<COrder>(*in[a], i, j);
+    for (int a = 0; a < 3; ++a) {
+      if constexpr (COrder)
+        load_c_order(in[a]->data + 3 * i, x[a]);
+      else
+        for (int j = 0; j < 3; ++j) x[a](j) = gather(*in[a], i, j);
+    }
     kernel(x[0], x[1], x[2], y);
-    for (int j = 0; j < 3; ++j) scatter(y(j), out, i, j);
+    store_c_order(y, out + 3 * i);
   }
   if (i == end) return;
   // The last states, followed by zeros (a harmless state) up to one full packet.
@@ -74,6 +78,53 @@ void run_packets(const VectorArray* const (&in)[3], double* out, std::size_t beg
   for (std::size_t s = i; s < end; ++s)
     for (int j = 0; j < 3; ++j) out[3 * s + j] = result[j][s - i];
 }
+
+#if defined(__AVX512F__)
+static_assert(Lanes::P == 1 && Lanes::S == 8, "one 8-double packet per Lanes with AVX-512");
+
+// 8 states: v0 = p[0..7], v1 = p[8..15], v2 = p[16..23]; each entry by two two-source permutes (_mm512_permutex2var_pd
+// picks lane k of (a, b) for index k < 8 from a, k >= 8 from b[k - 8]).
+EIGEN_ALWAYS_INLINE __m512i lane_indices(std::int64_t i0, std::int64_t i1, std::int64_t i2, std::int64_t i3,
+                                         std::int64_t i4, std::int64_t i5, std::int64_t i6, std::int64_t i7) {
+  return _mm512_set_epi64(i7, i6, i5, i4, i3, i2, i1, i0);
+}
+
+EIGEN_ALWAYS_INLINE void load_c_order(const double* p, rpr::Vector3<Lanes>& x) {
+  const __m512d v0 = _mm512_loadu_pd(p), v1 = _mm512_loadu_pd(p + 8), v2 = _mm512_loadu_pd(p + 16);
+  // entry 0 of states 0-7 at 0, 3, 6, 9, 12, 15 | 18, 21; entry 1 at 1, 4, 7, 10, 13 | 16, 19, 22; entry 2 at
+  // 2, 5, 8, 11, 14 | 17, 20, 23 (v0 and v1 | v2).
+  const __m512d t0 = _mm512_permutex2var_pd(v0, lane_indices(0, 3, 6, 9, 12, 15, 0, 0), v1);
+  const __m512d t1 = _mm512_permutex2var_pd(v0, lane_indices(1, 4, 7, 10, 13, 0, 0, 0), v1);
+  const __m512d t2 = _mm512_permutex2var_pd(v0, lane_indices(2, 5, 8, 11, 14, 0, 0, 0), v1);
+  x(0).v[0] = _mm512_permutex2var_pd(t0, lane_indices(0, 1, 2, 3, 4, 5, 10, 13), v2);
+  x(1).v[0] = _mm512_permutex2var_pd(t1, lane_indices(0, 1, 2, 3, 4, 8, 11, 14), v2);
+  x(2).v[0] = _mm512_permutex2var_pd(t2, lane_indices(0, 1, 2, 3, 4, 9, 12, 15), v2);
+}
+
+EIGEN_ALWAYS_INLINE void store_c_order(const rpr::Vector3<Lanes>& y, double* p) {
+  const __m512d a = y(0).v[0], b = y(1).v[0], c = y(2).v[0];
+  // p[0..7] = a0 b0 c0 a1 b1 c1 a2 b2, p[8..15] = c2 a3 b3 c3 a4 b4 c4 a5, p[16..23] = b5 c5 a6 b6 c6 a7 b7 c7:
+  // first the entries of a and b, then those of c.
+  const __m512d ab0 = _mm512_permutex2var_pd(a, lane_indices(0, 8, 0, 1, 9, 0, 2, 10), b);
+  const __m512d ab1 = _mm512_permutex2var_pd(a, lane_indices(0, 3, 11, 0, 4, 12, 0, 5), b);
+  const __m512d ab2 = _mm512_permutex2var_pd(a, lane_indices(13, 0, 6, 14, 0, 7, 15, 0), b);
+  _mm512_storeu_pd(p, _mm512_permutex2var_pd(ab0, lane_indices(0, 1, 8, 3, 4, 9, 6, 7), c));
+  _mm512_storeu_pd(p + 8, _mm512_permutex2var_pd(ab1, lane_indices(10, 1, 2, 11, 4, 5, 12, 7), c));
+  _mm512_storeu_pd(p + 16, _mm512_permutex2var_pd(ab2, lane_indices(0, 13, 2, 3, 14, 5, 6, 15), c));
+}
+#else
+EIGEN_ALWAYS_INLINE void load_c_order(const double* p, rpr::Vector3<Lanes>& x) {
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < Lanes::P; ++k)
+      x(j).v[k] = Eigen::internal::pgather<double, rpr::simd::Packet>(p + 3 * k * Lanes::S + j, 3);
+}
+
+EIGEN_ALWAYS_INLINE void store_c_order(const rpr::Vector3<Lanes>& y, double* p) {
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < Lanes::P; ++k)
+      Eigen::internal::pscatter<double, rpr::simd::Packet>(p + 3 * k * Lanes::S + j, y(j).v[k], 3);
+}
+#endif
 
 /// Inverse or forward dynamics of a batch on the library's kernels, chosen as its batch functions choose them: for
 /// the friction sign, and without sin q1, cos q1 where the gravity is along z0; the states split over threads as

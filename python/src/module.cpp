@@ -171,17 +171,26 @@ void bind_errors(nb::module_&) {
 
 }  // namespace rpr_py
 
-NB_MODULE(_rpr, m) {
+#ifndef RPR_PY_MODULE
+#define RPR_PY_MODULE _rpr
+#endif
+// The module's name is RPR_PY_MODULE (_rpr, or _rpr_x86_64_v3 for a copy built for that level:
+// python/CMakeLists.txt); the second macro expands it before NB_MODULE pastes it into PyInit_<name>.
+#define RPR_PY_NB_MODULE(name, variable) NB_MODULE(name, variable)
+#define RPR_PY_STRING(name) RPR_PY_STRING_(name)
+#define RPR_PY_STRING_(name) #name
+
+RPR_PY_NB_MODULE(RPR_PY_MODULE, m) {
   m.doc() =
       "The compiled part of rpr: closed-form kinematics and dynamics of three-link R-P-R manipulators on NumPy "
       "arrays (docs/python.md). Import rpr, not this module.";
   m.attr("__version__") = RPR_VERSION_STRING;
   m.attr("SCHEME_COUNT") = rpr::kSchemeCount;
+  m.attr("_module_name") = RPR_PY_STRING(RPR_PY_MODULE);
   rpr_py::bind_errors(m);
   rpr_py::bind_model(m);
   rpr_py::bind_dynamics(m);
   rpr_py::bind_kinematics(m);
   rpr_py::bind_simulation(m);
-  // Drive sizing: the library's drive checks (rpr::check_drives, figures and checks as a dict) are to be bound here,
-  // in a bind_sizing(m) of their own file next to bind_dynamics.
+  rpr_py::bind_sizing(m);
 }

@@ -136,5 +136,6 @@ void bind_model(nb::module_& m);
 void bind_dynamics(nb::module_& m);
 void bind_kinematics(nb::module_& m);
 void bind_simulation(nb::module_& m);
+void bind_sizing(nb::module_& m);
 
 }  // namespace rpr_py
