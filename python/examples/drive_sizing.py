@@ -7,7 +7,9 @@ payload, the ratio and the servo's ratings put in), and asks the library's drive
 motion fits: the motor torque through the gear's efficiency, its peak against the servo's peak torque, its RMS
 against the rated (continuous) torque, the peak motor speed against the top speed, and the joint limits. A higher
 ratio lowers the torque the load asks of the motor but raises the reflected rotor inertia I_rho n^2 and the speed, so
-the RMS torque has a minimum and the usable ratios a window, which closes as the payload grows.
+the RMS torque has a minimum and the usable ratios a window, which narrows as the payload grows. The figure: the RMS
+and peak torque over the ratio, where the motor fits, and the operating points (motor speed, motor torque) of one
+design inside the motor's envelope.
 
     pip install matplotlib
     python3 python/examples/drive_sizing.py                      # writes drive_sizing.png
@@ -34,6 +36,7 @@ MOTOR_SPEED = 5000 * 2 * np.pi / 60
 MOTOR_ROTOR_INERTIA = 3.0e-5
 
 PAYLOADS = np.linspace(0.0, 10.0, 21)  # kg
+OPERATING_PAYLOAD = 5.0  # kg: the payload whose operating points are drawn, at its ratio of lowest RMS torque
 RATIOS = np.geomspace(20.0, 400.0, 48)  # gear ratio of joint 1
 
 
@@ -75,6 +78,29 @@ def sweep():
     return peak, rms, usage, limiting
 
 
+def operating_points(ax, payload, ratio):
+    """The operating points of drive 1 along the motion, motor speed n qd against motor torque M_D (through the gear's
+    efficiency: rpr.motor_torques with qd), inside the servo's envelope: its peak and rated torque and its top speed."""
+    model = servo_model(rpr.Model.example(1).to_dict(), payload, ratio)
+    t, q, qd, qdd = point_to_point(Q_START, Q_END, DURATION, RATE)
+    motor = rpr.motor_torques(model, rpr.inverse_dynamics(model, q, qd, qdd), qd)[:, 0]
+    rpm = ratio * qd[:, 0] * 60 / (2 * np.pi)
+    top = MOTOR_SPEED * 60 / (2 * np.pi)
+    ax.fill_between([-top, top], -MOTOR_PEAK, MOTOR_PEAK, color="0.93", label="peak torque, top speed")
+    ax.fill_between([-top, top], -MOTOR_RATED, MOTOR_RATED, color="0.82", label="rated torque")
+    shown = ax.scatter(rpm, motor, c=t, s=4, cmap="viridis")
+    rms = rpr.check_drives(model, t, q, qd, qdd)["drives"][0]["figures"]["rms_torque"]
+    ax.axhline(rms, color="C3", linewidth=1, label=f"RMS torque {rms:.3f} N m")
+    ax.axhline(-rms, color="C3", linewidth=1)
+    ax.set_xlim(-1.1 * top, 1.1 * top)
+    ax.set_ylim(-1.2 * MOTOR_PEAK, 1.2 * MOTOR_PEAK)
+    ax.set_xlabel("motor speed of drive 1 [rpm]")
+    ax.set_ylabel("motor torque of drive 1 [N m]")
+    ax.set_title(f"operating points, payload {payload:g} kg, ratio {ratio:.0f}")
+    ax.legend(fontsize=8, loc="lower left")
+    ax.figure.colorbar(shown, ax=ax, label="t [s]")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out", default="drive_sizing.png", help="the figure (PNG)")
@@ -101,7 +127,7 @@ def main():
     import matplotlib.pyplot as plt
     import matplotlib.ticker
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.3))
+    fig, (left, right, points) = plt.subplots(1, 3, figsize=(16, 4.4))
     for i in range(0, len(PAYLOADS), 4):
         line, = left.semilogx(RATIOS, rms[i], label=f"payload {PAYLOADS[i]:.1f} kg")
         left.semilogx(RATIOS, peak[i], "--", color=line.get_color(), linewidth=0.8)
@@ -122,6 +148,7 @@ def main():
     right.set_ylabel("payload [kg]")
     right.set_title("the motor fits inside the black line")
     fig.colorbar(mesh, ax=right, label="largest value / limit of the drive checks")
+    operating_points(points, OPERATING_PAYLOAD, float(RATIOS[np.argmin(rms[PAYLOADS == OPERATING_PAYLOAD][0])]))
     for ax in (left, right):
         ax.set_xticks([20, 30, 50, 100, 200, 400])
         ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())

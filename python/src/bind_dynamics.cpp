@@ -2,6 +2,7 @@
 // energies, derivatives and the regressor, for one state or a batch.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
@@ -10,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <ctime>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -352,13 +354,23 @@ void bind_dynamics(nb::module_& m) {
       "\nReturns:\n    F, shape (3,) or (N, 3).\n");
   m.def(
       "motor_torques",
-      [](const PyModel& model, const ArrayLike& tau, int threads) {
+      [](const PyModel& model, const ArrayLike& tau, const std::optional<ArrayLike>& qd, int threads) {
+        if (qd)
+          return map_states(model, {{"tau", tau}, {"qd", *qd}}, {3}, threads,
+                            [](const auto& mdl, const Vector3d& t, const Vector3d& v) {
+                              return rpr::motor_torques_with_efficiency(mdl, t, v);
+                            });
         return map_states(model, {{"tau", tau}}, {3}, threads,
                           [](const auto& mdl, const Vector3d& t) { return rpr::motor_torques(mdl, t); });
       },
-      "model"_a, "tau"_a, "threads"_a = 1,
-      "Motor torques from joint-side generalized forces, M_jD = tau_j / n_j (rpr::motor_torques).\n\n"
-      "Args:\n" RPR_PY_ARGS_MODEL RPR_PY_ARGS_TAU RPR_PY_ARGS_THREADS
+      "model"_a, "tau"_a, "qd"_a = nb::none(), "threads"_a = 1,
+      "Motor torques from joint-side generalized forces: M_jD = tau_j / n_j (rpr::motor_torques); with the joint "
+      "velocities qd, through the gears' efficiencies eta_j, M_jD = tau_j / (n_j eta_j) where the motor drives the "
+      "load (tau_j qd_j >= 0) and eta_j tau_j / n_j where the load drives back "
+      "(rpr::motor_torques_with_efficiency, as rpr.check_drives counts them).\n\n"
+      "Args:\n" RPR_PY_ARGS_MODEL RPR_PY_ARGS_TAU
+      "    qd: joint velocities, shape (3,) or (N, 3), or None for the torques without the gears' losses.\n"
+      RPR_PY_ARGS_THREADS
       "\nReturns:\n    the motor torques [N m], shape (3,) or (N, 3).\n");
   m.def(
       "joint_torques",

@@ -135,6 +135,25 @@ def test_figures_and_checks_against_numpy(scheme, motion):
     assert report["fits"] == all(d["fits"] for d in report["drives"])
 
 
+@pytest.mark.parametrize("scheme", [1, 2, 3])
+def test_motor_torques_through_the_efficiency(scheme, motion):
+    """rpr.motor_torques with qd: the efficiency counted as the drive checks count it, per sample."""
+    t, q, qd, qdd = motion
+    model = rpr.Model.example(scheme)
+    d = model.to_dict()["drives"]
+    tau = rpr.inverse_dynamics(model, q, qd, qdd)
+    m = rpr.motor_torques(model, tau, qd)
+    for j in range(3):
+        expected = motor_torque(tau[:, j], qd[:, j], d[j]["gear_ratio"], d[j]["efficiency"])
+        assert np.allclose(m[:, j], expected, rtol=1e-15, atol=0)
+    assert np.array_equal(rpr.motor_torques(model, tau), tau / np.array([x["gear_ratio"] for x in d]))
+    one = rpr.motor_torques(model, tau[100], qd[100])
+    assert one.shape == (3,) and np.array_equal(one, m[100])
+    with pytest.raises(rpr.ParameterError) as e:
+        rpr.motor_torques(model, tau, qd[:-1])
+    assert e.value.field == "qd"
+
+
 def test_winding_temperature_of_the_steady_cycle(motion):
     """A short thermal time constant (0.15 s against a cycle of 1 s), so that 12 repeated cycles reach the periodic
     state; the peak of the Runge-Kutta solution against the library's closed form."""
