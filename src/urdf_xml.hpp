@@ -229,8 +229,19 @@ inline rpr::UrdfRprDrive rpr_drive(const Place& at, const XMLElement* e) {
   rpr::UrdfRprDrive d;
   d.joint = required_text(at, e, "joint", "<rpr:drive>");
   const std::string what = "<rpr:drive joint='" + d.joint + "'>";
-  check_attributes(at, e, what, [](auto f) { rpr::for_each_drive_field<double>(f); }, {"joint"});
+  check_attributes(at, e, what, [](auto f) { rpr::for_each_drive_field<double>(f); },
+                   {"joint", "mount_link", "mount_xyz"});
   rpr::for_each_drive_field<double>(XmlFieldReader<rpr::Drived>{at, e, what, d.drive});
+  // Where the drive's mass rides: both attributes or neither (the default mount).
+  const auto link = number(at, e, "mount_link", what);
+  const auto xyz = numbers(at, e, "mount_xyz", 3, what);
+  if (link.has_value() != xyz.has_value())
+    at.fail(e, what, "mount_link and mount_xyz come together (one of them is missing)");
+  if (link) {
+    if (*link != 0 && *link != 1 && *link != 2 && *link != 3)
+      at.fail(e, what + " <" + e->Name() + " mount_link>", "must be 0 (the base), 1, 2 or 3");
+    d.drive.mount = rpr::DriveMount::on_link(static_cast<int>(*link), rpr::Vector3d((*xyz)[0], (*xyz)[1], (*xyz)[2]));
+  }
   for (const XMLElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
     const std::string name = c->Name();
     if (name != at.rpr + "motor" && name != at.rpr + "gearbox")

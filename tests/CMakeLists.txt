@@ -22,7 +22,8 @@ add_executable(rpr_tests
   test_adaptive_rk.cpp
   test_transmission.cpp
   test_validation.cpp
-  test_model_file.cpp)
+  test_model_file.cpp
+  test_drive_mass.cpp)
 # The tests read the model objects of tests/data/*.json with the library's model-file reader (rpr::model_file).
 target_link_libraries(rpr_tests PRIVATE rpr::model_file rpr_project_flags Catch2::Catch2)
 # The model file's tests (test_model_file.cpp) read tests/data/tool and docs/tool.md, and write under work/.

@@ -141,7 +141,7 @@ TEST_CASE("model JSON: every kind of error names its field", "[tool][json]") {
        "links[1].maas: unknown key (links[1] has mass, com, inertia)"},
       {"unknown drive key", [](json& j) { j["drives"][2]["ratio"] = 1; },
        "drives[2].ratio: unknown key (drives[2] has rotor_inertia, gear_ratio, viscous, coulomb, efficiency, motor, "
-       "gearbox)"},
+       "gearbox, mount)"},
       {"unknown payload key", [](json& j) { j["payload"]["inertia_tensor"] = 1; },
        "payload.inertia_tensor: unknown key (payload has mass, com, inertia)"},
       {"lengths count",
@@ -332,7 +332,7 @@ TEST_CASE("model JSON: limits, efficiency and ratings - defaults, one-sided rang
   CHECK(p.drives[1].motor.ambient_temperature == 25.0);  // the default
   const json back = json::parse(model_to_json(m).dump());
   CHECK(back["limits"][1] == json::parse(R"({"position": [null, 0.7]})"));
-  CHECK(back["drives"][1]["motor"] == json::parse(R"({"rated_torque": 0.2, "ambient_temperature": 25.0})"));
+  CHECK(back["drives"][1]["motor"] == json::parse(R"({"rated_torque": 0.2, "ambient_temperature": 25.0, "mass": 0.0})"));
   CHECK_FALSE(back["drives"][1].contains("gearbox"));
   CHECK(model_to_json(model_from_json(back)) == model_to_json(m));
 
@@ -373,12 +373,12 @@ TEST_CASE("model JSON: limits, efficiency and ratings - defaults, one-sided rang
        "drives[1].efficiency: must be a number (got a string (\"0.9\"))"},
       {[](json& k) { k["drives"][0]["motor"] = 1; },
        "drives[0].motor: must be an object with keys rated_torque, peak_torque, max_speed, torque_constant, "
-       "resistance, supply_voltage, thermal_resistance, thermal_time_constant, max_temperature, ambient_temperature "
-       "(got 1)"},
+       "resistance, supply_voltage, thermal_resistance, thermal_time_constant, max_temperature, ambient_temperature, "
+       "mass (got 1)"},
       {[](json& k) { k["drives"][0]["motor"]["rated_torq"] = 1; },
        "drives[0].motor.rated_torq: unknown key (drives[0].motor has rated_torque, peak_torque, max_speed, "
        "torque_constant, resistance, supply_voltage, thermal_resistance, thermal_time_constant, max_temperature, "
-       "ambient_temperature)"},
+       "ambient_temperature, mass)"},
       {[](json& k) { k["drives"][0]["motor"]["rated_torque"] = -0.3; },
        "drives[0].motor.rated_torque: must be > 0 (got -0.3)"},
       {[](json& k) { k["drives"][0]["motor"]["peak_torque"] = 0.1; },
@@ -400,8 +400,8 @@ TEST_CASE("model JSON: limits, efficiency and ratings - defaults, one-sided rang
        "drives[0].motor.ambient_temperature: must be in [-100, 200] deg C, the physical range of an ambient "
        "temperature (got 1000)"},
       {[](json& k) { k["drives"][0]["gearbox"] = json::array(); },
-       "drives[0].gearbox: must be an object with keys rated_torque, peak_torque, max_input_speed (got an array of 0 "
-       "elements)"},
+       "drives[0].gearbox: must be an object with keys rated_torque, peak_torque, max_input_speed, mass (got an array "
+       "of 0 elements)"},
       {[](json& k) { k["drives"][0]["gearbox"]["rated_torque"] = 0; },
        "drives[0].gearbox.rated_torque: must be > 0 (got 0)"},
       {[](json& k) { k["drives"][0]["gearbox"]["peak_torque"] = 1; },
@@ -409,7 +409,8 @@ TEST_CASE("model JSON: limits, efficiency and ratings - defaults, one-sided rang
       {[](json& k) { k["drives"][0]["gearbox"]["max_input_speed"] = -1; },
        "drives[0].gearbox.max_input_speed: must be > 0 (got -1)"},
       {[](json& k) { k["drives"][0]["gearbox"]["backlash"] = 1; },
-       "drives[0].gearbox.backlash: unknown key (drives[0].gearbox has rated_torque, peak_torque, max_input_speed)"},
+       "drives[0].gearbox.backlash: unknown key (drives[0].gearbox has rated_torque, peak_torque, max_input_speed, "
+       "mass)"},
       {[](json& k) { k["drives"][0]["gear_ratio"] = -1e-300; },
        "drives[0].gear_ratio: must have a magnitude in [0.001, 100000], the physical range of a gear ratio (got "
        "-1e-300)"},
@@ -457,6 +458,7 @@ TEST_CASE("model file: docs/tool.md's table names every listed field, in order, 
   Keys drive = listed_keys([](auto f) { rpr::for_each_drive_field<double>(f); });
   drive.push_back("motor");
   drive.push_back("gearbox");
+  drive.push_back("mount");
   CHECK(documented_keys("drives[j].") == drive);
   Keys limit{"position"};
   for (const std::string& k : listed_keys([](auto f) { rpr::for_each_limit_rate_field(f); })) limit.push_back(k);
@@ -476,14 +478,31 @@ TEST_CASE("model file: every listed field is read and written (a changed value s
     CHECK(model_from_json(j).parameters.drives[2].*member == c.parameters.drives[2].*member);
     ++changed;
   });
-  rpr::for_each_gearbox_field([&](const rpr::FieldInfo& info, std::optional<double> rpr::GearboxRating::*member) {
+  auto value = [](const auto& x) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(x)>, double>) return x;
+    else return *x;
+  };
+  rpr::for_each_gearbox_field([&](const rpr::FieldInfo& info, auto member) {
     rpr::ModelDescription c = m;
     c.parameters.drives[1].gearbox.*member = 123.0;
     c.parameters.drives[1].gearbox.peak_torque = 200.0;
     const json j = json::parse(model_to_json(c).dump());
-    CHECK(j["drives"][1]["gearbox"][info.key].get<double>() == *(c.parameters.drives[1].gearbox.*member));
+    CHECK(j["drives"][1]["gearbox"][info.key].get<double>() == value(c.parameters.drives[1].gearbox.*member));
     CHECK(model_from_json(j).parameters.drives[1].gearbox.*member == c.parameters.drives[1].gearbox.*member);
     ++changed;
   });
-  CHECK(changed == 8);
+  rpr::for_each_motor_field([&](const rpr::FieldInfo& info, auto member) {
+    rpr::ModelDescription c = m;
+    c.parameters.drives[0].motor.*member = 12.5;
+    c.parameters.drives[0].motor.peak_torque = 200.0;
+    c.parameters.drives[0].motor.max_temperature = 150.0;
+    c.parameters.drives[0].motor.ambient_temperature = 20.0;
+    if (std::string(info.key) == "max_temperature") c.parameters.drives[0].motor.max_temperature = 123.0;
+    if (std::string(info.key) == "ambient_temperature") c.parameters.drives[0].motor.ambient_temperature = 23.0;
+    const json j = json::parse(model_to_json(c).dump());
+    CHECK(j["drives"][0]["motor"][info.key].get<double>() == value(c.parameters.drives[0].motor.*member));
+    CHECK(model_from_json(j).parameters.drives[0].motor.*member == c.parameters.drives[0].motor.*member);
+    ++changed;
+  });
+  CHECK(changed == 5 + 4 + 11);
 }

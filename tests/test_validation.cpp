@@ -188,7 +188,7 @@ TEST_CASE("physical ranges: one table, in the order of its enumeration, each row
     CHECK(std::string(r.meaning).size() > 3);
     if (r.sign == rpr::SignRule::positive || r.sign == rpr::SignRule::non_zero) CHECK(r.lower > 0);
   }
-  CHECK(static_cast<std::size_t>(rpr::RangedQuantity::gearbox_input_speed) + 1 == table.size());
+  CHECK(static_cast<std::size_t>(rpr::RangedQuantity::drive_mass) + 1 == table.size());
 }
 
 TEST_CASE("drives: efficiency and ratings, each bad value named", "[validation]") {

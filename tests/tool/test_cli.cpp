@@ -474,7 +474,8 @@ TEST_CASE("cli: a bad value of every new model key - exit 1 - the field named, l
       {with([](json& j) { j["drives"][2]["gearbox"]["max_input_speed"] = 0; }),
        "drives[2].gearbox.max_input_speed: must be > 0 (got 0)"},
       {with([](json& j) { j["drives"][2]["gearbox"]["torque"] = 1; }),
-       "drives[2].gearbox.torque: unknown key (drives[2].gearbox has rated_torque, peak_torque, max_input_speed)"},
+       "drives[2].gearbox.torque: unknown key (drives[2].gearbox has rated_torque, peak_torque, max_input_speed, "
+       "mass)"},
       {with([](json& j) {
          j["limits"][1]["position"] = {0.8, 0.05};
        }),

@@ -140,7 +140,7 @@ LinkKinematics<Scalar> link_kinematics(const Model<Scalar, N>& model, const Eige
   detail::sin_cos(q(0), s1, c1);
   detail::sin_cos(q(2), s3, c3);
   const JointTrig<Scalar> t(s1, c1, s3, c3);
-  const auto& links = model.parameters().links;
+  const auto& links = model.link_bodies();  // with the drives that ride on them
   const Vector3<Scalar> d2 = detail::unit<Scalar, T::slide_axis>();
   const Vector3<Scalar> u = detail::unit<Scalar, U>();
   const Vector3<Scalar> z = detail::unit<Scalar, kZ>();

@@ -98,6 +98,7 @@ inline std::string to_mjcf(int scheme, const Parametersd& p, const MjcfExportOpt
        (o.constraints ? "/>\n" : ">\n    <flag contact=\"disable\" constraint=\"disable\"/>\n  </option>\n");
   if (o.visuals) s += "  <default>\n    <geom contype=\"0\" conaffinity=\"0\"/>\n  </default>\n";
   s += "  <worldbody>\n";
+  const std::array<RigidBodyd, 3> carried = links_with_drives(p);
   std::string indent = "    ";
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
@@ -118,7 +119,7 @@ inline std::string to_mjcf(int scheme, const Parametersd& p, const MjcfExportOpt
     if (std::isfinite(bounds.effort(i)))
       s += xml_attribute("actuatorfrcrange", xml_number(-bounds.effort(i)) + " " + xml_number(bounds.effort(i)));
     s += "/>\n";
-    RigidBodyd body = transform_body(C[i], p.links[i]);
+    RigidBodyd body = transform_body(C[i], carried[i]);  // the link with the drives that ride on it
     if (i == 2 && o.merge_payload) body = combine_bodies(body, transform_body(C[2], p.payload));
     s += detail::mjcf_inertial(body, in);
     if (o.visuals)

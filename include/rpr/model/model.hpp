@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "rpr/parameters/coefficients.hpp"
+#include "rpr/parameters/drive_mass.hpp"
 #include "rpr/parameters/parameters.hpp"
 #include "rpr/parameters/validation.hpp"
 #include "rpr/schemes/registry.hpp"
@@ -72,8 +73,12 @@ template <typename Scalar_, int SchemeN> class Model {
   /// \brief Link 3 together with the payload, about the pivot (the origin of frame 2), column axes, q3 = 0.
   const ColumnBody<Scalar>& link3_with_payload() const { return body3_; }
 
-  /// \brief Total mass of the links and the payload.
-  Scalar total_mass() const { return p_.links[0].mass + p_.links[1].mass + body3_.mass; }
+  /// \brief The links as the dynamics see them: each with the drives that ride on it (links_with_drives(); docs/model.md,
+  /// "Drive masses"). Without drive masses, the parameters' links.
+  const std::array<RigidBody<Scalar>, 3>& link_bodies() const { return bodies_; }
+
+  /// \brief Total mass of the moving parts: the links with the drives they carry, and the payload.
+  Scalar total_mass() const { return bodies_[0].mass + bodies_[1].mass + body3_.mass; }
 
  private:
   void fold_links12();
@@ -82,6 +87,7 @@ template <typename Scalar_, int SchemeN> class Model {
   void check_joint3_inertia() const;
 
   Parameters<Scalar> p_;
+  std::array<RigidBody<Scalar>, 3> bodies_;
   ColumnBody<Scalar> body1_, body2_, body3_;
   FoldedCoefficients<Scalar> k_;
 };
@@ -113,6 +119,7 @@ decltype(auto) with_model(int scheme, const Parameters<Scalar>& parameters, F&& 
 
 template <typename Scalar, int N> Model<Scalar, N>::Model(const Parameters<Scalar>& parameters) : p_(parameters) {
   validate(p_);
+  bodies_ = links_with_drives(p_);
   fold_links12();
   fold_drives();
   fold_link3();
@@ -145,7 +152,7 @@ template <typename Scalar, int N> void Model<Scalar, N>::set_friction_regularisa
 
 template <typename Scalar, int N> void Model<Scalar, N>::fold_links12() {
   const Vector3<Scalar> origin = Vector3<Scalar>::Zero();
-  const RigidBody<Scalar>&b1 = p_.links[0], &b2 = p_.links[1];
+  const RigidBody<Scalar>&b1 = bodies_[0], &b2 = bodies_[1];
   // Links 1 and 2 about the base origin, which lies on the axis of joint 1.
   body1_ = detail::to_column(b1.mass, b1.com, b1.inertia, SchemeT::template R_C1<Scalar>(),
                              SchemeT::template origin1<Scalar>(l1()), origin);
@@ -168,7 +175,7 @@ template <typename Scalar, int N> void Model<Scalar, N>::fold_link3() {
   const Vector3<Scalar> origin = Vector3<Scalar>::Zero();
   const Matrix3<Scalar> R3 = SchemeT::template R_C3_zero<Scalar>();
   const Vector3<Scalar> o3 = SchemeT::template gripper0<Scalar>(l3());
-  const RigidBody<Scalar>&b3 = p_.links[2], &load = p_.payload;
+  const RigidBody<Scalar>&b3 = bodies_[2], &load = p_.payload;
   const ColumnBody<Scalar> link3 = detail::to_column(b3.mass, b3.com, b3.inertia, R3, o3, origin);
   const ColumnBody<Scalar> payload = detail::to_column(load.mass, load.com, load.inertia, R3, o3, origin);
   body3_.mass = link3.mass + payload.mass;

@@ -29,7 +29,8 @@ struct FieldInfo {
 template <typename F> void for_each_motor_field(F&& f);
 
 /// \brief Calls \p f(info, member) for every field of a GearboxRating, in the documented order.
-/// \param f a callable taking (const FieldInfo&, std::optional<double> GearboxRating::*).
+/// \param f a callable taking (const FieldInfo&, std::optional<double> GearboxRating::*) and
+///        (const FieldInfo&, double GearboxRating::*).
 template <typename F> void for_each_gearbox_field(F&& f);
 
 /// \brief Calls \p f(info, member) for every scalar field of a Drive<Scalar> (its ratings are visited by
@@ -64,6 +65,8 @@ template <typename F> void for_each_motor_field(F&& f) {
   f(FieldInfo{"max_temperature", Q::max_temperature, "largest winding temperature, > `ambient_temperature`"},
     &M::max_temperature);
   f(FieldInfo{"ambient_temperature", Q::ambient_temperature, "T_amb"}, &M::ambient_temperature);
+  f(FieldInfo{"mass", Q::drive_mass, "the motor's mass, a point mass at the drive's `mount` (docs/model.md)"},
+    &M::mass);
 }
 
 template <typename F> void for_each_gearbox_field(F&& f) {
@@ -77,6 +80,7 @@ template <typename F> void for_each_gearbox_field(F&& f) {
     &G::peak_torque);
   f(FieldInfo{"max_input_speed", Q::gearbox_input_speed, "largest input speed, against the peak motor speed"},
     &G::max_input_speed);
+  f(FieldInfo{"mass", Q::drive_mass, "the gearbox's mass, with the motor's at the drive's `mount`"}, &G::mass);
 }
 
 template <typename Scalar, typename F> void for_each_drive_field(F&& f) {

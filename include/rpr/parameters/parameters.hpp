@@ -121,6 +121,8 @@ struct MotorRating {
   std::optional<double> thermal_time_constant;  ///< tau_th of the winding [s]
   std::optional<double> max_temperature;        ///< largest winding temperature [deg C]
   double ambient_temperature = 25;              ///< T_amb [deg C]
+  /// The motor's mass [kg]: a point mass at the drive's mount (Drive::mount), in the dynamics of the link it rides on.
+  double mass = 0;
 
   MotorRating() {}  // user-provided: no positional brace-initialisation (use the with_...() functions)
 
@@ -156,6 +158,8 @@ struct MotorRating {
   MotorRating with_ambient_temperature(double x) const {
     return detail::with_member(*this, &MotorRating::ambient_temperature, x);
   }
+  /// \brief A copy with the mass \p x [kg].
+  MotorRating with_mass(double x) const { return detail::with_member(*this, &MotorRating::mass, x); }
 
   /// \brief Whether any rating is given (the ambient temperature alone is none).
   bool any() const {
@@ -170,6 +174,8 @@ struct GearboxRating {
   std::optional<double> rated_torque;     ///< rated output torque, against the mean cubic torque [N m or N]
   std::optional<double> peak_torque;      ///< peak output torque [N m or N], >= rated_torque
   std::optional<double> max_input_speed;  ///< largest input (motor) speed [rad/s]
+  /// The gearbox's mass [kg]: with the motor's, a point mass at the drive's mount (Drive::mount).
+  double mass = 0;
 
   GearboxRating() {}  // user-provided: no positional brace-initialisation (use the with_...() functions)
 
@@ -183,9 +189,28 @@ struct GearboxRating {
   GearboxRating with_max_input_speed(double x) const {
     return detail::with_member(*this, &GearboxRating::max_input_speed, x);
   }
+  /// \brief A copy with the mass \p x [kg].
+  GearboxRating with_mass(double x) const { return detail::with_member(*this, &GearboxRating::mass, x); }
 
   /// \brief Whether any rating is given.
   bool any() const { return rated_torque || peak_torque || max_input_speed; }
+};
+
+/// \brief Where a drive's motor and gearbox ride: on which link, and where in that link's frame.
+///
+/// The drive is a point mass (the motor's and the gearbox's masses) at \c position in frame \c link (docs/model.md,
+/// "Drive masses"); link 0 is the base, which does not move (the mass enters nothing), links 1-3 the moving links.
+struct DriveMount {
+  int link = 0;                                  ///< 0: the base; 1, 2, 3: link 1, 2, 3
+  Vector3d position{Vector3d::Zero()};           ///< in frame \c link, relative to its origin [m]
+
+  /// \brief On link \p link (0: the base) at \p position in its frame.
+  static DriveMount on_link(int link, const Vector3d& position = Vector3d::Zero()) {
+    DriveMount m;
+    m.link = link;
+    m.position = position;
+    return m;
+  }
 };
 
 /// \brief A drive: motor behind a transmission. Motor angle = gear_ratio * q (gear_ratio in rad/m for the
@@ -200,8 +225,11 @@ template <typename Scalar> struct Drive {
   Scalar viscous{0};        ///< b [N m s / rad], >= 0, motor side
   Scalar coulomb{0};        ///< tau_c [N m], >= 0, motor side
   Scalar efficiency{1};     ///< eta of the transmission, in (0, 1] (docs/tool.md, "Definitions")
-  MotorRating motor{};      ///< the motor's ratings (none by default)
-  GearboxRating gearbox{};  ///< the gearbox's ratings (none by default)
+  MotorRating motor{};      ///< the motor's ratings and mass (none by default)
+  GearboxRating gearbox{};  ///< the gearbox's ratings and mass (none by default)
+  /// Where the drive's mass rides; none: on the link before its joint, at that link's frame origin (drive 1 on the
+  /// base, drive 2 at O1 on link 1, drive 3 at O2 on link 2; default_drive_mount()).
+  std::optional<DriveMount> mount{};
 
   Drive() {}  // user-provided: no positional brace-initialisation (use the with_...() functions)
 
@@ -219,6 +247,14 @@ template <typename Scalar> struct Drive {
   Drive with_motor(const MotorRating& m) const { return detail::with_member(*this, &Drive::motor, m); }
   /// \brief A copy with the gearbox ratings \p g.
   Drive with_gearbox(const GearboxRating& g) const { return detail::with_member(*this, &Drive::gearbox, g); }
+  /// \brief A copy riding on \p m (DriveMount::on_link()).
+  Drive with_mount(const DriveMount& m) const {
+    Drive copy = *this;
+    copy.mount = m;
+    return copy;
+  }
+  /// \brief The drive's mass, motor and gearbox [kg].
+  double mass() const { return motor.mass + gearbox.mass; }
 
   template <typename Other> Drive<Other> cast() const {
     Drive<Other> d;
@@ -229,6 +265,7 @@ template <typename Scalar> struct Drive {
     d.efficiency = Other(efficiency);
     d.motor = motor;
     d.gearbox = gearbox;
+    d.mount = mount;
     return d;
   }
 };

@@ -40,6 +40,7 @@ enum class RangedQuantity {
   ambient_temperature,
   gearbox_torque,
   gearbox_input_speed,
+  drive_mass,
 };
 
 /// \brief The sign a quantity must have before its range is looked at (the message of a sign error says so).
@@ -59,19 +60,19 @@ struct ParameterRange {
 
 /// \brief Every physical range validate() enforces, in the order of RangedQuantity (docs/tool.md, "Physical
 /// ranges"; `rpr check` prints them).
-inline const std::array<ParameterRange, 26>& parameter_ranges();
+inline const std::array<ParameterRange, 27>& parameter_ranges();
 
 /// \brief The row of \p q in parameter_ranges().
 inline const ParameterRange& parameter_range(RangedQuantity q);
 
 // ---- implementation ------------------------------------------------------------------------------------------------
 
-inline const std::array<ParameterRange, 26>& parameter_ranges() {
+inline const std::array<ParameterRange, 27>& parameter_ranges() {
   using Q = RangedQuantity;
   using S = SignRule;
   // Wide enough for every real arm from a desk robot to a gantry, narrow enough that products of these values stay
   // far from overflow and underflow.
-  static const std::array<ParameterRange, 26> table{{
+  static const std::array<ParameterRange, 27> table{{
       {Q::length, "lengths[i]", S::positive, false, 1e-4, 100, "m", "a link length"},
       {Q::centre_of_mass, "links[i].com[k], payload.com[k]", S::any, true, 0, 100, "m", "a centre-of-mass coordinate"},
       {Q::link_mass, "links[i].mass", S::positive, false, 1e-6, 1e4, "kg", "a link's mass"},
@@ -108,6 +109,8 @@ inline const std::array<ParameterRange, 26>& parameter_ranges() {
        1e7, "N m or N", "a gearbox output torque"},
       {Q::gearbox_input_speed, "drives[j].gearbox.max_input_speed", S::positive, false, 1e-3, 1e5, "rad/s",
        "a gearbox input speed"},
+      {Q::drive_mass, "drives[j].motor.mass, drives[j].gearbox.mass", S::non_negative, false, 0, 1e4, "kg",
+       "a motor's or gearbox's mass"},
   }};
   return table;
 }

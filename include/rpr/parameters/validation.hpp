@@ -161,6 +161,12 @@ template <typename Scalar> void validate_drive(const Drive<Scalar>& d, const std
   for_each_drive_field<Scalar>(FieldRangeCheck<Drive<Scalar>>{d, f});
   validate_motor_rating(d.motor, f + ".motor");
   validate_gearbox_rating(d.gearbox, f + ".gearbox");
+  if (d.mount) {
+    if (d.mount->link < 0 || d.mount->link > 3)
+      throw ParameterError(f + ".mount.link", "must be 0 (the base), 1, 2 or 3 (got " +
+                                                  std::to_string(d.mount->link) + ")");
+    require_vector_in_range(d.mount->position, f + ".mount.position", RangedQuantity::centre_of_mass);
+  }
 }
 
 }  // namespace detail

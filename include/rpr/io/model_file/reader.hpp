@@ -96,11 +96,22 @@ inline GearboxRating gearbox(const nlohmann::json& j, const std::string& field) 
 }
 
 inline Drived drive(const nlohmann::json& j, const std::string& field) {
-  check_object(j, field, keys_of([](auto f) { for_each_drive_field<double>(f); }, {"motor", "gearbox"}));
+  check_object(j, field, keys_of([](auto f) { for_each_drive_field<double>(f); }, {"motor", "gearbox", "mount"}));
   Drived d;  // rotor 0, ratio 1, no friction, efficiency 1, no ratings
   for_each_drive_field<double>(FieldReader<Drived>{j, field, d});
   if (j.contains("motor")) d.motor = motor(j["motor"], field + ".motor");
   if (j.contains("gearbox")) d.gearbox = gearbox(j["gearbox"], field + ".gearbox");
+  if (j.contains("mount")) {
+    // {"link": 0-3, "position": [x, y, z]}: where the drive's mass rides.
+    const nlohmann::json& m = j["mount"];
+    const std::string f = field + ".mount";
+    check_object(m, f, {"link", "position"});
+    const nlohmann::json& link = required(m, f, "link");
+    if (!link.is_number_integer() || link.get<long long>() < 0 || link.get<long long>() > 3)
+      fail(f + ".link", "must be the integer 0 (the base), 1, 2 or 3 (got " + describe(link) + ")");
+    d.mount = DriveMount::on_link(static_cast<int>(link.get<long long>()),
+                                  m.contains("position") ? vector3(m["position"], f + ".position") : Vector3d::Zero());
+  }
   return d;
 }
 

@@ -102,16 +102,17 @@ inline nlohmann::ordered_json drive_json(const Drived& d) {
   ordered_json o;
   for_each_drive_field<double>(FieldWriter<Drived>{o, d});
   // A motor without ratings is written only where its ambient temperature is not the default.
-  if (d.motor.any() || d.motor.ambient_temperature != MotorRating().ambient_temperature) {
+  if (d.motor.any() || d.motor.ambient_temperature != MotorRating().ambient_temperature || d.motor.mass != 0) {
     ordered_json r = ordered_json::object();
     for_each_motor_field(FieldWriter<MotorRating>{r, d.motor});
     o["motor"] = r;
   }
-  if (d.gearbox.any()) {
+  if (d.gearbox.any() || d.gearbox.mass != 0) {
     ordered_json r = ordered_json::object();
     for_each_gearbox_field(FieldWriter<GearboxRating>{r, d.gearbox});
     o["gearbox"] = r;
   }
+  if (d.mount) o["mount"] = ordered_json{{"link", d.mount->link}, {"position", vector_json(d.mount->position)}};
   return o;
 }
 

@@ -110,6 +110,7 @@ inline UrdfRobot urdf_robot(int scheme, const Parametersd& p, const UrdfExportOp
   if (options.visuals)
     for (int i = 0; i < 3; ++i) r.materials.push_back({kMaterials[i], geometry.colours[i]});
   r.links.push_back(UrdfLink{"base", {}, {}});
+  const std::array<RigidBodyd, 3> carried = links_with_drives(p);  // the inertials: the links with their drives
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
     const Drived& d = p.drives[i];
@@ -138,7 +139,7 @@ inline UrdfRobot urdf_robot(int scheme, const Parametersd& p, const UrdfExportOp
     j.friction = std::abs(d.gear_ratio) * d.coulomb;
     r.joints.push_back(j);
 
-    UrdfLink link{"link" + n, detail::urdf_inertial(transform_body(C[i], p.links[i])), {}};
+    UrdfLink link{"link" + n, detail::urdf_inertial(transform_body(C[i], carried[i])), {}};
     if (options.visuals)
       for (const LinkShape& s : shapes[i]) link.visuals.push_back(detail::urdf_visual(s, kMaterials[i]));
     r.links.push_back(link);
@@ -246,6 +247,9 @@ template <typename T> struct XmlFieldAttributes {
 inline std::string rpr_drive_element(const UrdfRprDrive& d) {
   std::string s = "    <rpr:drive" + xml_attribute("joint", d.joint);
   for_each_drive_field<double>(XmlFieldAttributes<Drived>{d.drive, s});
+  if (d.drive.mount)
+    s += xml_attribute("mount_link", std::to_string(d.drive.mount->link)) +
+         xml_attribute("mount_xyz", xml_vector(d.drive.mount->position));
   std::string motor, gearbox;
   for_each_motor_field(XmlFieldAttributes<MotorRating>{d.drive.motor, motor});
   for_each_gearbox_field(XmlFieldAttributes<GearboxRating>{d.drive.gearbox, gearbox});

@@ -653,6 +653,18 @@ inline void import_drives_and_limits(const UrdfRobot& robot, const UrdfJoint* co
   check_rpr_joints(robot, joint);
 }
 
+/// A URDF's inertials hold the links with the drives that ride on them (to_urdf() writes links_with_drives()); the
+/// drives that \<rpr:drive\> gives with a mass come off again, so that the model's links are the bare links.
+inline void take_off_drive_masses(const UrdfJoint* const (&joint)[3], UrdfImport& out) {
+  Parametersd& p = out.parameters;
+  try {
+    p.links = links_without_drives(p.links, p);
+  } catch (const ParameterError& e) {
+    const int i = e.field()[6] - '0';  // "links[i].mass"
+    throw UrdfError(quoted("link", joint[i]->child), std::string("its inertial mass, less the <rpr:drive> masses: ") + e.what());
+  }
+}
+
 /// The physics, as Model validates it, with the field turned into the URDF element it came from.
 inline void validate_import(const UrdfImport& out, const UrdfJoint* const (&joint)[3]) {
   const Parametersd& p = out.parameters;
@@ -689,6 +701,7 @@ inline UrdfImport from_urdf(const UrdfRobot& robot, const UrdfImportOptions& opt
   detail::import_lengths(robot, match, g, options, out);
   detail::import_bodies(robot, t, joint, out);
   detail::import_drives_and_limits(robot, joint, out);
+  detail::take_off_drive_masses(joint, out);
   detail::validate_import(out, joint);
   return out;
 }
