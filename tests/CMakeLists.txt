@@ -46,6 +46,12 @@ add_executable(rpr_planning_tests test_main.cpp test_planning_path.cpp test_plan
 target_link_libraries(rpr_planning_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2)
 catch_discover_tests(rpr_planning_tests)
 
+# Part catalogs and the selection of drives from them.
+add_executable(rpr_selection_tests test_main.cpp test_catalog.cpp)
+target_link_libraries(rpr_selection_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2)
+target_compile_definitions(rpr_selection_tests PRIVATE RPR_CATALOG_DIR="${PROJECT_SOURCE_DIR}/examples/catalogs")
+catch_discover_tests(rpr_selection_tests)
+
 # The simulation layer on CVODE: its own executable (it counts operator new), only with SUNDIALS. (The fixed-step
 # simulator of rpr::rpr is tested in rpr_tests as well, without SUNDIALS.)
 if(TARGET rpr::simulation)

@@ -45,5 +45,7 @@
 #include "rpr/simulation/fixed_step_simulator.hpp"
 #include "rpr/simulation/options.hpp"
 #include "rpr/simulation/result.hpp"
+#include "rpr/sizing/catalog.hpp"
+#include "rpr/sizing/catalog_csv.hpp"
 #include "rpr/sizing/drive_checks.hpp"
 #include "rpr/sizing/holding.hpp"
