@@ -3,7 +3,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
-add_executable(rpr_tool main.cpp cmd_loads.cpp cmd_trajectory.cpp cmd_check.cpp cmd_export.cpp)
+add_executable(rpr_tool main.cpp cmd_loads.cpp cmd_select.cpp cmd_trajectory.cpp cmd_check.cpp cmd_export.cpp)
 set_target_properties(rpr_tool PROPERTIES OUTPUT_NAME rpr RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(rpr_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rpr_tool PRIVATE rpr::model_file rpr_project_flags CLI11::CLI11)

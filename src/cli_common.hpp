@@ -120,6 +120,7 @@ using Action = std::function<int()>;
 
 // The subcommands (one source file each). Each adds itself to \p app and sets \p action when it is chosen.
 void add_loads_command(CLI::App& app, Action& action);
+void add_select_command(CLI::App& app, Action& action);
 void add_trajectory_command(CLI::App& app, Action& action);
 void add_check_command(CLI::App& app, Action& action);
 void add_export_command(CLI::App& app, Action& action);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   rpr_tool::Action action;
   rpr_tool::add_loads_command(app, action);
+  rpr_tool::add_select_command(app, action);
   rpr_tool::add_trajectory_command(app, action);
 #ifdef RPR_TOOL_HAS_SIMULATE
   rpr_tool::add_simulate_command(app, action);

@@ -47,7 +47,7 @@ target_link_libraries(rpr_planning_tests PRIVATE rpr::rpr rpr_project_flags Catc
 catch_discover_tests(rpr_planning_tests)
 
 # Part catalogs and the selection of drives from them.
-add_executable(rpr_selection_tests test_main.cpp test_catalog.cpp)
+add_executable(rpr_selection_tests test_main.cpp test_catalog.cpp test_selection.cpp)
 target_link_libraries(rpr_selection_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2)
 target_compile_definitions(rpr_selection_tests PRIVATE RPR_CATALOG_DIR="${PROJECT_SOURCE_DIR}/examples/catalogs")
 catch_discover_tests(rpr_selection_tests)

@@ -49,3 +49,4 @@
 #include "rpr/sizing/catalog_csv.hpp"
 #include "rpr/sizing/drive_checks.hpp"
 #include "rpr/sizing/holding.hpp"
+#include "rpr/sizing/selection.hpp"
