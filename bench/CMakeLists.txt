@@ -1,6 +1,6 @@
 # rpr_bench: Google Benchmark executable (docs/benchmarks.md). Not a test: ctest does not run it.
 # -DRPR_NATIVE=ON compiles it with -march=native (rpr_native_flags).
-add_executable(rpr_bench rpr_bench.cpp batch_bench.cpp planning_bench.cpp)
+add_executable(rpr_bench rpr_bench.cpp batch_bench.cpp planning_bench.cpp selection_bench.cpp)
 target_link_libraries(rpr_bench PRIVATE rpr::rpr rpr_project_flags rpr_native_flags benchmark::benchmark)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _rpr_build_type)
 set(_rpr_bench_flags "${CMAKE_BUILD_TYPE}: ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_rpr_build_type}}")

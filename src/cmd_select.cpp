@@ -91,17 +91,18 @@ int run(const SelectOptions& o) {
   });
   for (const std::string& s : r.left_out) std::printf("left out: %s\n", s.c_str());
   if (!r.feasible()) {
-    std::fprintf(stderr, "rpr select: no design fits every motion\n");
+    std::printf("no design fits every motion:\n");
     for (int j = 0; j < 3; ++j) {
       const rpr::JointExclusions& e = r.joints[static_cast<std::size_t>(j)];
       std::string most;
       std::size_t count = 0;
       for (const auto& [check, n] : e.by_check)
         if (n > count) most = check, count = n;
-      std::fprintf(stderr, "  joint %d: %zu candidate pairs, %zu checked, %zu never fit%s\n", j + 1, e.pairs,
+      std::printf("  joint %d: %zu candidate pairs, %zu checked, %zu never fit%s\n", j + 1, e.pairs,
                    e.checked, e.never_fit,
                    count > 0 ? (" (most excluded by " + most + ": " + std::to_string(count) + ")").c_str() : "");
     }
+    std::fprintf(stderr, "rpr select: no design fits every motion (nothing written)\n");
     return kExitDoesNotFit;
   }
   // Outputs: the model with the best design, and the summary; both whole or not at all.

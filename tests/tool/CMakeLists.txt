@@ -15,11 +15,12 @@ target_compile_definitions(rpr_tool_tests PRIVATE
 catch_discover_tests(rpr_tool_tests TEST_PREFIX "tool: ")
 
 # End-to-end: runs the built rpr program (its path compiled in) in scratch directories under work/.
-add_executable(rpr_tool_cli_tests ../test_main.cpp test_cli.cpp)
+add_executable(rpr_tool_cli_tests ../test_main.cpp test_cli.cpp test_cli_select.cpp)
 target_include_directories(rpr_tool_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rpr_tool_cli_tests PRIVATE rpr::model_file rpr_project_flags Catch2::Catch2)
 target_compile_definitions(rpr_tool_cli_tests PRIVATE
   RPR_TOOL_EXE="$<TARGET_FILE:rpr_tool>"
+  RPR_CATALOG_DIR="${PROJECT_SOURCE_DIR}/examples/catalogs"
   RPR_TOOL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data/tool"
   RPR_TOOL_TEST_WORK_DIR="${RPR_TOOL_TEST_WORK_DIR}")
 if(RPR_TOOL_HAS_SIMULATE)

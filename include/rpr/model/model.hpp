@@ -102,6 +102,19 @@ template <typename Scalar_, int SchemeN> class Model {
 template <typename Scalar, typename F>
 decltype(auto) with_model(int scheme, const Parameters<Scalar>& parameters, F&& f);
 
+namespace detail {
+
+/// \brief Drive \p j's joint-side terms into \p k: the reflected rotor I_rho n^2, the viscous friction n^2 b and the
+/// Coulomb friction |n| tau_c (docs/model.md, "Drives, friction, inverse and forward dynamics").
+template <typename Scalar> void fold_drive(const Drive<Scalar>& d, FoldedCoefficients<Scalar>& k, int j) {
+  using std::abs;
+  k.rotor(j) = d.rotor_inertia * d.gear_ratio * d.gear_ratio;
+  k.viscous(j) = d.viscous * d.gear_ratio * d.gear_ratio;
+  k.coulomb(j) = d.coulomb * abs(d.gear_ratio);
+}
+
+}  // namespace detail
+
 template <int N> using Modeld = Model<double, N>;
 template <int N> using Modelf = Model<float, N>;
 using Model1d = Model<double, 1>;
@@ -161,13 +174,7 @@ template <typename Scalar, int N> void Model<Scalar, N>::fold_links12() {
 }
 
 template <typename Scalar, int N> void Model<Scalar, N>::fold_drives() {
-  using std::abs;
-  for (int j = 0; j < 3; ++j) {
-    const Drive<Scalar>& d = p_.drives[j];
-    k_.rotor(j) = d.rotor_inertia * d.gear_ratio * d.gear_ratio;
-    k_.viscous(j) = d.viscous * d.gear_ratio * d.gear_ratio;
-    k_.coulomb(j) = d.coulomb * abs(d.gear_ratio);
-  }
+  for (int j = 0; j < 3; ++j) detail::fold_drive(p_.drives[j], k_, j);
 }
 
 /// Everything that depends on link 3 or the payload, and the coefficient set (cheap: a few dozen flops).

@@ -161,6 +161,76 @@ inline double thermal_step(double theta0, double p0, double p1, double h, double
 /// \p p1 gives a non-finite result.
 inline double thermal_peak(double theta0, double theta1, double p0, double p1, double h, double r_th, double tau_th);
 
+namespace detail {
+
+/// \brief The figures and checks of one drive, a sample at a time: the body of DriveCheckAccumulator for one drive,
+/// and of the drive selection's per-joint check (rpr/sizing/selection.hpp), which feeds it one joint's loads.
+class SingleDriveAccumulator {
+ public:
+  /// \brief What goes wrong with a sample (the caller names the sample).
+  enum class Overflow { none, motor_torque, loads };
+
+  /// \brief Takes the drive's ratio, efficiency, rotor and ratings.
+  void configure(const rpr::Drive<double>& p) {
+    n_ = p.gear_ratio;
+    eta_ = p.efficiency;
+    reflected_rotor_ = p.rotor_inertia * p.gear_ratio * p.gear_ratio;
+    const MotorRating& m = p.motor;
+    has_current_ = m.torque_constant.has_value();
+    if (has_current_) kt_ = *m.torque_constant;
+    has_copper_ = has_current_ && m.resistance.has_value();
+    has_heat_ = has_copper_ && m.thermal_resistance && m.thermal_time_constant;
+    if (m.resistance) r_ = *m.resistance;
+    if (has_heat_) {
+      r_th_ = *m.thermal_resistance;
+      tau_th_ = *m.thermal_time_constant;
+    }
+  }
+  bool has_heat() const { return has_heat_; }
+  /// \brief n^2 I_rho: whether the inertia ratio needs M(q).
+  double reflected_rotor() const { return reflected_rotor_; }
+
+  /// \brief One sample of the joint: \p motor_side is the rotor's n^2 I_rho qdd with the friction F(qd), \p tau the
+  /// joint-side force; \p m_jj the mass matrix's diagonal entry (read only where the rotor has inertia, pass 1).
+  /// \param h the interval since the previous sample (0 for the first).
+  Overflow add(double t, double h, bool first, int pass, double q, double qd, double qdd, double tau,
+               double motor_side, double m_jj);
+
+  /// \brief The end of pass 1 over a cycle of \p duration: the integral figures.
+  void finish_cycle(double duration);
+  /// \brief After pass 1: the rise over the cycle from 0 gives the start temperature of the steady cycle.
+  void start_steady_cycle(double duration) {
+    if (has_heat_) theta_start_ = theta_ / -std::expm1(-duration / tau_th_);
+  }
+  /// \brief After pass 2: the winding temperatures, from the ambient temperature \p ambient.
+  void finish_heat(double ambient) {
+    if (!has_heat_) return;
+    f_.peak_winding_temperature = ambient + theta_peak_;
+    f_.start_winding_temperature = ambient + theta_start_;
+  }
+  const DriveFigures& figures() const { return f_; }
+  /// \brief The integral of M_D^2 dt so far (pass 1): it only grows, so it bounds the RMS torque from below early.
+  double torque_square_integral() const { return int_m2_; }
+
+  /// \brief The checks of the drive's ratings \p p and the joint's limits \p lim against the figures, in the order of
+  /// DriveCheckKind; a margin that overflows throws Error naming drive \p j + 1.
+  DriveReport report(const rpr::Drive<double>& p, const JointLimit& lim, int j) const;
+
+ private:
+  double n_ = 1, eta_ = 1, reflected_rotor_ = 0;
+  bool has_current_ = false, has_copper_ = false, has_heat_ = false;
+  double kt_ = 1, r_ = 0, r_th_ = 0, tau_th_ = 1;
+  // the previous sample
+  double m2_ = 0, cubic_ = 0, cubic_time_ = 0, speed_abs_ = 0, copper_ = 0, regen_ = 0;
+  // integrals
+  double int_m2_ = 0, int_cubic_ = 0, int_cubic_time_ = 0, int_speed_abs_ = 0, int_copper_ = 0, int_regen_ = 0;
+  // thermal: pass 1, the rise over the cycle from 0; pass 2, the rise and its peak
+  double theta_ = 0, theta_start_ = 0, theta_peak_ = 0;
+  DriveFigures f_;
+};
+
+}  // namespace detail
+
 /// \brief The drive checks of a cycle, fed one sample at a time, in constant memory.
 ///
 /// Use:
@@ -222,20 +292,6 @@ template <int N> class DriveCheckAccumulator {
   DriveCheckReport report() const;
 
  private:
-  /// Per drive: the ratings and everything accumulated.
-  struct Drive {
-    double n = 1, eta = 1, reflected_rotor = 0;
-    bool has_current = false, has_copper = false, has_heat = false;
-    double kt = 1, r = 0, r_th = 0, tau_th = 1;
-    // the previous sample
-    double m2 = 0, cubic = 0, cubic_time = 0, speed_abs = 0, copper = 0, regen = 0;
-    // integrals
-    double int_m2 = 0, int_cubic = 0, int_cubic_time = 0, int_speed_abs = 0, int_copper = 0, int_regen = 0;
-    // thermal: pass 1, the rise over the cycle from 0; pass 2, the rise and its peak
-    double theta = 0, theta_start = 0, theta_peak = 0;
-    DriveFigures f;
-  };
-
   void add_sample(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd, const Vector3d& tau,
                   bool first);
   void finish_cycle();
@@ -248,7 +304,7 @@ template <int N> class DriveCheckAccumulator {
   std::size_t count_ = 0, first_pass_count_ = 0;
   double t_first_ = 0, t_prev_ = 0, first_pass_t_last_ = 0;
   Vector3d q_last_{Vector3d::Zero()};
-  std::array<Drive, 3> d_{};
+  std::array<detail::SingleDriveAccumulator, 3> d_{};
 };
 
 /// \brief The drive checks of the cycle formed by \p samples (and options.dwell): DriveCheckAccumulator over them.
@@ -356,29 +412,145 @@ inline double thermal_peak(double theta0, double theta1, double p0, double p1, d
   return peak;
 }
 
+namespace detail {
+
+inline SingleDriveAccumulator::Overflow SingleDriveAccumulator::add(double t, double h, bool first, int pass, double q,
+                                                                    double qd, double qdd, double tau,
+                                                                    double motor_side, double m_jj) {
+  // The rotor's inertia and the friction act on the motor side; only the rest passes through the gear.
+  const double through_gear = tau - motor_side;
+  const double m = motor_side / n_ + gear_input_torque(through_gear, qd, n_, eta_);
+  const double speed = n_ * qd;
+  const double power = m * speed;
+  if (!std::isfinite(m) || !std::isfinite(power)) return Overflow::motor_torque;
+  const double current = m / kt_;
+  const double copper = r_ * current * current;
+  const double a = std::abs(through_gear);
+  const double cubic_time = a * a * a;
+  const double speed_abs = std::abs(qd);
+  const double cubic = speed_abs * cubic_time;
+  if (!std::isfinite(m * m) || !std::isfinite(copper) || !std::isfinite(cubic_time) || !std::isfinite(cubic))
+    return Overflow::loads;
+  if (pass == 2) {
+    // Only the winding temperature, from the start temperature of the steady cycle.
+    if (has_heat_) {
+      if (first) {
+        theta_ = theta_start_;
+        theta_peak_ = theta_;
+      } else {
+        const double theta1 = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
+        theta_peak_ = std::max(theta_peak_, thermal_peak(theta_, theta1, copper_, copper, h, r_th_, tau_th_));
+        theta_ = theta1;
+      }
+    }
+    copper_ = copper;
+    return Overflow::none;
+  }
+  const double m2 = m * m;
+  const double regen = std::max(0.0, -power);
+  if (first) {
+    f_.peak_torque_time = f_.peak_power_time = t;
+    f_.min_position = f_.max_position = q;
+  } else {
+    const double half = 0.5 * h;
+    int_m2_ += half * (m2_ + m2);
+    int_cubic_ += half * (cubic_ + cubic);
+    int_cubic_time_ += half * (cubic_time_ + cubic_time);
+    int_speed_abs_ += half * (speed_abs_ + speed_abs);
+    int_copper_ += half * (copper_ + copper);
+    int_regen_ += half * (regen_ + regen);
+    if (has_heat_) theta_ = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
+  }
+  m2_ = m2;
+  cubic_ = cubic;
+  cubic_time_ = cubic_time;
+  speed_abs_ = speed_abs;
+  copper_ = copper;
+  regen_ = regen;
+  if (std::abs(m) > f_.peak_torque) {
+    f_.peak_torque = std::abs(m);
+    f_.peak_torque_time = t;
+  }
+  f_.peak_speed = std::max(f_.peak_speed, std::abs(speed));
+  if (std::abs(power) > f_.peak_power) {
+    f_.peak_power = std::abs(power);
+    f_.peak_power_time = t;
+  }
+  f_.peak_joint_torque = std::max(f_.peak_joint_torque, std::abs(tau));
+  f_.peak_gear_torque = std::max(f_.peak_gear_torque, a);
+  f_.min_position = std::min(f_.min_position, q);
+  f_.max_position = std::max(f_.max_position, q);
+  f_.peak_velocity = std::max(f_.peak_velocity, speed_abs);
+  f_.peak_acceleration = std::max(f_.peak_acceleration, std::abs(qdd));
+  if (has_copper_) {
+    const double v = std::abs(r_ * current + kt_ * speed);
+    f_.peak_voltage = std::max(f_.peak_voltage.value_or(0.0), v);
+  }
+  if (reflected_rotor_ > 0)
+    f_.inertia_ratio = std::max(f_.inertia_ratio.value_or(-std::numeric_limits<double>::infinity()),
+                               (m_jj - reflected_rotor_) / reflected_rotor_);
+  return Overflow::none;
+}
+
+inline void SingleDriveAccumulator::finish_cycle(double duration) {
+  f_.rms_torque = std::sqrt(int_m2_ / duration);
+  f_.regenerated_energy = int_regen_;
+  f_.mean_cubic_gear_torque =
+      int_speed_abs_ > 0 ? std::cbrt(int_cubic_ / int_speed_abs_) : std::cbrt(int_cubic_time_ / duration);
+  if (has_current_) {
+    f_.rms_current = f_.rms_torque / kt_;
+    f_.peak_current = f_.peak_torque / kt_;
+    if (has_copper_) f_.copper_loss_energy = int_copper_;
+  }
+}
+
+inline DriveReport SingleDriveAccumulator::report(const rpr::Drive<double>& p, const JointLimit& lim, int j) const {
+  DriveReport out;
+  const DriveFigures& f = f_;
+  out.figures = f;
+  auto check = [&](DriveCheckKind kind, double value, double limit, std::optional<double> time) {
+    const double margin = (limit - value) / limit;
+    if (!std::isfinite(margin))
+      throw Error("drive checks: drive " + std::to_string(j + 1) + " " + check_name(kind) + ": the value " +
+                  detail::format_number(value) + " against the limit " + detail::format_number(limit) +
+                  " overflows the margin");
+    out.checks.push_back(DriveCheck{kind, value, limit, margin, value <= limit, time});
+  };
+  const MotorRating& m = p.motor;
+  const GearboxRating& g = p.gearbox;
+  if (m.peak_torque) check(DriveCheckKind::peak_torque, f.peak_torque, *m.peak_torque, f.peak_torque_time);
+  if (m.rated_torque) check(DriveCheckKind::rms_torque, f.rms_torque, *m.rated_torque, std::nullopt);
+  if (m.max_speed) check(DriveCheckKind::max_speed, f.peak_speed, *m.max_speed, std::nullopt);
+  if (m.supply_voltage && f.peak_voltage)
+    check(DriveCheckKind::voltage, *f.peak_voltage, *m.supply_voltage, std::nullopt);
+  if (m.max_temperature && f.peak_winding_temperature)
+    check(DriveCheckKind::winding_temperature, *f.peak_winding_temperature, *m.max_temperature, std::nullopt);
+  if (g.peak_torque) check(DriveCheckKind::gearbox_peak_torque, f.peak_gear_torque, *g.peak_torque, std::nullopt);
+  if (g.rated_torque)
+    check(DriveCheckKind::gearbox_rated_torque, f.mean_cubic_gear_torque, *g.rated_torque, std::nullopt);
+  if (g.max_input_speed) check(DriveCheckKind::gearbox_input_speed, f.peak_speed, *g.max_input_speed, std::nullopt);
+  if (lim.has_position_range()) {
+    const double middle = 0.5 * (lim.lower + lim.upper), half = 0.5 * (lim.upper - lim.lower);
+    check(DriveCheckKind::position, std::max(f.max_position - middle, middle - f.min_position), half, std::nullopt);
+  }
+  if (std::isfinite(lim.velocity)) check(DriveCheckKind::velocity, f.peak_velocity, lim.velocity, std::nullopt);
+  if (std::isfinite(lim.acceleration))
+    check(DriveCheckKind::acceleration, f.peak_acceleration, lim.acceleration, std::nullopt);
+  return out;
+}
+
+}  // namespace detail
+
 template <int N>
 DriveCheckAccumulator<N>::DriveCheckAccumulator(const Model<double, N>& model, const DriveCheckOptions& options)
     : model_(model), options_(options) {
   if (!std::isfinite(options.dwell) || options.dwell < 0)
     throw ParameterError("dwell", "must be a finite number >= 0 (got " + detail::format_number(options.dwell) + ")");
   for (int j = 0; j < 3; ++j) {
-    const rpr::Drive<double>& p = model.parameters().drives[static_cast<std::size_t>(j)];
-    Drive& d = d_[static_cast<std::size_t>(j)];
-    d.n = p.gear_ratio;
-    d.eta = p.efficiency;
-    d.reflected_rotor = p.rotor_inertia * p.gear_ratio * p.gear_ratio;
-    needs_mass_matrix_ = needs_mass_matrix_ || d.reflected_rotor > 0;
-    const MotorRating& m = p.motor;
-    d.has_current = m.torque_constant.has_value();
-    if (d.has_current) d.kt = *m.torque_constant;
-    d.has_copper = d.has_current && m.resistance.has_value();
-    d.has_heat = d.has_copper && m.thermal_resistance && m.thermal_time_constant;
-    if (m.resistance) d.r = *m.resistance;
-    if (d.has_heat) {
-      d.r_th = *m.thermal_resistance;
-      d.tau_th = *m.thermal_time_constant;
-    }
-    needs_heat_ = needs_heat_ || d.has_heat;
+    detail::SingleDriveAccumulator& d = d_[static_cast<std::size_t>(j)];
+    d.configure(model.parameters().drives[static_cast<std::size_t>(j)]);
+    needs_mass_matrix_ = needs_mass_matrix_ || d.reflected_rotor() > 0;
+    needs_heat_ = needs_heat_ || d.has_heat();
   }
 }
 
@@ -429,83 +601,15 @@ void DriveCheckAccumulator<N>::add_sample(double t, const Vector3d& q, const Vec
   // The rotor's inertia and the friction act on the motor side; only the rest passes through the gear.
   const Vector3d motor_side =
       model_.coefficients().rotor.cwiseProduct(qdd) + friction_torque(model_, qd, options_.friction);
-  const Vector3d through_gear = tau - motor_side;
   for (int j = 0; j < 3; ++j) {
-    Drive& d = d_[static_cast<std::size_t>(j)];
-    DriveFigures& f = d.f;
-    const double m = motor_side(j) / d.n + gear_input_torque(through_gear(j), qd(j), d.n, d.eta);
-    const double speed = d.n * qd(j);
-    const double power = m * speed;
-    if (!std::isfinite(m) || !std::isfinite(power))
+    const detail::SingleDriveAccumulator::Overflow o = d_[static_cast<std::size_t>(j)].add(
+        t, h, first, pass_, q(j), qd(j), qdd(j), tau(j), motor_side(j), M(j, j));
+    if (o == detail::SingleDriveAccumulator::Overflow::motor_torque)
       fail(t, "the motor torque or power of drive " + std::to_string(j + 1) + " overflow (tau[" + std::to_string(j) +
                   "] = " + detail::format_number(tau(j)) + ")");
-    const double current = m / d.kt;
-    const double copper = d.r * current * current;
-    const double a = std::abs(through_gear(j));
-    const double cubic_time = a * a * a;
-    const double speed_abs = std::abs(qd(j));
-    const double cubic = speed_abs * cubic_time;
-    if (!std::isfinite(m * m) || !std::isfinite(copper) || !std::isfinite(cubic_time) || !std::isfinite(cubic))
+    if (o == detail::SingleDriveAccumulator::Overflow::loads)
       fail(t, "the loads of drive " + std::to_string(j + 1) + " overflow (tau[" + std::to_string(j) +
                   "] = " + detail::format_number(tau(j)) + ")");
-    if (pass_ == 2) {
-      // Only the winding temperature, from the start temperature of the steady cycle.
-      if (d.has_heat) {
-        if (first) {
-          d.theta = d.theta_start;
-          d.theta_peak = d.theta;
-        } else {
-          const double theta1 = thermal_step(d.theta, d.copper, copper, h, d.r_th, d.tau_th);
-          d.theta_peak = std::max(d.theta_peak, thermal_peak(d.theta, theta1, d.copper, copper, h, d.r_th, d.tau_th));
-          d.theta = theta1;
-        }
-      }
-      d.copper = copper;
-      continue;
-    }
-    const double m2 = m * m;
-    const double regen = std::max(0.0, -power);
-    if (first) {
-      f.peak_torque_time = f.peak_power_time = t;
-      f.min_position = f.max_position = q(j);
-    } else {
-      const double half = 0.5 * h;
-      d.int_m2 += half * (d.m2 + m2);
-      d.int_cubic += half * (d.cubic + cubic);
-      d.int_cubic_time += half * (d.cubic_time + cubic_time);
-      d.int_speed_abs += half * (d.speed_abs + speed_abs);
-      d.int_copper += half * (d.copper + copper);
-      d.int_regen += half * (d.regen + regen);
-      if (d.has_heat) d.theta = thermal_step(d.theta, d.copper, copper, h, d.r_th, d.tau_th);
-    }
-    d.m2 = m2;
-    d.cubic = cubic;
-    d.cubic_time = cubic_time;
-    d.speed_abs = speed_abs;
-    d.copper = copper;
-    d.regen = regen;
-    if (std::abs(m) > f.peak_torque) {
-      f.peak_torque = std::abs(m);
-      f.peak_torque_time = t;
-    }
-    f.peak_speed = std::max(f.peak_speed, std::abs(speed));
-    if (std::abs(power) > f.peak_power) {
-      f.peak_power = std::abs(power);
-      f.peak_power_time = t;
-    }
-    f.peak_joint_torque = std::max(f.peak_joint_torque, std::abs(tau(j)));
-    f.peak_gear_torque = std::max(f.peak_gear_torque, a);
-    f.min_position = std::min(f.min_position, q(j));
-    f.max_position = std::max(f.max_position, q(j));
-    f.peak_velocity = std::max(f.peak_velocity, speed_abs);
-    f.peak_acceleration = std::max(f.peak_acceleration, std::abs(qdd(j)));
-    if (d.has_copper) {
-      const double v = std::abs(d.r * current + d.kt * speed);
-      f.peak_voltage = std::max(f.peak_voltage.value_or(0.0), v);
-    }
-    if (d.reflected_rotor > 0)
-      f.inertia_ratio = std::max(f.inertia_ratio.value_or(-std::numeric_limits<double>::infinity()),
-                                 (M(j, j) - d.reflected_rotor) / d.reflected_rotor);
   }
   if (first) t_first_ = t;
   t_prev_ = t;
@@ -536,42 +640,24 @@ template <int N> bool DriveCheckAccumulator<N>::next_pass() {
     first_pass_count_ = counted;
     first_pass_t_last_ = t_last;
     finish_cycle();
-    for (Drive& d : d_)
-      if (d.has_heat) d.theta_start = d.theta / -std::expm1(-duration / d.tau_th);
+    for (detail::SingleDriveAccumulator& d : d_) d.start_steady_cycle(duration);
     if (needs_heat_) {
       pass_ = 2;
       count_ = 0;
       return true;
     }
   }
-  if (pass_ == 2) {
-    for (int j = 0; j < 3; ++j) {
-      Drive& d = d_[static_cast<std::size_t>(j)];
-      if (!d.has_heat) continue;
-      const MotorRating& m = model_.parameters().drives[static_cast<std::size_t>(j)].motor;
-      d.f.peak_winding_temperature = m.ambient_temperature + d.theta_peak;
-      d.f.start_winding_temperature = m.ambient_temperature + d.theta_start;
-    }
-  }
+  if (pass_ == 2)
+    for (int j = 0; j < 3; ++j)
+      d_[static_cast<std::size_t>(j)].finish_heat(
+          model_.parameters().drives[static_cast<std::size_t>(j)].motor.ambient_temperature);
   count_ = counted;
   done_ = true;
   return false;
 }
 
 template <int N> void DriveCheckAccumulator<N>::finish_cycle() {
-  const double duration = t_prev_ - t_first_;
-  for (Drive& d : d_) {
-    DriveFigures& f = d.f;
-    f.rms_torque = std::sqrt(d.int_m2 / duration);
-    f.regenerated_energy = d.int_regen;
-    f.mean_cubic_gear_torque =
-        d.int_speed_abs > 0 ? std::cbrt(d.int_cubic / d.int_speed_abs) : std::cbrt(d.int_cubic_time / duration);
-    if (d.has_current) {
-      f.rms_current = f.rms_torque / d.kt;
-      f.peak_current = f.peak_torque / d.kt;
-      if (d.has_copper) f.copper_loss_energy = d.int_copper;
-    }
-  }
+  for (detail::SingleDriveAccumulator& d : d_) d.finish_cycle(t_prev_ - t_first_);
 }
 
 template <int N> DriveCheckReport DriveCheckAccumulator<N>::report() const {
@@ -581,40 +667,7 @@ template <int N> DriveCheckReport DriveCheckAccumulator<N>::report() const {
   r.duration = (first_pass_t_last_ - t_first_) + options_.dwell;
   for (int j = 0; j < 3; ++j) {
     const std::size_t jj = static_cast<std::size_t>(j);
-    const Drive& d = d_[jj];
-    const rpr::Drive<double>& p = model_.parameters().drives[jj];
-    const JointLimit& lim = model_.parameters().limits[jj];
-    const DriveFigures& f = d.f;
-    DriveReport& out = r.drives[jj];
-    out.figures = f;
-    auto check = [&](DriveCheckKind kind, double value, double limit, std::optional<double> time) {
-      const double margin = (limit - value) / limit;
-      if (!std::isfinite(margin))
-        throw Error("drive checks: drive " + std::to_string(j + 1) + " " + check_name(kind) + ": the value " +
-                    detail::format_number(value) + " against the limit " + detail::format_number(limit) +
-                    " overflows the margin");
-      out.checks.push_back(DriveCheck{kind, value, limit, margin, value <= limit, time});
-    };
-    const MotorRating& m = p.motor;
-    const GearboxRating& g = p.gearbox;
-    if (m.peak_torque) check(DriveCheckKind::peak_torque, f.peak_torque, *m.peak_torque, f.peak_torque_time);
-    if (m.rated_torque) check(DriveCheckKind::rms_torque, f.rms_torque, *m.rated_torque, std::nullopt);
-    if (m.max_speed) check(DriveCheckKind::max_speed, f.peak_speed, *m.max_speed, std::nullopt);
-    if (m.supply_voltage && f.peak_voltage)
-      check(DriveCheckKind::voltage, *f.peak_voltage, *m.supply_voltage, std::nullopt);
-    if (m.max_temperature && f.peak_winding_temperature)
-      check(DriveCheckKind::winding_temperature, *f.peak_winding_temperature, *m.max_temperature, std::nullopt);
-    if (g.peak_torque) check(DriveCheckKind::gearbox_peak_torque, f.peak_gear_torque, *g.peak_torque, std::nullopt);
-    if (g.rated_torque)
-      check(DriveCheckKind::gearbox_rated_torque, f.mean_cubic_gear_torque, *g.rated_torque, std::nullopt);
-    if (g.max_input_speed) check(DriveCheckKind::gearbox_input_speed, f.peak_speed, *g.max_input_speed, std::nullopt);
-    if (lim.has_position_range()) {
-      const double middle = 0.5 * (lim.lower + lim.upper), half = 0.5 * (lim.upper - lim.lower);
-      check(DriveCheckKind::position, std::max(f.max_position - middle, middle - f.min_position), half, std::nullopt);
-    }
-    if (std::isfinite(lim.velocity)) check(DriveCheckKind::velocity, f.peak_velocity, lim.velocity, std::nullopt);
-    if (std::isfinite(lim.acceleration))
-      check(DriveCheckKind::acceleration, f.peak_acceleration, lim.acceleration, std::nullopt);
+    r.drives[jj] = d_[jj].report(model_.parameters().drives[jj], model_.parameters().limits[jj], j);
   }
   return r;
 }

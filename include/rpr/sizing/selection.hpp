@@ -29,6 +29,7 @@
 
 #include "rpr/core/errors.hpp"
 #include "rpr/model/model.hpp"
+#include "rpr/algorithm/friction.hpp"
 #include "rpr/sizing/catalog.hpp"
 #include "rpr/sizing/drive_checks.hpp"
 
@@ -143,6 +144,18 @@ template <int N, typename Motion> class DriveSelector {
     for (int j = 0; j < 3; ++j) {
       for (int k = 0; k < 3; ++k) loads_[j][k] = drive_mount(base_, k).link >= j + 1;
     }
+    DriveCheckOptions o;
+    o.dwell = options_.dwell;
+    for (std::size_t t = 0; t < motions_.size(); ++t) {
+      try {
+        check_drives(model, motions_[t], o);  // a motion the drive checks refuse is refused here, once
+      } catch (const Error& e) {
+        throw Error("motion " + std::to_string(t + 1) + ": " + e.what());
+      }
+      for (const auto& s : motions_[t])
+        for (std::size_t j = 0; j < 3; ++j) peak_speed_[j] = std::max(peak_speed_[j], std::abs(s.qd(static_cast<int>(j))));
+    }
+    drop_loads_that_do_not_load();
     collect_pairs();
   }
 
@@ -163,6 +176,7 @@ template <int N, typename Motion> class DriveSelector {
     const bool separable = options_.objective != SelectionObjective::margin;
     threshold_ = 0;
     strict_ = false;
+    if (separable) tighten_bounds();
     search(separable, static_cast<std::size_t>(std::max(1, options_.top)));
     result_.designs = best_;
     if (options_.pareto && !best_.empty()) pareto_front();
@@ -171,7 +185,7 @@ template <int N, typename Motion> class DriveSelector {
     result_.joint_checks = checks_run_;
     for (int j = 0; j < 3; ++j) {
       JointExclusions& e = result_.joints[static_cast<std::size_t>(j)];
-      e.pairs = pairs_[static_cast<std::size_t>(j)].size();
+      e.pairs = pairs_[static_cast<std::size_t>(j)].size() + speed_refusals_[static_cast<std::size_t>(j)];
       for (const auto& [key, failed] : ever_failed_) {
         if (key.first != j) continue;
         ++e.checked;
@@ -186,6 +200,37 @@ template <int N, typename Motion> class DriveSelector {
 
  private:
   using Key = std::tuple<int, std::size_t, std::size_t, double, double, double>;
+
+  /// A drive whose mount lies where it cannot load a joint (drive 2 at O1 on joint 1's axis, say) does not change
+  /// that joint's torques on these motions, to the last bit: that joint's checks then need not be repeated per
+  /// mass of that drive.
+  void drop_loads_that_do_not_load() {
+    Parametersd bare = base_;
+    for (Drived& d : bare.drives) d.motor.mass = d.gearbox.mass = 0;
+    const Model<double, N> without(bare);
+    const Vector3d rest = Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      Parametersd with_mass = bare;
+      with_mass.drives[static_cast<std::size_t>(k)].gearbox.mass = 1;
+      const Model<double, N> with(with_mass);
+      for (int j = 0; j < 3; ++j) {
+        if (!loads_[j][k]) continue;
+        bool same = true;
+        for (const auto& m : motions_) {
+          for (const auto& s : m)
+            same = same && inverse_dynamics(with, s.q, s.qd, s.qdd)(j) == inverse_dynamics(without, s.q, s.qd, s.qdd)(j);
+          same = same && inverse_dynamics(with, m.back().q, rest, rest)(j) ==
+                             inverse_dynamics(without, m.back().q, rest, rest)(j);
+        }
+        if (same) loads_[j][k] = false;
+      }
+    }
+  }
+
+  void speed_refused(const std::pair<int, std::size_t>& id, const char* check) {
+    ++speed_refusals_[static_cast<std::size_t>(id.first)];
+    note_failure(id, check);
+  }
 
   void collect_pairs() {
     const bool need_cost = options_.objective == SelectionObjective::cost;
@@ -206,6 +251,13 @@ template <int N, typename Motion> class DriveSelector {
         if (!motor_ok[m]) continue;
         auto consider = [&](std::size_t g) {
           if (!gearbox_ok[g] || !serves_joint(catalog_.gearboxes[g], j)) return;
+          // The speeds need no dynamics: |n| max |qd_j| against the motor's and the gearbox's (as check_drives()).
+          const double speed = catalog_.gearboxes[g].ratio * peak_speed_[static_cast<std::size_t>(j)];
+          const auto& motor_speed = catalog_.motors[m].max_int_speed;
+          const auto& input_speed = catalog_.gearboxes[g].max_input_speed;
+          const std::pair<int, std::size_t> id{j, m * catalog_.gearboxes.size() + g};
+          if (motor_speed && speed > *motor_speed) return speed_refused(id, "max_speed");
+          if (input_speed && speed > *input_speed) return speed_refused(id, "gearbox_input_speed");
           SelectionPair s;
           s.motor = m;
           s.gearbox = g;
@@ -229,7 +281,113 @@ template <int N, typename Motion> class DriveSelector {
     }
   }
 
-  /// Joint j's checks with the pairs chosen so far (every drive that loads j among them).
+  /// What joint j carries on every motion with the drives chosen so far that load it: per sample the torque
+  /// through its gear (the links' own load, gear_torques()), computed once per set of their masses.
+  struct JointLoads {
+    std::vector<std::vector<double>> gear;  ///< per motion, per sample; the dwell's two samples at the end
+    double peak_gear = 0;                   ///< max |tau_gear| over every motion
+    std::size_t peak_motion = 0, peak_sample = 0;
+    /// Per motion, the samples where the gear carries most or the joint accelerates most: where a pair that fails
+    /// usually shows it (a lower bound of its peak and of its RMS torque from these alone).
+    std::vector<std::vector<std::size_t>> hot;
+  };
+
+  const JointLoads& loads_of(int j, const Key& key) {
+    const auto found = loads_cache_.find(key);
+    if (found != loads_cache_.end()) return found->second;
+    Parametersd p = base_;
+    for (int k = 0; k < 3; ++k)
+      if (loads_[j][k]) {
+        const SelectionPair& s = chosen_[static_cast<std::size_t>(k)];
+        p.drives[static_cast<std::size_t>(k)] =
+            fill_drive(base_.drives[static_cast<std::size_t>(k)], catalog_.motors[s.motor], catalog_.gearboxes[s.gearbox]);
+      }
+    const Model<double, N> model(p);
+    JointLoads out;
+    const std::size_t jj = static_cast<std::size_t>(j);
+    for (std::size_t t = 0; t < motions_.size(); ++t) {
+      std::vector<double> g;
+      g.reserve(motions_[t].size() + 2);
+      for (const auto& s : motions_[t])
+        g.push_back(gear_torques(model, inverse_dynamics(model, s.q, s.qd, s.qdd), s.qd, s.qdd)(j));
+      if (options_.dwell > 0) {
+        // At rest at the last position (DriveCheckAccumulator's dwell): the gravity torque, twice.
+        const Vector3d rest = Vector3d::Zero();
+        const double held = inverse_dynamics(model, motions_[t].back().q, rest, rest)(j);
+        g.push_back(held);
+        g.push_back(held);
+      }
+      for (std::size_t i = 0; i < g.size(); ++i)
+        if (std::abs(g[i]) > out.peak_gear) out.peak_gear = std::abs(g[i]), out.peak_motion = t, out.peak_sample = i;
+      // The hot samples: the largest |tau_gear| and the largest |qdd_j|, kHot of each, in time order.
+      constexpr std::size_t kHot = 24;
+      std::vector<std::size_t> by_load(g.size()), by_acceleration(g.size());
+      for (std::size_t i = 0; i < g.size(); ++i) by_load[i] = by_acceleration[i] = i;
+      const std::size_t k = std::min(kHot, g.size());
+      std::partial_sort(by_load.begin(), by_load.begin() + static_cast<std::ptrdiff_t>(k), by_load.end(),
+                        [&](std::size_t a, std::size_t b) { return std::abs(g[a]) > std::abs(g[b]); });
+      std::partial_sort(by_acceleration.begin(), by_acceleration.begin() + static_cast<std::ptrdiff_t>(k),
+                        by_acceleration.end(), [&](std::size_t a, std::size_t b) {
+                          return std::abs(sample(t, a, j).qdd) > std::abs(sample(t, b, j).qdd);
+                        });
+      std::vector<std::size_t> hot(by_load.begin(), by_load.begin() + static_cast<std::ptrdiff_t>(k));
+      hot.insert(hot.end(), by_acceleration.begin(), by_acceleration.begin() + static_cast<std::ptrdiff_t>(k));
+      std::sort(hot.begin(), hot.end());
+      hot.erase(std::unique(hot.begin(), hot.end()), hot.end());
+      out.hot.push_back(std::move(hot));
+      out.gear.push_back(std::move(g));
+    }
+    (void)jj;
+    return loads_cache_.emplace(key, std::move(out)).first->second;
+  }
+
+  /// The drive terms of one joint's candidate, as detail::friction_torque() reads a model.
+  struct DriveTerms {
+    using Scalar = double;
+    FoldedCoefficients<double> k;
+    double v_eps = 0;
+    const FoldedCoefficients<double>& coefficients() const { return k; }
+    const double& friction_regularisation() const { return v_eps; }
+  };
+
+  /// One sample of motion \p t as the drive checks see it (the dwell's two samples after the last).
+  struct SampleView {
+    double t, q, qd, qdd;
+    const Vector3d* qd_all;
+  };
+  SampleView sample(std::size_t t, std::size_t i, int j) const {
+    const auto& m = motions_[t];
+    const std::size_t jj = static_cast<std::size_t>(j);
+    if (i < m.size()) return {m[i].t, m[i].q(j), m[i].qd(j), m[i].qdd(j), &m[i].qd};
+    static const Vector3d rest = Vector3d::Zero();
+    const double t_last = m.back().t;
+    (void)jj;
+    return {i == m.size() ? t_last : t_last + options_.dwell, m.back().q(j), 0.0, 0.0, &rest};
+  }
+
+  /// For a joint no other drive loads, its lightest pair that fits (checked once, in order): a bound of what the
+  /// joint adds to any design far tighter than its lightest pair.
+  void tighten_bounds() {
+    for (int j = 0; j < 3; ++j) {
+      bool loaded = loads_[j][j];
+      for (int k = 0; k < 3; ++k) loaded = loaded || loads_[j][k];
+      if (loaded) continue;
+      const auto& list = pairs_[static_cast<std::size_t>(j)];
+      double lightest = std::numeric_limits<double>::infinity();
+      for (const SelectionPair& s : list) {
+        chosen_[static_cast<std::size_t>(j)] = s;
+        if (acceptable(check_joint(j).margin)) {
+          lightest = s.weight;
+          break;
+        }
+      }
+      // None fits: no design does; the bound stays the lightest pair and the search finds nothing.
+      if (std::isfinite(lightest)) min_weight_[static_cast<std::size_t>(j)] = lightest;
+    }
+  }
+
+  /// Joint j's checks with the pairs chosen so far (every drive that loads j among them): the drive checks of one
+  /// drive (detail::SingleDriveAccumulator, as check_drives() runs them) over what the joint carries.
   const JointOutcome& check_joint(int j) {
     const SelectionPair& own = chosen_[static_cast<std::size_t>(j)];
     // A check that no drive's mass changes (speeds, the joint's range and rates) failed once fails for good.
@@ -238,25 +396,130 @@ template <int N, typename Motion> class DriveSelector {
     if (hopeless != mass_independent_failure_.end()) return hopeless->second;
     std::array<double, 3> masses{0, 0, 0};
     for (int k = 0; k < 3; ++k)
-      if (loads_[j][k] && k != j) masses[static_cast<std::size_t>(k)] = chosen_[static_cast<std::size_t>(k)].mass;
+      if (loads_[j][k]) masses[static_cast<std::size_t>(k)] = chosen_[static_cast<std::size_t>(k)].mass;
+    // The joint's loads depend on its own pair only where its own drive rides beyond it.
+    const bool self = loads_[j][j];
+    const Key loads_key{j, self ? own.motor : 0, self ? own.gearbox : 0, masses[0], masses[1], masses[2]};
     const Key key{j, own.motor, own.gearbox, masses[0], masses[1], masses[2]};
     const auto found = cache_.find(key);
     if (found != cache_.end()) return found->second;
-    Parametersd p = base_;
-    for (int k = 0; k < 3; ++k)
-      if (k == j || loads_[j][k]) {
-        const SelectionPair& s = chosen_[static_cast<std::size_t>(k)];
-        p.drives[static_cast<std::size_t>(k)] =
-            fill_drive(base_.drives[static_cast<std::size_t>(k)], catalog_.motors[s.motor], catalog_.gearboxes[s.gearbox]);
-      }
+    const JointLoads& carried = loads_of(j, loads_key);
+    ++checks_run_;
+
+    const std::size_t jj = static_cast<std::size_t>(j);
+    const Drived drive = fill_drive(base_.drives[jj], catalog_.motors[own.motor], catalog_.gearboxes[own.gearbox]);
     JointOutcome out;
+    auto fail_early = [&](const char* check, bool independent) -> const JointOutcome& {
+      out.margin = -std::numeric_limits<double>::infinity();
+      out.first_failure = check;
+      note_failure(pair_id, check);
+      if (independent) return mass_independent_failure_.emplace(pair_id, out).first->second;
+      return cache_.emplace(key, out).first->second;
+    };
+    // Quick refusals, each a check the full run would fail by more than rounding: the speeds (no mass changes them),
+    // the gearbox's peak torque, the motor's torque where the gear carries most.
+    constexpr double kSure = 1 + 1e-9;
+    const double speed = std::abs(drive.gear_ratio) * peak_speed_[jj];
+    if (drive.motor.max_speed && speed > *drive.motor.max_speed * kSure) return fail_early("max_speed", true);
+    if (drive.gearbox.max_input_speed && speed > *drive.gearbox.max_input_speed * kSure)
+      return fail_early("gearbox_input_speed", true);
+    if (drive.gearbox.peak_torque && carried.peak_gear > *drive.gearbox.peak_torque * kSure)
+      return fail_early("gearbox_peak_torque", false);
+
+    // What acts on the motor side (the rotor's inertia, the friction) with this pair's drive, folded as the model
+    // folds it.
+    DriveTerms terms;
+    terms.v_eps = base_.friction_regularisation;
+    detail::fold_drive(drive, terms.k, j);
+    const double rotor = terms.k.rotor(j);
+    auto motor_side = [&](const SampleView& v) {
+      return rotor * v.qdd + detail::friction_torque(terms, *v.qd_all, FrictionSign::exact)(j);
+    };
+    // A value surely above what the threshold allows: limit (1 - threshold), with room for rounding.
+    const double allowed = (1 - threshold_) * kSure;
+    auto motor_torque_at = [&](std::size_t t, std::size_t i) {
+      const SampleView v = sample(t, i, j);
+      const double ms = motor_side(v);
+      const double through = (carried.gear[t][i] + ms) - ms;
+      return ms / drive.gear_ratio + gear_input_torque(through, v.qd, drive.gear_ratio, drive.efficiency);
+    };
+    if (drive.motor.peak_torque) {
+      // Where the gear carries most, and where this pair failed before (with other masses).
+      const double limit = *drive.motor.peak_torque * allowed;
+      if (std::abs(motor_torque_at(carried.peak_motion, carried.peak_sample)) > limit)
+        return fail_early("peak_torque", false);
+      const auto w = witness_.find(pair_id);
+      if (w != witness_.end() && w->second.first < carried.gear.size() &&
+          w->second.second < carried.gear[w->second.first].size() &&
+          std::abs(motor_torque_at(w->second.first, w->second.second)) > limit)
+        return fail_early("peak_torque", false);
+    }
+
+    // The hot samples alone: their largest |M_D| bounds the peak from below, and the trapezoids of the intervals
+    // that end at them bound the integral of M_D^2 from below (every trapezoid adds >= 0).
+    if (drive.motor.peak_torque || drive.motor.rated_torque) {
+      for (std::size_t t = 0; t < motions_.size(); ++t) {
+        const double duration_total = motions_[t].back().t - motions_[t].front().t + options_.dwell;
+        double square = 0;
+        for (std::size_t i : carried.hot[t]) {
+          const double m = motor_torque_at(t, i);
+          if (drive.motor.peak_torque && std::abs(m) > *drive.motor.peak_torque * allowed)
+            return fail_early("peak_torque", false);
+          if (i == 0) continue;
+          const double before = motor_torque_at(t, i - 1);
+          square += 0.5 * (sample(t, i, j).t - sample(t, i - 1, j).t) * (before * before + m * m);
+        }
+        if (drive.motor.rated_torque &&
+            square > *drive.motor.rated_torque * *drive.motor.rated_torque * allowed * allowed * duration_total)
+          return fail_early("rms_torque", false);
+      }
+    }
+
     bool fails_for_any_mass = false;
-    const Model<double, N> model(p);
-    DriveCheckOptions o;
-    o.dwell = options_.dwell;
+    const std::optional<double>& peak = drive.motor.peak_torque;
+    const std::optional<double>& rated = drive.motor.rated_torque;
+    const std::optional<double>& supply = drive.motor.supply_voltage;
     for (std::size_t t = 0; t < motions_.size(); ++t) {
-      const DriveCheckReport r = check_drives(model, motions_[t], o);
-      for (const DriveCheck& c : r.drives[static_cast<std::size_t>(j)].checks) {
+      SingleDriveAccumulator acc;
+      acc.configure(drive);
+      const std::vector<double>& g = carried.gear[t];
+      // The RMS torque's integral only grows: past rated^2 x the cycle's duration, the pair cannot pass.
+      const double duration_total = motions_[t].back().t - motions_[t].front().t + options_.dwell;
+      const double square_limit = rated ? *rated * *rated * allowed * allowed * duration_total : 0;
+      double t_first = 0, t_prev = 0;
+      for (int pass = 1; pass <= (acc.has_heat() ? 2 : 1); ++pass) {
+        for (std::size_t i = 0; i < g.size(); ++i) {
+          const SampleView v = sample(t, i, j);
+          const double ms = motor_side(v);
+          const double h = i == 0 ? 0.0 : v.t - t_prev;
+          if (acc.add(v.t, h, i == 0, pass, v.q, v.qd, v.qdd, g[i] + ms, ms, 0.0) !=
+              SingleDriveAccumulator::Overflow::none)
+            throw Error("drive selection: the loads of joint " + std::to_string(j + 1) + " overflow with motor " +
+                        catalog_.motors[own.motor].key + " and gearbox " + catalog_.gearboxes[own.gearbox].key);
+          if (i == 0) t_first = v.t;
+          t_prev = v.t;
+          if (pass != 1) continue;
+          // Early refusals on what only grows along the cycle: the peaks and the RMS torque's integral.
+          const DriveFigures& f = acc.figures();
+          if (peak && f.peak_torque > *peak * allowed) {
+            witness_[pair_id] = {t, i};
+            return fail_early("peak_torque", false);
+          }
+          if (rated && acc.torque_square_integral() > square_limit) return fail_early("rms_torque", false);
+          if (supply && f.peak_voltage && *f.peak_voltage > *supply * allowed) return fail_early("voltage", false);
+          if (drive.gearbox.peak_torque && f.peak_gear_torque > *drive.gearbox.peak_torque * allowed)
+            return fail_early("gearbox_peak_torque", false);
+        }
+        const double duration = t_prev - t_first;
+        if (pass == 1) {
+          acc.finish_cycle(duration);
+          acc.start_steady_cycle(duration);
+        } else {
+          acc.finish_heat(drive.motor.ambient_temperature);
+        }
+      }
+      const DriveReport r = acc.report(drive, base_.limits[jj], j);
+      for (const DriveCheck& c : r.checks) {
         if (!c.ok && !out.first_failure) out.first_failure = c.name();
         if (!c.ok && is_mass_independent(c.kind)) fails_for_any_mass = true;
         if (c.margin < out.margin) {
@@ -266,18 +529,15 @@ template <int N, typename Motion> class DriveSelector {
         }
       }
     }
-    ++checks_run_;
-    const std::pair<int, std::size_t> pair_key{j, own.motor * catalog_.gearboxes.size() + own.gearbox};
-    auto& seen = ever_failed_[pair_key];
-    const bool fits = out.margin >= 0;
-    if (fits) seen.second = true;
-    else {
-      seen.first = true;
-      if (!failed_check_.count(pair_key)) failed_check_[pair_key] = out.first_failure.value_or("margin");
-    }
-    if (fails_for_any_mass)
-      return mass_independent_failure_.emplace(pair_id, out).first->second;
+    if (out.margin >= 0) ever_failed_[pair_id].second = true;
+    else note_failure(pair_id, out.first_failure.value_or("margin"));
+    if (fails_for_any_mass) return mass_independent_failure_.emplace(pair_id, out).first->second;
     return cache_.emplace(key, out).first->second;
+  }
+
+  void note_failure(const std::pair<int, std::size_t>& pair_id, const std::string& check) {
+    ever_failed_[pair_id].first = true;
+    if (!failed_check_.count(pair_id)) failed_check_[pair_id] = check;
   }
 
   static bool is_mass_independent(DriveCheckKind k) {
@@ -447,6 +707,10 @@ template <int N, typename Motion> class DriveSelector {
   std::array<SelectionPair, 3> chosen_{};
   std::array<JointOutcome, 3> outcome_{};
   std::map<Key, JointOutcome> cache_;
+  std::map<Key, JointLoads> loads_cache_;
+  std::array<std::size_t, 3> speed_refusals_{};  // pairs left out for their speeds
+  std::map<std::pair<int, std::size_t>, std::pair<std::size_t, std::size_t>> witness_;  // (motion, sample) it failed at
+  std::array<double, 3> peak_speed_{};  // max |qd_j| over every motion
   std::map<std::pair<int, std::size_t>, JointOutcome> mass_independent_failure_;
   std::map<std::pair<int, std::size_t>, std::pair<bool, bool>> ever_failed_;  // (failed once, fit once)
   std::map<std::pair<int, std::size_t>, std::string> failed_check_;
