@@ -42,7 +42,8 @@ set(RPR_PYTHON_CPU_LEVELS "${default_levels}" CACHE STRING
     "x86-64 micro-architecture levels (x86-64-v2, x86-64-v3, x86-64-v4) to build extra copies of the module for")
 
 set(rpr_python_sources src/module.cpp src/bind_model.cpp src/bind_dynamics.cpp src/bind_kinematics.cpp
-                       src/bind_simulation.cpp src/bind_sizing.cpp src/bind_planning.cpp)
+                       src/bind_simulation.cpp src/bind_sizing.cpp src/bind_selection.cpp
+                       src/bind_planning.cpp)
 
 # NOMINSIZE: nanobind would otherwise compile the module with -Os, and the dynamics run in it.
 function(rpr_python_module name domain)

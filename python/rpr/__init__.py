@@ -14,7 +14,7 @@ names it: "baseline" or e.g. "x86-64-v3"; the environment variable RPR_CPU_LEVEL
 
 from typing import TYPE_CHECKING
 
-from ._errors import Error, IkError, ParameterError, SimulationError  # noqa: F401
+from ._errors import Error, FileError, IkError, ParameterError, SimulationError  # noqa: F401
 from ._load import load as _load
 
 _rpr, cpu_level = _load(__name__)

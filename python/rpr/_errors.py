@@ -1,4 +1,5 @@
-"""The exceptions of rpr: the C++ library's rpr::Error, rpr::ParameterError, rpr::IkError and rpr::SimulationError."""
+"""The exceptions of rpr: the C++ library's rpr::Error, rpr::ParameterError, rpr::IkError, rpr::FileError and
+rpr::SimulationError."""
 
 from __future__ import annotations
 
@@ -39,6 +40,14 @@ class IkError(Error, ValueError):
 
     def __reduce__(self) -> Any:
         return (type(self), (str(self), self.status))
+
+
+class FileError(Error):
+    """A file cannot be opened or read, or what it holds is invalid (a part catalog of rpr.select_drives).
+
+    ``str(e)`` is one line that starts with the file name and, for a malformed row, its line and column:
+    "motors.csv:5: column mass (4): not a number (got \"1.2kg\")".
+    """
 
 
 class SimulationError(Error):

@@ -18,6 +18,32 @@
 
 namespace rpr_py {
 
+MotionArrays read_motion_arrays(const ArrayLike& t_arg, const ArrayLike& q_arg, const ArrayLike& qd_arg,
+                                const ArrayLike& qdd_arg, const std::optional<ArrayLike>& tau_arg,
+                                const std::string& prefix) {
+  const std::string t_name = prefix + "t", q_name = prefix + "q", qd_name = prefix + "qd", qdd_name = prefix + "qdd",
+                    tau_name = prefix + "tau";
+  MotionArrays m;
+  m.t = number_list(t_arg, t_name.c_str());
+  m.q = vector_array(q_arg, q_name.c_str());
+  m.qd = vector_array(qd_arg, qd_name.c_str());
+  m.qdd = vector_array(qdd_arg, qdd_name.c_str());
+  States states;
+  if (tau_arg) {
+    m.tau = vector_array(*tau_arg, tau_name.c_str());
+    m.has_tau = true;
+    states = join_states({{q_name.c_str(), &m.q}, {qd_name.c_str(), &m.qd}, {qdd_name.c_str(), &m.qdd},
+                          {tau_name.c_str(), &m.tau}});
+  } else {
+    states = join_states({{q_name.c_str(), &m.q}, {qd_name.c_str(), &m.qd}, {qdd_name.c_str(), &m.qdd}});
+  }
+  if (m.t.empty()) throw rpr::ParameterError(t_name, "no samples");
+  if (states.batch && states.size != m.t.size())
+    throw rpr::ParameterError(t_name, std::to_string(m.t.size()) + " times for " + std::to_string(states.size) +
+                                          " states");
+  return m;
+}
+
 namespace {
 
 using namespace nb::literals;
@@ -80,20 +106,9 @@ Dict report_dict(const rpr::DriveCheckReport& r) {
 Dict check_drives(const PyModel& model, const ArrayLike& t_arg, const ArrayLike& q_arg, const ArrayLike& qd_arg,
                   const ArrayLike& qdd_arg, const std::optional<ArrayLike>& tau_arg, double dwell,
                   const std::string& friction) {
-  const std::vector<double> t = number_list(t_arg, "t");
-  VectorArray q = vector_array(q_arg, "q"), qd = vector_array(qd_arg, "qd"), qdd = vector_array(qdd_arg, "qdd");
-  VectorArray tau;
-  States states;
-  if (tau_arg) {
-    tau = vector_array(*tau_arg, "tau");
-    states = join_states({{"q", &q}, {"qd", &qd}, {"qdd", &qdd}, {"tau", &tau}});
-  } else {
-    states = join_states({{"q", &q}, {"qd", &qd}, {"qdd", &qdd}});
-  }
-  if (t.empty()) throw rpr::ParameterError("t", "no samples");
-  if (states.batch && states.size != t.size())
-    throw rpr::ParameterError("t", std::to_string(t.size()) + " times for " + std::to_string(states.size) +
-                                       " states");
+  const MotionArrays motion = read_motion_arrays(t_arg, q_arg, qd_arg, qdd_arg, tau_arg, "");
+  const std::vector<double>& t = motion.t;
+  const VectorArray &q = motion.q, &qd = motion.qd, &qdd = motion.qdd, &tau = motion.tau;
   rpr::DriveCheckOptions options;
   options.dwell = dwell;
   options.friction = friction_sign(friction);

@@ -155,7 +155,8 @@ void raise_parameter_error(const std::string& message, const std::string& field)
 
 void bind_errors(nb::module_&) {
   // rpr::ParameterError -> rpr.ParameterError (a ValueError) with its field, rpr::IkError -> rpr.IkError with its
-  // status, any other rpr::Error -> rpr.Error (rpr::SimulationError: bind_simulation).
+  // status, rpr::FileError -> rpr.FileError, any other rpr::Error -> rpr.Error (rpr::SimulationError:
+  // bind_simulation).
   nb::register_exception_translator([](const std::exception_ptr& p, void*) {
     try {
       std::rethrow_exception(p);
@@ -163,6 +164,8 @@ void bind_errors(nb::module_&) {
       raise_error("ParameterError", e.what(), e.field().c_str());
     } catch (const rpr::IkError& e) {
       raise_error("IkError", e.what(), ik_status_name(e.status()));
+    } catch (const rpr::FileError& e) {
+      raise_error("FileError", e.what());
     } catch (const rpr::Error& e) {
       raise_error("Error", e.what());
     }
@@ -193,5 +196,6 @@ RPR_PY_NB_MODULE(RPR_PY_MODULE, m) {
   rpr_py::bind_kinematics(m);
   rpr_py::bind_simulation(m);
   rpr_py::bind_sizing(m);
+  rpr_py::bind_selection(m);
   rpr_py::bind_planning(m);
 }

@@ -7,9 +7,11 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
+#include <vector>
 
 #include "py_arrays.hpp"
 #include "rpr/rpr.hpp"
@@ -131,12 +133,29 @@ Array map_states(const PyModel& model, const Arg (&args)[K], std::initializer_li
 /// \brief A float for one state, the array of shape (N,) for a batch: the result of a scalar function.
 std::variant<double, Array> scalar_or_array(const Array& a, const States& states);
 
+/// \brief A motion as rpr.check_drives takes it: the times t (N,), q, qd, qdd (and tau if given) of shape (N, 3) or
+/// (3,) (one row for every time), read and checked together.
+struct MotionArrays {
+  std::vector<double> t;
+  VectorArray q, qd, qdd, tau;
+  bool has_tau = false;
+
+  /// \brief Sample i as rpr::MotionSample.
+  rpr::MotionSample sample(std::size_t i) const { return {t[i], q.vector3(i), qd.vector3(i), qdd.vector3(i)}; }
+};
+
+/// \brief Reads the arguments of a motion; errors are rpr::ParameterError naming \p prefix + the argument ("t", "q",
+/// ...): a wrong shape, no times, as many times as states.
+MotionArrays read_motion_arrays(const ArrayLike& t, const ArrayLike& q, const ArrayLike& qd, const ArrayLike& qdd,
+                                const std::optional<ArrayLike>& tau, const std::string& prefix);
+
 void bind_errors(nb::module_& m);
 void bind_model(nb::module_& m);
 void bind_dynamics(nb::module_& m);
 void bind_kinematics(nb::module_& m);
 void bind_simulation(nb::module_& m);
 void bind_sizing(nb::module_& m);
+void bind_selection(nb::module_& m);
 void bind_planning(nb::module_& m);
 
 }  // namespace rpr_py
