@@ -200,6 +200,10 @@ def test_motion_forms_and_the_other_objectives(tmp_path):
     strip = lambda r: [{k: v for k, v in d.items() if k != "model"} for d in r["designs"]]  # noqa: E731
     assert strip(as_array) == strip(as_tuples) == strip(as_dicts)
     assert as_array["pareto"] == []
+    # rpr.time_optimal's result is a motion dict too (its other keys ignored).
+    timed = rpr.time_optimal(model, [[0.0, 0.2, 0.0], [0.5, 0.3, 0.5], [1.0, 0.4, 1.0]], gridpoints=200)
+    from_timed = rpr.select_drives(model, [timed], motors, gearboxes, top=1, pareto=False)
+    assert isinstance(from_timed["designs"], list) and from_timed["joint_checks"] > 0
     by_cost = rpr.select_drives(model, FAST, motors, gearboxes, objective="cost", top=3, pareto=False)
     costs = [d["cost"] for d in by_cost["designs"]]
     assert all(c is not None for c in costs) and costs == sorted(costs)
