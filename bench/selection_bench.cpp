@@ -1,10 +1,12 @@
 // The drive selection benchmark of rpr_bench: rpr::select_drives on generated catalogs (test data, not real parts:
-// 1000 motors of growing torque and mass, 250 rotary gears and 50 screws, every pair compatible) for the example arm
-// of scheme 1 on one rest-to-rest motion of 2000 samples; the exact lightest design with its Pareto front.
+// motors of growing torque and mass, rotary gears of five ratio families, screws; every pair compatible) for the
+// example arm of scheme 1 on one rest-to-rest motion of 2000 samples; the exact lightest design with its Pareto front.
 //
 // Benchmarks:
-//   rpr/select_drives/1000x300     the whole selection; counters: designs (every design the catalogs allow),
-//                                  designs_per_second (that number over the time of one selection), joint_checks
+//   rpr/select_drives/100x60       100 motors, 50 rotary gears, 10 screws
+//   rpr/select_drives/200x120      200 motors, 100 rotary gears, 20 screws
+// counters: designs (every design the catalogs allow), designs_per_second (that number over the time of one
+// selection), joint_checks (one joint's checks over the motion, each), best_mass_kg
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -88,8 +90,8 @@ std::vector<rpr::MotionSample> bench_motion() {
   return out;
 }
 
-void select_drives_1000x300(benchmark::State& state) {
-  const rpr::Catalog catalog = generated_catalog(1000, 250, 50);
+void select_drives(benchmark::State& state, int motors, int rotary, int screws) {
+  const rpr::Catalog catalog = generated_catalog(motors, rotary, screws);
   const rpr::Model1d model(rpr::example_parameters(1));
   const std::vector<std::vector<rpr::MotionSample>> motions{bench_motion()};
   rpr::SelectionResult r;
@@ -97,7 +99,8 @@ void select_drives_1000x300(benchmark::State& state) {
     r = rpr::select_drives(model, motions, catalog);
     benchmark::DoNotOptimize(r.designs.data());
   }
-  const double designs = 1000.0 * 250 * 1000.0 * 50 * 1000.0 * 250;
+  const double m = motors, g = rotary, s = screws;
+  const double designs = (m * g) * (m * s) * (m * g);
   state.counters["designs"] = designs;
   state.counters["designs_per_second"] = benchmark::Counter(designs, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["joint_checks"] = static_cast<double>(r.joint_checks);
@@ -106,6 +109,13 @@ void select_drives_1000x300(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(select_drives_1000x300)->Name("rpr/select_drives/1000x300")->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(select_drives, 100x60, 100, 50, 10)
+    ->Name("rpr/select_drives/100x60")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(select_drives, 200x120, 200, 100, 20)
+    ->Name("rpr/select_drives/200x120")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace rpr_bench

@@ -250,7 +250,7 @@ def make_case(rng, models):
     if rng.random() < 0.7:
         files["model.json"] = mutate_model(rng, inp.model) if mutate and rng.random() < 0.4 else json.dumps(inp.model)
         model_args = ["--model", "model.json"]
-    command = rng.choice(["loads", "loads", "trajectory", "simulate", "simulate", "check"])
+    command = rng.choice(["loads", "loads", "trajectory", "simulate", "simulate", "check", "select"])
     opts = []  # (name, value) pairs of the command line
 
     if command == "loads":
@@ -263,6 +263,45 @@ def make_case(rng, models):
             outputs.append("loads.csv")
         if rng.random() < 0.3:
             opts.append(("--friction", rng.choice(["exact", "smooth", "smoth"])))
+    elif command == "select":
+        # Drive selection from small generated catalogs (test data): motors, rotary gears and screws.
+        header, rows = inp.trajectory(rng.random() < 0.8)
+        files["traj.csv"] = csv_text(rng, header, rows, mutate)
+        motor_header = [["key", "manufacturer", "ID", "mass", "inertia", "k_t", "R", "V", "max_int_torque",
+                         "max_cont_torque", "max_int_speed", "Rth1", "Rth2", "thermal_time_constant",
+                         "max_temperature"]]
+        motors = []
+        for k in range(rng.randint(1, 4)):
+            cont = 0.1 * 2 ** k
+            motors.append(["TM_%d" % k, "test", str(k), fmt(0.3 + 0.4 * k), fmt(1e-5 * (k + 1)), "0.06", "0.8", "48",
+                           fmt(3 * cont), fmt(cont), fmt(rng.choice([600, 900, 1200])), "1.5", "3",
+                           rng.choice(["", "30"]), rng.choice(["", "125"])])
+        gear_header = [["key", "manufacturer", "ID", "ratio", "mass", "inertia", "type", "efficiency", "direction",
+                        "max_int_torque", "max_cont_torque", "max_input_speed"]]
+        gears = [["TG_%d" % k, "test", str(k), fmt(rng.choice([30, 50, 100, 160])), fmt(0.5 + 0.3 * k), "2e-6",
+                  "planetary", rng.choice(["", "0.8"]), rng.choice(["1", "-1", ""]), fmt(60 + 60 * k),
+                  fmt(30 + 30 * k), "700"] for k in range(rng.randint(1, 3))]
+        gears += [["TS_%d" % k, "test", str(k), fmt(rng.choice([600, 1200, 2500])), "1.2", "2e-5", "screw", "0.85", "1",
+                   "5000", "", "700"] for k in range(rng.randint(1, 2))]
+        files["motors.csv"] = csv_text(rng, motor_header, motors, mutate and rng.random() < 0.5)
+        files["gearboxes.csv"] = csv_text(rng, gear_header, gears, mutate and rng.random() < 0.5)
+        opts = [("--trajectory", "traj.csv"), ("--motors", "motors.csv"), ("--gearboxes", "gearboxes.csv")]
+        if rng.random() < 0.3:
+            compat = [[m[0], " ".join(rng.sample([g[0] for g in gears] + ["TG_*", "TS_*", "XX_1"], 2)), "test"]
+                      for m in motors]
+            files["compat.csv"] = csv_text(rng, [["motor", "gearboxes", "source"]], compat, mutate)
+            opts.append(("--compatibility", "compat.csv"))
+        if rng.random() < 0.3:
+            opts.append(("--objective", rng.choice(["mass", "cost", "margin", "speed"])))
+        if rng.random() < 0.3:
+            opts.append(("--top", rng.choice(["1", "3", "0", "x"])))
+        if rng.random() < 0.3:
+            opts.append(("--dwell", fmt(rng.uniform(0, 1))))
+        opts.append(("--out-model", "best.json"))
+        outputs.append("best.json")
+        if rng.random() < 0.4:
+            opts.append(("--summary", "summary.json"))
+            outputs.append("summary.json")
     elif command == "trajectory" and rng.random() < 0.3:
         # The time-optimal motion along the spline through waypoints (inside the built-in models' joint ranges).
         n = rng.randint(2, 5)
@@ -445,6 +484,13 @@ def run_case(rpr, work, index, case, timeout):
                 why = finite_csv(os.path.join(d, name))
                 if why:
                     problem = "exit 3, %s: %s" % (name, why)
+    elif r.returncode == 4 and args[0] == "select":
+        # No design fits: the reasons on stdout, one line on stderr, nothing written.
+        lines = err.split("\n")
+        if len(lines) != 2 or lines[1] != "" or not lines[0].strip():
+            problem = "exit 4 without exactly one line on stderr: %r" % err[:500]
+        elif new:
+            problem = "exit 4, files left: %s" % sorted(new)
     else:
         problem = "exit %d: %s" % (r.returncode, err[:500])
     if problem is None:

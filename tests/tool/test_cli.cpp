@@ -25,9 +25,9 @@ using rpr_tool_test::write_file;
 #define RPR_DESCRIPTION_COMMANDS ", export"
 #endif
 #ifdef RPR_TOOL_HAS_SIMULATE
-#define RPR_COMMANDS "loads, trajectory, simulate, check" RPR_DESCRIPTION_COMMANDS
+#define RPR_COMMANDS "loads, select, trajectory, simulate, check" RPR_DESCRIPTION_COMMANDS
 #else
-#define RPR_COMMANDS "loads, trajectory, check" RPR_DESCRIPTION_COMMANDS
+#define RPR_COMMANDS "loads, select, trajectory, check" RPR_DESCRIPTION_COMMANDS
 #endif
 
 namespace {
@@ -72,7 +72,7 @@ std::string csv_line(const std::vector<double>& v) {
 
 TEST_CASE("cli: --help of every command exits 0", "[tool][cli]") {
   const fs::path dir = rpr_tool_test::work_dir("cli_help");
-  for (const char* cmd : {"", "loads ", "trajectory ", "check ", "simulate ", "export ", "import "}) {
+  for (const char* cmd : {"", "loads ", "select ", "trajectory ", "check ", "simulate ", "export ", "import "}) {
 #ifndef RPR_TOOL_HAS_SIMULATE
     if (std::string(cmd) == "simulate ") continue;
 #endif
@@ -435,8 +435,9 @@ TEST_CASE("cli: the model file round-trips through check --out - every new key",
       "efficiency": 0.9,
       "motor": {"rated_torque": 0.32, "peak_torque": 0.95, "max_speed": 630, "torque_constant": 0.052,
                 "resistance": 1.1, "supply_voltage": 48, "thermal_resistance": 2.5, "thermal_time_constant": 900,
-                "max_temperature": 120, "ambient_temperature": 30},
-      "gearbox": {"rated_torque": 25, "peak_torque": 60, "max_input_speed": 700}})");
+                "max_temperature": 120, "ambient_temperature": 30, "mass": 0.48},
+      "gearbox": {"rated_torque": 25, "peak_torque": 60, "max_input_speed": 700, "mass": 0.52},
+      "mount": {"link": 1, "position": [0.01, -0.02, 0.03]}})");
   write_file(dir / "in.json", j.dump(2));
   RunResult r;
   expect_success(dir, "check --model in.json --out out.json", &r);
@@ -444,6 +445,7 @@ TEST_CASE("cli: the model file round-trips through check --out - every new key",
   CHECK(out["limits"] == j["limits"]);
   CHECK(out["drives"][0]["motor"] == j["drives"][0]["motor"]);
   CHECK(out["drives"][0]["gearbox"] == j["drives"][0]["gearbox"]);
+  CHECK(out["drives"][0]["mount"] == j["drives"][0]["mount"]);
   CHECK(out["drives"][0]["efficiency"] == 0.9);
   RunResult again;
   expect_success(dir, "check --model out.json --out out2.json", &again);
