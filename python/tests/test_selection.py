@@ -263,12 +263,11 @@ def test_infeasible_task(tmp_path):
     motors, gearboxes = write_catalog(tmp_path, motors=slow)
     r = rpr.select_drives(model, FAST, motors, gearboxes)
     assert r["designs"] == [] and r["pareto"] == []
-    # The search starts at joint 3: every pair of it fails, most first on the motor's speed (a pair's first failing
-    # check counts), and the other joints are never reached.
-    by_check = r["joints"][2]["by_check"]
-    assert r["joints"][2]["never_fit"] == r["joints"][2]["checked"] == r["joints"][2]["pairs"] == 9
-    assert max(by_check, key=by_check.get) == "max_speed"
-    assert [j["checked"] for j in r["joints"][:2]] == [0, 0]
+    # The speeds are checked before any dynamics, for every joint: every pair fails, on the motor's speed.
+    for j in r["joints"]:
+        assert j["never_fit"] == j["checked"] == j["pairs"] > 0
+        assert max(j["by_check"], key=j["by_check"].get) == "max_speed"
+    assert r["joints"][2]["pairs"] == 9
     for j in r["joints"]:
         assert j["never_fit"] <= j["checked"] <= j["pairs"]
         assert sum(j["by_check"].values()) == j["never_fit"]
