@@ -16,8 +16,8 @@
 /// by spaces, the gearbox keys or prefix patterns (`HD_CSF*`) that fit it. A motor without a row fits no gearbox.
 ///
 /// Every error is an rpr::FileError whose message names the place:
-/// `<file>:<line>: column <name> (<1-based column number>): <what> (got "<text>")`, or `<file>:<line>: <what>`, or
-/// `<file>: <what>` for the file as a whole.
+/// `FILE:LINE: column NAME (K): WHAT (got "TEXT")` (K the 1-based column number), or `FILE:LINE: WHAT`, or
+/// `FILE: WHAT` for the file as a whole.
 #pragma once
 
 #include <algorithm>
