@@ -182,6 +182,12 @@ template <int N, typename Motion> class DriveSelector {
     if (options_.pareto && !best_.empty()) pareto_front();
     for (DriveDesign& d : result_.designs) verify(d);
     for (DriveDesign& d : result_.pareto) verify(d);
+    // The front as the whole-design checks measure it: a point stays only if its margin is larger than that of every
+    // lighter point (margins that the search found apart by rounding alone are one point).
+    std::vector<DriveDesign> front;
+    for (const DriveDesign& d : result_.pareto)
+      if (front.empty() || d.worst_margin > front.back().worst_margin) front.push_back(d);
+    result_.pareto = front;
     result_.joint_checks = checks_run_;
     for (int j = 0; j < 3; ++j) {
       JointExclusions& e = result_.joints[static_cast<std::size_t>(j)];
