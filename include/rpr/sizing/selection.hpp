@@ -183,10 +183,13 @@ template <int N, typename Motion> class DriveSelector {
     for (DriveDesign& d : result_.designs) verify(d);
     for (DriveDesign& d : result_.pareto) verify(d);
     // The front as the whole-design checks measure it: a point stays only if its margin is larger than that of every
-    // lighter point (margins that the search found apart by rounding alone are one point).
+    // lighter point, and of two as light the larger margin (margins apart by rounding alone are one point).
     std::vector<DriveDesign> front;
-    for (const DriveDesign& d : result_.pareto)
+    for (const DriveDesign& d : result_.pareto) {
+      while (!front.empty() && front.back().mass == d.mass && front.back().worst_margin <= d.worst_margin)
+        front.pop_back();
       if (front.empty() || d.worst_margin > front.back().worst_margin) front.push_back(d);
+    }
     result_.pareto = front;
     result_.joint_checks = checks_run_;
     for (int j = 0; j < 3; ++j) {
@@ -310,7 +313,6 @@ template <int N, typename Motion> class DriveSelector {
       }
     const Model<double, N> model(p);
     JointLoads out;
-    const std::size_t jj = static_cast<std::size_t>(j);
     for (std::size_t t = 0; t < motions_.size(); ++t) {
       std::vector<double> g;
       g.reserve(motions_[t].size() + 2);
@@ -343,7 +345,6 @@ template <int N, typename Motion> class DriveSelector {
       out.hot.push_back(std::move(hot));
       out.gear.push_back(std::move(g));
     }
-    (void)jj;
     return loads_cache_.emplace(key, std::move(out)).first->second;
   }
 
@@ -363,11 +364,9 @@ template <int N, typename Motion> class DriveSelector {
   };
   SampleView sample(std::size_t t, std::size_t i, int j) const {
     const auto& m = motions_[t];
-    const std::size_t jj = static_cast<std::size_t>(j);
     if (i < m.size()) return {m[i].t, m[i].q(j), m[i].qd(j), m[i].qdd(j), &m[i].qd};
     static const Vector3d rest = Vector3d::Zero();
     const double t_last = m.back().t;
-    (void)jj;
     return {i == m.size() ? t_last : t_last + options_.dwell, m.back().q(j), 0.0, 0.0, &rest};
   }
 
@@ -659,14 +658,6 @@ template <int N, typename Motion> class DriveSelector {
       threshold_ = d.worst_margin;
       strict_ = true;
     }
-    // A lighter point with a margin not below a heavier one's dominates it: keep the strictly improving points.
-    std::vector<DriveDesign> front;
-    for (const DriveDesign& d : result_.pareto) {
-      while (!front.empty() && front.back().mass == d.mass && front.back().worst_margin <= d.worst_margin)
-        front.pop_back();
-      front.push_back(d);
-    }
-    result_.pareto = front;
     options_.objective = objective;
     best_ = kept;
   }
