@@ -5,6 +5,8 @@
 // Benchmarks:
 //   rpr/select_drives/100x60       100 motors, 50 rotary gears, 10 screws
 //   rpr/select_drives/200x120      200 motors, 100 rotary gears, 20 screws
+//   rpr/select_drives/1000x300     1000 motors, 250 rotary gears, 50 screws
+//   rpr/select_drives/1000x300/lightest  the same, the five lightest designs without the Pareto front
 // counters: designs (every design the catalogs allow), designs_per_second (that number over the time of one
 // selection), joint_checks (one joint's checks over the motion, each), best_mass_kg
 #include <benchmark/benchmark.h>
@@ -90,13 +92,15 @@ std::vector<rpr::MotionSample> bench_motion() {
   return out;
 }
 
-void select_drives(benchmark::State& state, int motors, int rotary, int screws) {
+void select_drives(benchmark::State& state, int motors, int rotary, int screws, bool pareto = true) {
   const rpr::Catalog catalog = generated_catalog(motors, rotary, screws);
   const rpr::Model1d model(rpr::example_parameters(1));
   const std::vector<std::vector<rpr::MotionSample>> motions{bench_motion()};
+  rpr::SelectionOptions options;
+  options.pareto = pareto;
   rpr::SelectionResult r;
   for (auto _ : state) {
-    r = rpr::select_drives(model, motions, catalog);
+    r = rpr::select_drives(model, motions, catalog, options);
     benchmark::DoNotOptimize(r.designs.data());
   }
   const double m = motors, g = rotary, s = screws;
@@ -115,6 +119,14 @@ BENCHMARK_CAPTURE(select_drives, 100x60, 100, 50, 10)
     ->Iterations(1);
 BENCHMARK_CAPTURE(select_drives, 200x120, 200, 100, 20)
     ->Name("rpr/select_drives/200x120")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(select_drives, 1000x300, 1000, 250, 50)
+    ->Name("rpr/select_drives/1000x300")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(select_drives, 1000x300_lightest, 1000, 250, 50, false)
+    ->Name("rpr/select_drives/1000x300/lightest")
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -2,8 +2,10 @@
 // checks: the lightest fitting design, the best K, the largest worst margin and the Pareto front, for every scheme;
 // the couplings (the heavier drive 3 makes joints 1 and 2 need more); what an infeasible task reports.
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "test_support.hpp"
@@ -88,10 +90,25 @@ struct Enumerated {
   bool fits;
 };
 
+/// The same parts with their windings' heat (the temperature limit binds for some pairs).
+rpr::Catalog heated_catalog() {
+  rpr::Catalog c = generated_catalog();
+  for (std::size_t k = 0; k < c.motors.size(); ++k) {
+    rpr::MotorPart& m = c.motors[k];
+    m.rth1 = 0.6;
+    m.rth2 = 0.4;
+    m.thermal_time_constant = 15 + 10 * static_cast<double>(k);
+    m.max_temperature = 38 + 9 * static_cast<double>(k);
+  }
+  return c;
+}
+
 /// Every design, checked whole with check_drives().
 template <int N>
 std::vector<Enumerated> enumerate(const rpr::Parametersd& p, const rpr::Catalog& c,
-                                  const std::vector<std::vector<rpr::MotionSample>>& motions) {
+                                  const std::vector<std::vector<rpr::MotionSample>>& motions, double dwell = 0) {
+  rpr::DriveCheckOptions options;
+  options.dwell = dwell;
   std::vector<Enumerated> out;
   auto serves = [&](std::size_t g, int j) { return rpr::serves_joint(c.gearboxes[g], j); };
   for (std::size_t m1 = 0; m1 < c.motors.size(); ++m1)
@@ -108,7 +125,7 @@ std::vector<Enumerated> enumerate(const rpr::Parametersd& p, const rpr::Catalog&
               const rpr::Model<double, N> model(rpr::with_design(p, c, d));
               double margin = std::numeric_limits<double>::infinity();
               for (const auto& motion : motions) {
-                const rpr::DriveCheckReport r = rpr::check_drives(model, motion);
+                const rpr::DriveCheckReport r = rpr::check_drives(model, motion, options);
                 for (const rpr::DriveReport& dr : r.drives)
                   for (const rpr::DriveCheck& check : dr.checks) margin = std::min(margin, check.margin);
               }
@@ -119,15 +136,11 @@ std::vector<Enumerated> enumerate(const rpr::Parametersd& p, const rpr::Catalog&
   return out;
 }
 
-}  // namespace
-
-TEMPLATE_LIST_TEST_CASE("selection: the same best designs, margin and Pareto front as enumerating every design",
-                        "[selection]", rpr_test::DoubleCases) {
-  constexpr int N = TestType::scheme;
-  const rpr::Parametersd p = arm(N);
-  const rpr::Catalog c = generated_catalog();
-  const std::vector<std::vector<rpr::MotionSample>> motions{motion(p, 1.0), motion(p, 0.6)};
-  const std::vector<Enumerated> all = enumerate<N>(p, c, motions);
+/// select_drives() against enumerate(): the best K by mass, the largest worst margin, the Pareto front.
+template <int N>
+void compare_with_enumeration(const rpr::Parametersd& p, const rpr::Catalog& c,
+                              const std::vector<std::vector<rpr::MotionSample>>& motions, double dwell) {
+  const std::vector<Enumerated> all = enumerate<N>(p, c, motions, dwell);
   std::vector<double> fitting;
   double best_margin = -std::numeric_limits<double>::infinity();
   for (const Enumerated& e : all)
@@ -139,6 +152,7 @@ TEMPLATE_LIST_TEST_CASE("selection: the same best designs, margin and Pareto fro
 
   rpr::SelectionOptions o;
   o.top = 4;
+  o.dwell = dwell;
   const rpr::SelectionResult r = rpr::select_drives(rpr::Model<double, N>(p), motions, c, o);
   REQUIRE(r.designs.size() == std::min<std::size_t>(4, fitting.size()));
   for (std::size_t k = 0; k < r.designs.size(); ++k) {
@@ -179,6 +193,29 @@ TEMPLATE_LIST_TEST_CASE("selection: the same best designs, margin and Pareto fro
   }
 }
 
+}  // namespace
+
+TEMPLATE_LIST_TEST_CASE("selection: the same best designs, margin and Pareto front as enumerating every design",
+                        "[selection]", rpr_test::DoubleCases) {
+  constexpr int N = TestType::scheme;
+  const rpr::Parametersd p = arm(N);
+  const std::vector<std::vector<rpr::MotionSample>> motions{motion(p, 1.0), motion(p, 0.6)};
+  compare_with_enumeration<N>(p, generated_catalog(), motions, 0);
+}
+
+// What a pair's failure proves at other masses (the witnesses of the search) is exercised where the winding
+// temperature binds, with a dwell, and with drive 2 off joint 1's axis and drive 3 off the slide's line: joint 1
+// then carries two drives whose masses change its torques with either sign along the motion.
+TEMPLATE_LIST_TEST_CASE("selection: as enumerating with winding temperatures, a dwell and drives off the joints' axes",
+                        "[selection]", rpr_test::DoubleCases) {
+  constexpr int N = TestType::scheme;
+  rpr::Parametersd p = arm(N);
+  p.drives[1].mount = rpr::DriveMount::on_link(1, rpr::Vector3d(0.12, -0.05, 0.03));
+  p.drives[2].mount = rpr::DriveMount::on_link(2, rpr::Vector3d(-0.08, 0.06, -0.1));
+  const std::vector<std::vector<rpr::MotionSample>> motions{motion(p, 1.0), motion(p, 0.6)};
+  compare_with_enumeration<N>(p, heated_catalog(), motions, 0.7);
+}
+
 TEST_CASE("selection: the written design fits, and its drives' masses load the joints that carry them",
           "[selection]") {
   const rpr::Parametersd p = arm(1);
@@ -213,4 +250,93 @@ TEST_CASE("selection: a task no design meets says which joint and which check ex
   rpr::SelectionOptions bad;
   bad.top = 0;
   CHECK_THROWS_WITH(rpr::select_drives(rpr::Model1d(p), motions, c, bad), Catch::Contains("top"));
+}
+
+// The bounds the search draws from a pair's failure (rpr/sizing/selection.hpp: the torque through the gear affine in
+// the masses of the drives that load the joint) against evaluating the motor torques at masses across the range:
+// random gears, efficiencies, loads and sample times, M_D and its trapezoidal integral computed directly.
+TEST_CASE("selection: what a failure proves at other masses holds for every mass in the range", "[selection]") {
+  std::mt19937 rng(20261224);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  constexpr int K = 40;
+  int tight = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double n = (trial % 2 ? -1 : 1) * uniform(5, 200), eta = uniform(0.4, 1.0);
+    std::array<double, K> t{}, gear{}, side{}, qd{};
+    std::array<std::array<double, K>, 3> b{};
+    for (int i = 0; i < K; ++i) {
+      t[i] = i == 0 ? 0.0 : t[i - 1] + uniform(0.001, 0.05);
+      gear[i] = uniform(-5, 5);
+      side[i] = uniform(-1, 1);
+      qd[i] = uniform(-1, 1);
+      for (auto& bk : b) bk[i] = uniform(-2, 2);
+    }
+    std::array<double, 3> a{}, lo{}, hi{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      a[k] = uniform(0, 3);
+      lo[k] = trial % 5 == 0 ? a[k] : uniform(0, 3);  // every fifth box is the point a itself
+      hi[k] = trial % 5 == 0 ? a[k] : lo[k] + uniform(0, 3);
+    }
+    auto change_at = [&](const std::array<double, 3>& m, int i) {
+      double c = 0;
+      for (std::size_t k = 0; k < 3; ++k) c += (m[k] - a[k]) * b[k][static_cast<std::size_t>(i)];
+      return c;
+    };
+    auto motor = [&](const std::array<double, 3>& m, int i) {
+      const std::size_t u = static_cast<std::size_t>(i);
+      return side[u] / n + rpr::gear_input_torque(gear[u] + change_at(m, i), qd[u], n, eta);
+    };
+    auto square_integral = [&](const std::array<double, 3>& m) {
+      double J = 0;
+      for (int i = 1; i < K; ++i) {
+        const double m0 = motor(m, i - 1), m1 = motor(m, i);
+        J += 0.5 * (t[static_cast<std::size_t>(i)] - t[static_cast<std::size_t>(i) - 1]) * (m0 * m0 + m1 * m1);
+      }
+      return J;
+    };
+    // The sums S+_k, S-_k with each sample's own trapezoid weight.
+    std::array<double, 3> up{}, down{};
+    for (int i = 0; i < K; ++i) {
+      const std::size_t u = static_cast<std::size_t>(i);
+      const double w = 0.5 * ((i > 0 ? t[u] - t[u - 1] : 0.0) + (i + 1 < K ? t[u + 1] - t[u] : 0.0));
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double y = w * motor(a, i) * b[k][u];
+        (y > 0 ? up[k] : down[k]) += std::abs(y);
+      }
+    }
+    std::array<double, 3> d_lo{}, d_hi{};
+    for (std::size_t k = 0; k < 3; ++k) d_lo[k] = lo[k] - a[k], d_hi[k] = hi[k] - a[k];
+    const double bound = rpr::detail::least_square_integral(square_integral(a), up, down, n, eta, d_lo, d_hi);
+    // The masses tried: the box's corners and random points inside.
+    std::vector<std::array<double, 3>> tried;
+    for (int corner = 0; corner < 8; ++corner)
+      tried.push_back({corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1], corner & 4 ? hi[2] : lo[2]});
+    for (int r = 0; r < 40; ++r) tried.push_back({uniform(lo[0], hi[0]), uniform(lo[1], hi[1]), uniform(lo[2], hi[2])});
+    const int i = trial % K;
+    // The change of tau_gear over the box is extreme at its corners.
+    double least = std::numeric_limits<double>::infinity(), most = -least;
+    for (int corner = 0; corner < 8; ++corner) {
+      least = std::min(least, change_at(tried[static_cast<std::size_t>(corner)], i));
+      most = std::max(most, change_at(tried[static_cast<std::size_t>(corner)], i));
+    }
+    const double peak = rpr::detail::least_motor_torque(gear[static_cast<std::size_t>(i)], side[static_cast<std::size_t>(i)],
+                                                        qd[static_cast<std::size_t>(i)], n, eta, least, most);
+    const double gear_peak = rpr::detail::least_gear_torque(gear[static_cast<std::size_t>(i)], least, most);
+    double smallest_motor = std::numeric_limits<double>::infinity();
+    for (const auto& m : tried) {
+      INFO("trial " << trial << ", masses " << m[0] << ", " << m[1] << ", " << m[2]);
+      REQUIRE(square_integral(m) >= bound);
+      REQUIRE(std::abs(motor(m, i)) >= peak);
+      REQUIRE(std::abs(gear[static_cast<std::size_t>(i)] + change_at(m, i)) >= gear_peak);
+      smallest_motor = std::min(smallest_motor, std::abs(motor(m, i)));
+    }
+    // Not vacuous: at the point a the integral's bound is the integral, and where M_D keeps its sign over the box the
+    // peak's bound is the least |M_D| of the corners.
+    if (trial % 5 == 0) CHECK(bound == Approx(square_integral(a)).epsilon(1e-9));
+    if (peak > 0) {
+      CHECK(peak == Approx(smallest_motor).epsilon(1e-9));
+      ++tight;
+    }
+  }
+  CHECK(tight > 30);
 }

@@ -211,6 +211,8 @@ class SingleDriveAccumulator {
   const DriveFigures& figures() const { return f_; }
   /// \brief The integral of M_D^2 dt so far (pass 1): it only grows, so it bounds the RMS torque from below early.
   double torque_square_integral() const { return int_m2_; }
+  /// \brief The motor torque M_D of the last sample of pass 1 [N m].
+  double last_motor_torque() const { return m_; }
 
   /// \brief The checks of the drive's ratings \p p and the joint's limits \p lim against the figures, in the order of
   /// DriveCheckKind; a margin that overflows throws Error naming drive \p j + 1.
@@ -221,7 +223,7 @@ class SingleDriveAccumulator {
   bool has_current_ = false, has_copper_ = false, has_heat_ = false;
   double kt_ = 1, r_ = 0, r_th_ = 0, tau_th_ = 1;
   // the previous sample
-  double m2_ = 0, cubic_ = 0, cubic_time_ = 0, speed_abs_ = 0, copper_ = 0, regen_ = 0;
+  double m_ = 0, m2_ = 0, cubic_ = 0, cubic_time_ = 0, speed_abs_ = 0, copper_ = 0, regen_ = 0;
   // integrals
   double int_m2_ = 0, int_cubic_ = 0, int_cubic_time_ = 0, int_speed_abs_ = 0, int_copper_ = 0, int_regen_ = 0;
   // thermal: pass 1, the rise over the cycle from 0; pass 2, the rise and its peak
@@ -461,6 +463,7 @@ inline SingleDriveAccumulator::Overflow SingleDriveAccumulator::add(double t, do
     int_regen_ += half * (regen_ + regen);
     if (has_heat_) theta_ = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
   }
+  m_ = m;
   m2_ = m2;
   cubic_ = cubic;
   cubic_time_ = cubic_time;

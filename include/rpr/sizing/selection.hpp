@@ -1,6 +1,6 @@
 /// \file selection.hpp
 /// \brief Which drives to buy: the exact choice of a motor and a gearbox per joint from part catalogs, for a set of
-/// motions that must all fit, with each drive's own mass and rotor in the dynamics (docs/selection.md).
+/// motions that must all fit, with each drive's own mass and rotor in the dynamics (docs/tool.md, "rpr select").
 ///
 /// A design is one compatible motor-gearbox pair per joint (catalog.hpp: fill_drive() makes the drive). It fits when
 /// every drive check of docs/tool.md "Definitions" passes on every motion (check_drives(), as `rpr loads
@@ -13,6 +13,10 @@
 /// every drive that loads it is chosen, with exactly the model of the design so far, and the result is kept per
 /// pair and per masses of the drives that load it. A branch whose objective, with the lightest pairs of the joints
 /// still open, cannot beat the K-th best design found is cut: the result is the same as enumerating every design.
+/// A pair's refusal leaves a witness that refuses it again at other masses of the drives that load its joint without
+/// any dynamics (the torque through the gear is affine in those masses: least_motor_torque(),
+/// least_square_integral()); the same witnesses give each joint, before the search, a bound of what it adds to any
+/// design (the first pair not refused for every mass the loading drives can have).
 /// Every design returned is checked once more whole (every joint, every motion) with check_drives().
 #pragma once
 
@@ -20,6 +24,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <deque>
 #include <limits>
 #include <map>
 #include <optional>
@@ -120,9 +126,55 @@ inline Parametersd with_design(const Parametersd& parameters, const Catalog& cat
 
 namespace detail {
 
+/// \brief The least |M_D| at one sample over a range of the torque through the gear, tau_gear + c for c in
+/// [least, most], less an allowance for rounding.
+///
+/// \f[ M_D(c) = \frac{F_m}{n} + g(\tau_{gear} + c), \quad
+///     g(x) = \frac{x}{n\eta} \;\mathrm{where}\; x \dot q \ge 0, \quad \frac{\eta x}{n} \;\mathrm{where}\; x \dot q < 0 \f]
+/// is monotone in c (both branches of g have the sign of n as their slope), so over the range it lies between its
+/// values at the ends: the least |M_D| is the smaller end's, or 0 where the ends differ in sign.
+/// \param tau_gear the torque through the gear where c = 0 [N m or N].
+/// \param motor_side what acts on the motor side, F_m = n^2 I_rho qdd + F(qd) (joint side units).
+/// \param qd the joint velocity (the sign of the power through the gear).
+/// \param n gear ratio.
+/// \param eta efficiency.
+/// \param least the range's lower end.
+/// \param most the range's upper end.
+inline double least_motor_torque(double tau_gear, double motor_side, double qd, double n, double eta, double least,
+                                 double most);
+
+/// \brief The least |tau_gear + c| for c in [least, most] (0 where the range crosses -tau_gear), less an allowance
+/// for rounding.
+/// \param tau_gear the torque through the gear where c = 0.
+/// \param least the range's lower end.
+/// \param most the range's upper end.
+inline double least_gear_torque(double tau_gear, double least, double most);
+
+/// \brief A lower bound of the trapezoidal integral of M_D^2 over a motion when the masses of the drives that load
+/// the joint change by d (d_k in [d_lo_k, d_hi_k]), from the integral J(a) at the masses a it was summed with.
+///
+/// The torque through the gear is affine in those masses, tau_gear,i(a + d) = tau_gear,i(a) + sum_k d_k b_k,i, and
+/// M_D changes with it at a rate c_i between c_lo and c_hi, the least and the largest of 1 / (n eta) and eta / n.
+/// With the trapezoids' weights w_i >= 0 and S+_k, S-_k the sums of w_i (M_i b_k,i)^+ and w_i (M_i b_k,i)^-:
+/// \f[ J(a + d) = \sum_i w_i (M_i + \delta_i)^2 \ge J(a) + 2 \sum_i w_i M_i \delta_i
+///     \ge J(a) + 2 \sum_k \min_{d_k} |d_k| \left(c_{lo} S^{\to}_k - c_{hi} S^{\leftarrow}_k\right) \f]
+/// where S-> is S+ for d_k >= 0 and S- for d_k < 0 (S<- the other); each term is piecewise linear in d_k with its
+/// kink at 0, so its least is at an end of the range or at 0. Less an allowance for rounding.
+/// \param integral J(a).
+/// \param up S+_k.
+/// \param down S-_k.
+/// \param n gear ratio.
+/// \param eta efficiency.
+/// \param d_lo the changes' lower ends.
+/// \param d_hi the changes' upper ends.
+inline double least_square_integral(double integral, const std::array<double, 3>& up, const std::array<double, 3>& down,
+                                    double n, double eta, const std::array<double, 3>& d_lo,
+                                    const std::array<double, 3>& d_hi);
+
 /// One candidate pair of a joint.
 struct SelectionPair {
   std::size_t motor = 0, gearbox = 0;
+  std::size_t id = 0;  ///< its place among the joint's pairs as collected (where the search keeps what it learnt)
   double mass = 0;
   std::optional<double> cost;
   double weight = 0;  ///< what the search sums (mass or cost; 0 for the margin)
@@ -156,6 +208,10 @@ template <int N, typename Motion> class DriveSelector {
         for (std::size_t j = 0; j < 3; ++j) peak_speed_[j] = std::max(peak_speed_[j], std::abs(s.qd(static_cast<int>(j))));
     }
     drop_loads_that_do_not_load();
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k)
+        if (k != j && loads_[j][k]) loading_[static_cast<std::size_t>(j)].push_back(k);
+    compute_unit_loads();
     collect_pairs();
   }
 
@@ -176,8 +232,7 @@ template <int N, typename Motion> class DriveSelector {
     const bool separable = options_.objective != SelectionObjective::margin;
     threshold_ = 0;
     strict_ = false;
-    if (separable) tighten_bounds();
-    search(separable, static_cast<std::size_t>(std::max(1, options_.top)));
+    if (!separable || tighten_bounds()) search(separable, static_cast<std::size_t>(std::max(1, options_.top)));
     result_.designs = best_;
     if (options_.pareto && !best_.empty()) pareto_front();
     for (DriveDesign& d : result_.designs) verify(d);
@@ -194,13 +249,16 @@ template <int N, typename Motion> class DriveSelector {
     result_.joint_checks = checks_run_;
     for (int j = 0; j < 3; ++j) {
       JointExclusions& e = result_.joints[static_cast<std::size_t>(j)];
-      e.pairs = pairs_[static_cast<std::size_t>(j)].size() + speed_refusals_[static_cast<std::size_t>(j)];
-      for (const auto& [key, failed] : ever_failed_) {
-        if (key.first != j) continue;
+      const std::size_t jj = static_cast<std::size_t>(j);
+      e.pairs = pairs_[jj].size() + speed_refusals_[jj];
+      // Pairs refused for their speeds are checked once and never fit.
+      e.checked = e.never_fit = speed_refusals_[jj];
+      e.by_check = speed_by_check_[jj];
+      for (const PairMemo& memo : memos_[jj]) {
         ++e.checked;
-        if (failed.first && !failed.second) {
+        if (memo.failed && !memo.fit) {
           ++e.never_fit;
-          ++e.by_check[failed_check_.at(key)];
+          ++e.by_check[memo.first_check];
         }
       }
     }
@@ -236,9 +294,40 @@ template <int N, typename Motion> class DriveSelector {
     }
   }
 
-  void speed_refused(const std::pair<int, std::size_t>& id, const char* check) {
-    ++speed_refusals_[static_cast<std::size_t>(id.first)];
-    note_failure(id, check);
+  void speed_refused(int j, const char* check) {
+    ++speed_refusals_[static_cast<std::size_t>(j)];
+    ++speed_by_check_[static_cast<std::size_t>(j)][check];
+  }
+
+  /// unit_loads_[j][k]: the torque through joint j's gear of a unit mass on drive k, per motion and sample (the
+  /// dwell's two samples at the end): tau_gear is affine in the masses of the drives that load the joint,
+  /// tau_gear(m) = tau_gear(a) + sum_k (m_k - a_k) b_k.
+  void compute_unit_loads() {
+    Parametersd bare = base_;
+    for (Drived& d : bare.drives) d.motor.mass = d.gearbox.mass = 0;
+    const Model<double, N> without(bare);
+    const Vector3d rest = Vector3d::Zero();
+    for (int j = 0; j < 3; ++j)
+      for (int k : loading_[static_cast<std::size_t>(j)]) {
+        Parametersd with_mass = bare;
+        with_mass.drives[static_cast<std::size_t>(k)].gearbox.mass = 1;
+        const Model<double, N> with(with_mass);
+        auto& per_motion = unit_loads_[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
+        for (const auto& m : motions_) {
+          std::vector<double> b;
+          b.reserve(m.size() + 2);
+          for (const auto& s : m)
+            b.push_back(gear_torques(with, inverse_dynamics(with, s.q, s.qd, s.qdd), s.qd, s.qdd)(j) -
+                        gear_torques(without, inverse_dynamics(without, s.q, s.qd, s.qdd), s.qd, s.qdd)(j));
+          if (options_.dwell > 0) {
+            const double held = inverse_dynamics(with, m.back().q, rest, rest)(j) -
+                                inverse_dynamics(without, m.back().q, rest, rest)(j);
+            b.push_back(held);
+            b.push_back(held);
+          }
+          per_motion.push_back(std::move(b));
+        }
+      }
   }
 
   void collect_pairs() {
@@ -264,12 +353,12 @@ template <int N, typename Motion> class DriveSelector {
           const double speed = catalog_.gearboxes[g].ratio * peak_speed_[static_cast<std::size_t>(j)];
           const auto& motor_speed = catalog_.motors[m].max_int_speed;
           const auto& input_speed = catalog_.gearboxes[g].max_input_speed;
-          const std::pair<int, std::size_t> id{j, m * catalog_.gearboxes.size() + g};
-          if (motor_speed && speed > *motor_speed) return speed_refused(id, "max_speed");
-          if (input_speed && speed > *input_speed) return speed_refused(id, "gearbox_input_speed");
+          if (motor_speed && speed > *motor_speed) return speed_refused(j, "max_speed");
+          if (input_speed && speed > *input_speed) return speed_refused(j, "gearbox_input_speed");
           SelectionPair s;
           s.motor = m;
           s.gearbox = g;
+          s.id = list.size();
           s.mass = *catalog_.motors[m].mass + *catalog_.gearboxes[g].mass;
           if (catalog_.motors[m].cost && catalog_.gearboxes[g].cost)
             s.cost = *catalog_.motors[m].cost + *catalog_.gearboxes[g].cost;
@@ -287,6 +376,7 @@ template <int N, typename Motion> class DriveSelector {
       std::stable_sort(list.begin(), list.end(),
                        [](const SelectionPair& a, const SelectionPair& b) { return a.weight < b.weight; });
       min_weight_[static_cast<std::size_t>(j)] = list.empty() ? 0.0 : list.front().weight;
+      memo_slot_[static_cast<std::size_t>(j)].assign(list.size(), 0);
     }
   }
 
@@ -370,24 +460,190 @@ template <int N, typename Motion> class DriveSelector {
     return {i == m.size() ? t_last : t_last + options_.dwell, m.back().q(j), 0.0, 0.0, &rest};
   }
 
-  /// For a joint no other drive loads, its lightest pair that fits (checked once, in order): a bound of what the
-  /// joint adds to any design far tighter than its lightest pair.
-  void tighten_bounds() {
+  /// Per joint, a bound of what it adds to any design far tighter than its lightest pair: the first pair, in
+  /// order, that is not refused for every mass the drives loading it can have (each between the lightest and the
+  /// heaviest of its joint's pairs). Each pair is checked with the lightest of those drives and refused for the
+  /// whole range where what it proved there says so (peak_refuses(), square_refuses()); a joint none of whose
+  /// pairs can fit makes every design fail (returns false).
+  bool tighten_bounds() {
     for (int j = 0; j < 3; ++j) {
-      bool loaded = loads_[j][j];
-      for (int k = 0; k < 3; ++k) loaded = loaded || loads_[j][k];
-      if (loaded) continue;
-      const auto& list = pairs_[static_cast<std::size_t>(j)];
-      double lightest = std::numeric_limits<double>::infinity();
-      for (const SelectionPair& s : list) {
-        chosen_[static_cast<std::size_t>(j)] = s;
-        if (acceptable(check_joint(j).margin)) {
-          lightest = s.weight;
+      const std::size_t jj = static_cast<std::size_t>(j);
+      MassBox box;
+      for (int k : loading_[jj]) {
+        const auto& other = pairs_[static_cast<std::size_t>(k)];
+        if (other.empty()) return false;
+        auto lightest = std::min_element(other.begin(), other.end(), [](const SelectionPair& a, const SelectionPair& b) {
+          return a.mass < b.mass;
+        });
+        auto heaviest = std::max_element(other.begin(), other.end(), [](const SelectionPair& a, const SelectionPair& b) {
+          return a.mass < b.mass;
+        });
+        chosen_[static_cast<std::size_t>(k)] = *lightest;
+        box.lo[static_cast<std::size_t>(k)] = lightest->mass;
+        box.hi[static_cast<std::size_t>(k)] = heaviest->mass;
+      }
+      bool bounded = false;
+      for (const SelectionPair& s : pairs_[jj]) {
+        chosen_[jj] = s;
+        if (acceptable(check_joint(j).margin) || !refuses(j, memo_of(j, s), box)) {
+          min_weight_[jj] = std::max(min_weight_[jj], s.weight);
+          bounded = true;
           break;
         }
       }
-      // None fits: no design does; the bound stays the lightest pair and the search finds nothing.
-      if (std::isfinite(lightest)) min_weight_[static_cast<std::size_t>(j)] = lightest;
+      if (!bounded) return false;
+    }
+    return true;
+  }
+
+
+  /// What a pair's failures prove beyond the masses they were found with. Joint j's gear torque is affine in the
+  /// masses of the drives that load it (unit_loads_), and the motor torque M_D = (motor side) / n +
+  /// gear_input_torque(tau_gear) changes with tau_gear at a rate c between min(1/(n eta), eta/n) and max(...):
+  /// - a peak (of M_D, or of tau_gear) that failed at one sample fails at other masses wherever the affine law gives
+  ///   a value there still above the limit;
+  /// - the integral of M_D^2 by trapezoids (weights w_i >= 0) at masses m is, with delta_i the change of M_i,
+  ///   \f$ J(m) = \sum_i w_i (M_i + \delta_i)^2 \ge J(a) + 2 \sum_i w_i M_i \delta_i \f$, and
+  ///   \f$ \delta_i = c_i \sum_k (m_k - a_k) b_{k,i} \f$ bounds the sum per drive k by the sums S+_k, S-_k of
+  ///   \f$ w_i (M_i b_{k,i})^\pm \f$. The RMS torque is sqrt(J / T) and the mean winding temperature of the steady
+  ///   cycle is T_amb + R_th R J / (k_t^2 T) (its peak is at least that): either refused at a stays refused at m
+  ///   where the bound is above its limit.
+  /// Each bound keeps an allowance for rounding, far below the refusals' own 1e-9 of the limit.
+  struct PeakWitness {
+    bool set = false, gear = false;  ///< gear: the gearbox's peak (tau_gear itself), else the motor's (M_D)
+    std::size_t motion = 0, sample = 0;
+    double tau_gear = 0, motor_side = 0;  ///< at the masses it failed with
+    std::array<double, 3> masses{};
+  };
+  struct SquareWitness {
+    bool set = false;
+    const char* check = "";
+    std::size_t motion = 0;
+    double integral = 0;                 ///< J over the intervals summed
+    std::array<double, 3> up{}, down{};  ///< S+_k, S-_k over the same intervals
+    std::array<double, 3> masses{};
+  };
+  /// What the search keeps of one pair of a joint once it is checked.
+  struct PairMemo {
+    std::optional<JointOutcome> independent;  ///< a check that no mass changes failed: fails for good
+    PeakWitness peak;
+    SquareWitness square;
+    bool failed = false, fit = false;  ///< failed once, fit once
+    std::string first_check;           ///< the first check it failed
+    // The pair's ratings as fill_drive() gives them (from its first check on).
+    bool rated = false;
+    double n = 1, eta = 1;
+    std::optional<double> peak_torque, gear_peak, rated_torque;
+    double heat = 0, ambient = 0, max_temperature = 0;  ///< heat: k_t^2 / (R R_th); 0: no temperature checked
+  };
+
+  static constexpr double kSure = 1 + 1e-9;  // a refusal: the limit exceeded by more than rounding
+
+  PairMemo& memo_of(int j, const SelectionPair& s) {
+    std::uint32_t& slot = memo_slot_[static_cast<std::size_t>(j)][s.id];
+    auto& pool = memos_[static_cast<std::size_t>(j)];
+    if (slot == 0) {
+      pool.emplace_back();
+      slot = static_cast<std::uint32_t>(pool.size());
+    }
+    return pool[slot - 1];
+  }
+
+  static void rate(PairMemo& memo, const Drived& drive) {
+    memo.rated = true;
+    memo.n = drive.gear_ratio;
+    memo.eta = drive.efficiency;
+    memo.peak_torque = drive.motor.peak_torque;
+    memo.gear_peak = drive.gearbox.peak_torque;
+    memo.rated_torque = drive.motor.rated_torque;
+    const MotorRating& m = drive.motor;
+    if (m.torque_constant && m.resistance && m.thermal_resistance && m.thermal_time_constant && m.max_temperature &&
+        *m.resistance > 0 && *m.thermal_resistance > 0) {
+      memo.heat = *m.torque_constant * *m.torque_constant / (*m.resistance * *m.thermal_resistance);
+      memo.ambient = m.ambient_temperature;
+      memo.max_temperature = *m.max_temperature;
+    }
+  }
+
+  /// A value surely above what the threshold allows: limit (1 - threshold), with room for rounding.
+  double allowed() const { return (1 - threshold_) * kSure; }
+
+  double cycle_duration(std::size_t t) const { return motions_[t].back().t - motions_[t].front().t + options_.dwell; }
+
+  /// The largest integral of M_D^2 over motion t that the RMS torque and the mean winding temperature allow, and
+  /// which check sets it (+inf: neither is checked).
+  std::pair<double, const char*> square_limit(const PairMemo& memo, std::size_t t) const {
+    const double duration = cycle_duration(t), a = allowed();
+    std::pair<double, const char*> out{std::numeric_limits<double>::infinity(), "rms_torque"};
+    if (memo.rated_torque) out.first = *memo.rated_torque * *memo.rated_torque * a * a * duration;
+    if (memo.heat > 0) {
+      const double hot = (memo.max_temperature * a - memo.ambient) * memo.heat * duration;
+      if (hot < out.first) out = {hot, "winding_temperature"};
+    }
+    return out;
+  }
+
+  /// The masses of the drives that load a joint, each within [lo_k, hi_k] (one design: lo = hi).
+  struct MassBox {
+    std::array<double, 3> lo{}, hi{};
+  };
+  static MassBox point(const std::array<double, 3>& m) { return MassBox{m, m}; }
+
+  /// Whether the pair's peak witness refuses every mass of \p box: the change of tau_gear at the witness's sample
+  /// spans an interval over the box (least_motor_torque()).
+  bool peak_refuses(int j, const PairMemo& memo, const MassBox& box) const {
+    const PeakWitness& w = memo.peak;
+    double least = 0, most = 0;
+    for (int k : loading_[static_cast<std::size_t>(j)]) {
+      const std::size_t kk = static_cast<std::size_t>(k);
+      const double b = unit_loads_[static_cast<std::size_t>(j)][kk][w.motion][w.sample];
+      const double x = (box.lo[kk] - w.masses[kk]) * b, y = (box.hi[kk] - w.masses[kk]) * b;
+      least += std::min(x, y);
+      most += std::max(x, y);
+    }
+    if (w.gear) return memo.gear_peak && least_gear_torque(w.tau_gear, least, most) > *memo.gear_peak * allowed();
+    return memo.peak_torque &&
+           least_motor_torque(w.tau_gear, w.motor_side, sample(w.motion, w.sample, j).qd, memo.n, memo.eta, least,
+                              most) > *memo.peak_torque * allowed();
+  }
+
+  /// Whether the pair's square witness refuses every mass of \p box (least_square_integral()).
+  bool square_refuses(const PairMemo& memo, const MassBox& box) const {
+    const SquareWitness& w = memo.square;
+    std::array<double, 3> d_lo{}, d_hi{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      d_lo[k] = box.lo[k] - w.masses[k];
+      d_hi[k] = box.hi[k] - w.masses[k];
+    }
+    return least_square_integral(w.integral, w.up, w.down, memo.n, memo.eta, d_lo, d_hi) >
+           square_limit(memo, w.motion).first;
+  }
+
+  /// Whether what the pair proved refuses every mass of \p box.
+  bool refuses(int j, const PairMemo& memo, const MassBox& box) const {
+    return memo.independent || (memo.peak.set && peak_refuses(j, memo, box)) ||
+           (memo.square.set && square_refuses(memo, box));
+  }
+
+  /// The sums of a square witness, an interval at a time (the trapezoid between samples i0 and i1 of motion t).
+  struct SquareSums {
+    double integral = 0;
+    std::array<double, 3> up{}, down{};
+  };
+  void add_interval(SquareSums& sums, int j, std::size_t t, double h, std::size_t i0, double m0, std::size_t i1,
+                    double m1) const {
+    const double half = 0.5 * h;
+    sums.integral += half * (m0 * m0 + m1 * m1);
+    add_products(sums, j, t, half, i0, m0, i1, m1);
+  }
+  void add_products(SquareSums& sums, int j, std::size_t t, double half, std::size_t i0, double m0, std::size_t i1,
+                    double m1) const {
+    for (int k : loading_[static_cast<std::size_t>(j)]) {
+      const std::size_t kk = static_cast<std::size_t>(k);
+      const auto& b = unit_loads_[static_cast<std::size_t>(j)][kk][t];
+      const double y0 = m0 * b[i0], y1 = m1 * b[i1];
+      sums.up[kk] += half * (std::max(y0, 0.0) + std::max(y1, 0.0));
+      sums.down[kk] += half * (std::max(-y0, 0.0) + std::max(-y1, 0.0));
     }
   }
 
@@ -395,10 +651,9 @@ template <int N, typename Motion> class DriveSelector {
   /// drive (detail::SingleDriveAccumulator, as check_drives() runs them) over what the joint carries.
   const JointOutcome& check_joint(int j) {
     const SelectionPair& own = chosen_[static_cast<std::size_t>(j)];
+    PairMemo& memo = memo_of(j, own);
     // A check that no drive's mass changes (speeds, the joint's range and rates) failed once fails for good.
-    const std::pair<int, std::size_t> pair_id{j, own.motor * catalog_.gearboxes.size() + own.gearbox};
-    const auto hopeless = mass_independent_failure_.find(pair_id);
-    if (hopeless != mass_independent_failure_.end()) return hopeless->second;
+    if (memo.independent) return *memo.independent;
     std::array<double, 3> masses{0, 0, 0};
     for (int k = 0; k < 3; ++k)
       if (loads_[j][k]) masses[static_cast<std::size_t>(k)] = chosen_[static_cast<std::size_t>(k)].mass;
@@ -408,29 +663,26 @@ template <int N, typename Motion> class DriveSelector {
     const Key key{j, own.motor, own.gearbox, masses[0], masses[1], masses[2]};
     const auto found = cache_.find(key);
     if (found != cache_.end()) return found->second;
+    // What the pair's earlier failures prove at these masses: no dynamics needed.
+    if (memo.peak.set && peak_refuses(j, memo, point(masses)))
+      return refused(memo, memo.peak.gear ? "gearbox_peak_torque" : "peak_torque");
+    if (memo.square.set && square_refuses(memo, point(masses))) return refused(memo, memo.square.check);
+
     const JointLoads& carried = loads_of(j, loads_key);
     ++checks_run_;
-
     const std::size_t jj = static_cast<std::size_t>(j);
     const Drived drive = fill_drive(base_.drives[jj], catalog_.motors[own.motor], catalog_.gearboxes[own.gearbox]);
+    if (!memo.rated) rate(memo, drive);
     JointOutcome out;
-    auto fail_early = [&](const char* check, bool independent) -> const JointOutcome& {
+    // witnessed: the failure left a witness that refuses these masses again (not kept in the cache).
+    auto fail_early = [&](const char* check, bool independent, bool witnessed = false) -> const JointOutcome& {
       out.margin = -std::numeric_limits<double>::infinity();
       out.first_failure = check;
-      note_failure(pair_id, check);
-      if (independent) return mass_independent_failure_.emplace(pair_id, out).first->second;
+      note_failure(memo, check);
+      if (independent) return *(memo.independent = out);
+      if (witnessed) return refused(memo, check);
       return cache_.emplace(key, out).first->second;
     };
-    // Quick refusals, each a check the full run would fail by more than rounding: the speeds (no mass changes them),
-    // the gearbox's peak torque, the motor's torque where the gear carries most.
-    constexpr double kSure = 1 + 1e-9;
-    const double speed = std::abs(drive.gear_ratio) * peak_speed_[jj];
-    if (drive.motor.max_speed && speed > *drive.motor.max_speed * kSure) return fail_early("max_speed", true);
-    if (drive.gearbox.max_input_speed && speed > *drive.gearbox.max_input_speed * kSure)
-      return fail_early("gearbox_input_speed", true);
-    if (drive.gearbox.peak_torque && carried.peak_gear > *drive.gearbox.peak_torque * kSure)
-      return fail_early("gearbox_peak_torque", false);
-
     // What acts on the motor side (the rotor's inertia, the friction) with this pair's drive, folded as the model
     // folds it.
     DriveTerms terms;
@@ -440,58 +692,60 @@ template <int N, typename Motion> class DriveSelector {
     auto motor_side = [&](const SampleView& v) {
       return rotor * v.qdd + detail::friction_torque(terms, *v.qd_all, FrictionSign::exact)(j);
     };
-    // A value surely above what the threshold allows: limit (1 - threshold), with room for rounding.
-    const double allowed = (1 - threshold_) * kSure;
     auto motor_torque_at = [&](std::size_t t, std::size_t i) {
       const SampleView v = sample(t, i, j);
       const double ms = motor_side(v);
       const double through = (carried.gear[t][i] + ms) - ms;
       return ms / drive.gear_ratio + gear_input_torque(through, v.qd, drive.gear_ratio, drive.efficiency);
     };
-    if (drive.motor.peak_torque) {
-      // Where the gear carries most, and where this pair failed before (with other masses).
-      const double limit = *drive.motor.peak_torque * allowed;
-      if (std::abs(motor_torque_at(carried.peak_motion, carried.peak_sample)) > limit)
-        return fail_early("peak_torque", false);
-      const auto w = witness_.find(pair_id);
-      if (w != witness_.end() && w->second.first < carried.gear.size() &&
-          w->second.second < carried.gear[w->second.first].size() &&
-          std::abs(motor_torque_at(w->second.first, w->second.second)) > limit)
-        return fail_early("peak_torque", false);
-    }
+    auto witness_peak = [&](bool gear, std::size_t t, std::size_t i) -> const JointOutcome& {
+      memo.peak = PeakWitness{true, gear, t, i, carried.gear[t][i], motor_side(sample(t, i, j)), masses};
+      return fail_early(gear ? "gearbox_peak_torque" : "peak_torque", false, true);
+    };
+    auto witness_square = [&](const char* check, std::size_t t, const SquareSums& sums) -> const JointOutcome& {
+      memo.square = SquareWitness{true, check, t, sums.integral, sums.up, sums.down, masses};
+      return fail_early(check, false, true);
+    };
+    // Quick refusals, each a check the full run would fail by more than rounding: the speeds (no mass changes them),
+    // the gearbox's peak torque, the motor's torque where the gear carries most.
+    const double a = allowed();
+    const double speed = std::abs(drive.gear_ratio) * peak_speed_[jj];
+    if (drive.motor.max_speed && speed > *drive.motor.max_speed * kSure) return fail_early("max_speed", true);
+    if (drive.gearbox.max_input_speed && speed > *drive.gearbox.max_input_speed * kSure)
+      return fail_early("gearbox_input_speed", true);
+    if (drive.gearbox.peak_torque && carried.peak_gear > *drive.gearbox.peak_torque * a)
+      return witness_peak(true, carried.peak_motion, carried.peak_sample);
+    if (drive.motor.peak_torque &&
+        std::abs(motor_torque_at(carried.peak_motion, carried.peak_sample)) > *drive.motor.peak_torque * a)
+      return witness_peak(false, carried.peak_motion, carried.peak_sample);
 
     // The hot samples alone: their largest |M_D| bounds the peak from below, and the trapezoids of the intervals
     // that end at them bound the integral of M_D^2 from below (every trapezoid adds >= 0).
-    if (drive.motor.peak_torque || drive.motor.rated_torque) {
+    if (drive.motor.peak_torque || memo.rated_torque || memo.heat > 0) {
       for (std::size_t t = 0; t < motions_.size(); ++t) {
-        const double duration_total = motions_[t].back().t - motions_[t].front().t + options_.dwell;
-        double square = 0;
+        const auto [square_limit_t, square_check] = square_limit(memo, t);
+        SquareSums sums;
         for (std::size_t i : carried.hot[t]) {
           const double m = motor_torque_at(t, i);
-          if (drive.motor.peak_torque && std::abs(m) > *drive.motor.peak_torque * allowed)
-            return fail_early("peak_torque", false);
+          if (drive.motor.peak_torque && std::abs(m) > *drive.motor.peak_torque * a) return witness_peak(false, t, i);
           if (i == 0) continue;
-          const double before = motor_torque_at(t, i - 1);
-          square += 0.5 * (sample(t, i, j).t - sample(t, i - 1, j).t) * (before * before + m * m);
+          add_interval(sums, j, t, sample(t, i, j).t - sample(t, i - 1, j).t, i - 1, motor_torque_at(t, i - 1), i, m);
         }
-        if (drive.motor.rated_torque &&
-            square > *drive.motor.rated_torque * *drive.motor.rated_torque * allowed * allowed * duration_total)
-          return fail_early("rms_torque", false);
+        if (sums.integral > square_limit_t) return witness_square(square_check, t, sums);
       }
     }
 
     bool fails_for_any_mass = false;
     const std::optional<double>& peak = drive.motor.peak_torque;
-    const std::optional<double>& rated = drive.motor.rated_torque;
     const std::optional<double>& supply = drive.motor.supply_voltage;
     for (std::size_t t = 0; t < motions_.size(); ++t) {
       SingleDriveAccumulator acc;
       acc.configure(drive);
       const std::vector<double>& g = carried.gear[t];
-      // The RMS torque's integral only grows: past rated^2 x the cycle's duration, the pair cannot pass.
-      const double duration_total = motions_[t].back().t - motions_[t].front().t + options_.dwell;
-      const double square_limit = rated ? *rated * *rated * allowed * allowed * duration_total : 0;
-      double t_first = 0, t_prev = 0;
+      // The integral of M_D^2 only grows: past what the RMS torque or the mean temperature allows, the pair fails.
+      const auto [square_limit_t, square_check] = square_limit(memo, t);
+      SquareSums sums;
+      double t_first = 0, t_prev = 0, m_prev = 0;
       for (int pass = 1; pass <= (acc.has_heat() ? 2 : 1); ++pass) {
         for (std::size_t i = 0; i < g.size(); ++i) {
           const SampleView v = sample(t, i, j);
@@ -504,16 +758,19 @@ template <int N, typename Motion> class DriveSelector {
           if (i == 0) t_first = v.t;
           t_prev = v.t;
           if (pass != 1) continue;
-          // Early refusals on what only grows along the cycle: the peaks and the RMS torque's integral.
+          // Early refusals on what only grows along the cycle: the peaks and the integral of M_D^2.
           const DriveFigures& f = acc.figures();
-          if (peak && f.peak_torque > *peak * allowed) {
-            witness_[pair_id] = {t, i};
-            return fail_early("peak_torque", false);
+          const double m = acc.last_motor_torque();
+          if (i > 0) add_products(sums, j, t, 0.5 * h, i - 1, m_prev, i, m);
+          m_prev = m;
+          if (peak && f.peak_torque > *peak * a) return witness_peak(false, t, i);
+          if (acc.torque_square_integral() > square_limit_t) {
+            sums.integral = acc.torque_square_integral();
+            return witness_square(square_check, t, sums);
           }
-          if (rated && acc.torque_square_integral() > square_limit) return fail_early("rms_torque", false);
-          if (supply && f.peak_voltage && *f.peak_voltage > *supply * allowed) return fail_early("voltage", false);
-          if (drive.gearbox.peak_torque && f.peak_gear_torque > *drive.gearbox.peak_torque * allowed)
-            return fail_early("gearbox_peak_torque", false);
+          if (supply && f.peak_voltage && *f.peak_voltage > *supply * a) return fail_early("voltage", false);
+          if (drive.gearbox.peak_torque && f.peak_gear_torque > *drive.gearbox.peak_torque * a)
+            return witness_peak(true, t, i);
         }
         const double duration = t_prev - t_first;
         if (pass == 1) {
@@ -534,15 +791,25 @@ template <int N, typename Motion> class DriveSelector {
         }
       }
     }
-    if (out.margin >= 0) ever_failed_[pair_id].second = true;
-    else note_failure(pair_id, out.first_failure.value_or("margin"));
-    if (fails_for_any_mass) return mass_independent_failure_.emplace(pair_id, out).first->second;
+    if (out.margin >= 0) memo.fit = true;
+    else note_failure(memo, out.first_failure.value_or("margin"));
+    if (fails_for_any_mass) return *(memo.independent = out);
     return cache_.emplace(key, out).first->second;
   }
 
-  void note_failure(const std::pair<int, std::size_t>& pair_id, const std::string& check) {
-    ever_failed_[pair_id].first = true;
-    if (!failed_check_.count(pair_id)) failed_check_[pair_id] = check;
+  /// The outcome of a pair refused by what it proved before.
+  const JointOutcome& refused(PairMemo& memo, const char* check) {
+    note_failure(memo, check);
+    refused_.margin = -std::numeric_limits<double>::infinity();
+    refused_.worst.reset();
+    refused_.worst_motion = 0;
+    refused_.first_failure = check;
+    return refused_;
+  }
+
+  static void note_failure(PairMemo& memo, const std::string& check) {
+    if (!memo.failed) memo.first_check = check;
+    memo.failed = true;
   }
 
   static bool is_mass_independent(DriveCheckKind k) {
@@ -648,6 +915,8 @@ template <int N, typename Motion> class DriveSelector {
     threshold_ = 0;
     strict_ = false;
     while (result_.pareto.size() < options_.max_front) {
+      best_.clear();
+      if (!tighten_bounds()) break;
       search(true, 1);
       if (best_.empty()) break;
       // Among designs of the same mass the largest margin: the search keeps the first it meets, so look again at
@@ -706,17 +975,63 @@ template <int N, typename Motion> class DriveSelector {
   std::map<Key, JointOutcome> cache_;
   std::map<Key, JointLoads> loads_cache_;
   std::array<std::size_t, 3> speed_refusals_{};  // pairs left out for their speeds
-  std::map<std::pair<int, std::size_t>, std::pair<std::size_t, std::size_t>> witness_;  // (motion, sample) it failed at
+  std::array<std::map<std::string, std::size_t>, 3> speed_by_check_;
   std::array<double, 3> peak_speed_{};  // max |qd_j| over every motion
-  std::map<std::pair<int, std::size_t>, JointOutcome> mass_independent_failure_;
-  std::map<std::pair<int, std::size_t>, std::pair<bool, bool>> ever_failed_;  // (failed once, fit once)
-  std::map<std::pair<int, std::size_t>, std::string> failed_check_;
+  std::array<std::vector<int>, 3> loading_;  // loading_[j]: the other drives whose masses load joint j
+  std::array<std::array<std::vector<std::vector<double>>, 3>, 3> unit_loads_;
+  std::array<std::vector<std::uint32_t>, 3> memo_slot_;  // per pair id: 1 + its place in memos_, 0: none yet
+  std::array<std::deque<PairMemo>, 3> memos_;
+  JointOutcome refused_;
   std::vector<DriveDesign> best_;
   double threshold_ = 0;
   bool strict_ = false;
   std::size_t checks_run_ = 0;
   SelectionResult result_;
 };
+
+}  // namespace detail
+
+namespace detail {
+
+/// The rounding allowance of the bounds from a failure, relative to the sizes they sum.
+constexpr double kWitnessRounding = 1e-12;
+
+/// The least |v| over values between u and v (0 where they differ in sign).
+inline double least_between(double u, double v) {
+  return (u > 0 && v > 0) || (u < 0 && v < 0) ? std::min(std::abs(u), std::abs(v)) : 0.0;
+}
+
+inline double least_motor_torque(double tau_gear, double motor_side, double qd, double n, double eta, double least,
+                                 double most) {
+  auto motor = [&](double change) { return motor_side / n + gear_input_torque(tau_gear + change, qd, n, eta); };
+  const double size = std::abs(motor_side) + std::abs(tau_gear) + std::max(std::abs(least), std::abs(most));
+  return least_between(motor(least), motor(most)) - kWitnessRounding * size / (std::abs(n) * std::min(eta, 1.0));
+}
+
+inline double least_gear_torque(double tau_gear, double least, double most) {
+  const double size = std::abs(tau_gear) + std::max(std::abs(least), std::abs(most));
+  return least_between(tau_gear + least, tau_gear + most) - kWitnessRounding * size;
+}
+
+inline double least_square_integral(double integral, const std::array<double, 3>& up, const std::array<double, 3>& down,
+                                    double n, double eta, const std::array<double, 3>& d_lo,
+                                    const std::array<double, 3>& d_hi) {
+  const double a = 1 / (n * eta), b = eta / n;
+  const double c_lo = std::min(a, b), c_hi = std::max(a, b), steepest = std::max(std::abs(a), std::abs(b));
+  double bound = integral, size = integral;
+  for (std::size_t k = 0; k < 3; ++k) {
+    // The least of sum_i c_i X_i over c_i in [c_lo, c_hi], X_i = d w_i M_i b_k,i: c_lo X+ - c_hi X-.
+    auto change = [&](double d) {
+      const double toward = d >= 0 ? up[k] : down[k], against = d >= 0 ? down[k] : up[k];
+      return 2 * std::abs(d) * (c_lo * toward - c_hi * against);
+    };
+    double least = std::min(change(d_lo[k]), change(d_hi[k]));
+    if (d_lo[k] < 0 && d_hi[k] > 0) least = std::min(least, 0.0);
+    bound += least;
+    size += 2 * std::max(std::abs(d_lo[k]), std::abs(d_hi[k])) * steepest * (up[k] + down[k]);
+  }
+  return bound - kWitnessRounding * size;
+}
 
 }  // namespace detail
 
