@@ -138,16 +138,40 @@ rpr::Integrator integrator_of(const std::string& name) {
   return rpr::Integrator::cvode_bdf;
 }
 
-int run(const SimulateOptions& o) {
-  // The command line first (exit code 2), then the files (exit code 1).
-  const int sources = !o.torque.empty() + !o.motor_csv.empty() + !o.track.empty();
-  if (sources > 1) throw UsageError("give at most one of --torque, --motor-csv and --track");
-  if (o.duration_option->count() > 0) require_duration_option(o.duration, "--duration");
-  if (o.duration_option->count() == 0 && o.motor_csv.empty() && o.track.empty())
-    throw UsageError("--duration is required (it defaults to the file's last time only with --motor-csv or --track)");
-  require_positive_option(o.rtol, "--rtol");
-  require_option_in(o.rtol, 1e-15, 1, "--rtol");
-  require_positive_option(o.dt_out, "--dt-out");
+/// --atol: one number for every component, or six (q1, q2, q3, dq1, dq2, dq3).
+Eigen::Matrix<double, 6, 1> parse_atol(const std::string& text) {
+  Eigen::Matrix<double, 6, 1> atol;
+  if (text.find(',') == std::string::npos) {
+    double a = 0;
+    const std::string reason = parse_number(csv_text::trim(text), a);
+    if (!reason.empty()) throw UsageError("--atol: " + reason);
+    require_positive_option(a, "--atol");
+    require_option_in(a, 0, kMaxListValue, "--atol");
+    atol.setConstant(a);
+    return atol;
+  }
+  std::size_t start = 0;
+  std::vector<double> v;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    double a = 0;
+    const std::string field = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string reason = parse_number(csv_text::trim(field), a);
+    if (!reason.empty()) throw UsageError("--atol: value " + std::to_string(v.size() + 1) + ": " + reason);
+    require_positive_option(a, "--atol");
+    require_option_in(a, 0, kMaxListValue, "--atol");
+    v.push_back(a);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (v.size() != 6)
+    throw UsageError("--atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got " + std::to_string(v.size()) + ")");
+  for (int i = 0; i < 6; ++i) atol(i) = v[static_cast<std::size_t>(i)];
+  return atol;
+}
+
+/// The simulator's options from the command line (the end stops' positions come with the model).
+rpr::SimulationOptions solver_options(const SimulateOptions& o) {
   rpr::SimulationOptions options;
   options.integrator = integrator_of(o.integrator);
   if (o.restitution_option->count() > 0 && o.end_stops != "bounce")
@@ -158,36 +182,133 @@ int run(const SimulateOptions& o) {
   options.restitution = o.restitution;
   options.friction = o.friction == "exact" ? rpr::FrictionSign::exact : rpr::FrictionSign::smooth;
   options.rtol = o.rtol;
-  if (!o.atol.empty()) {
-    const bool one = o.atol.find(',') == std::string::npos;
-    if (one) {
-      double a = 0;
-      const std::string reason = parse_number(csv_text::trim(o.atol), a);
-      if (!reason.empty()) throw UsageError("--atol: " + reason);
-      require_positive_option(a, "--atol");
-      require_option_in(a, 0, kMaxListValue, "--atol");
-      options.atol.setConstant(a);
-    } else {
-      std::size_t start = 0;
-      std::vector<double> v;
-      while (true) {
-        const std::size_t comma = o.atol.find(',', start);
-        double a = 0;
-        const std::string field = o.atol.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        const std::string reason = parse_number(csv_text::trim(field), a);
-        if (!reason.empty()) throw UsageError("--atol: value " + std::to_string(v.size() + 1) + ": " + reason);
-        require_positive_option(a, "--atol");
-        require_option_in(a, 0, kMaxListValue, "--atol");
-        v.push_back(a);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-      if (v.size() != 6)
-        throw UsageError("--atol: expected 1 number, or 6 (q1,q2,q3,dq1,dq2,dq3) (got " + std::to_string(v.size()) +
-                         ")");
-      for (int i = 0; i < 6; ++i) options.atol(i) = v[static_cast<std::size_t>(i)];
-    }
+  if (!o.atol.empty()) options.atol = parse_atol(o.atol);
+  return options;
+}
+
+/// --control-rate: the control periods per output row (0: no sampled control).
+long control_periods_per_row(const SimulateOptions& o) {
+  if (o.control_rate_option->count() == 0) return 0;
+  if (o.track.empty()) throw UsageError("--control-rate goes with --track");
+  require_positive_option(o.control_rate, "--control-rate");
+  require_option_in(o.control_rate, 0, 1e7, "--control-rate");
+  // Rows at control instants only: the state between two of them is not the controller's business.
+  const double per_row = o.dt_out * o.control_rate;
+  const long periods = std::lround(per_row);
+  if (periods < 1 || std::abs(per_row - static_cast<double>(periods)) > 1e-9 * per_row)
+    throw UsageError("--dt-out (" + format_g(o.dt_out) + " s) must be a whole number of control periods (1 / " +
+                     format_g(o.control_rate) + " Hz)");
+  return periods;
+}
+
+/// What the run is driven by, read from the files: the duration, the initial state, the motor-torque table or the
+/// reference to track.
+struct RunInputs {
+  double T = 0;
+  rpr::Vector3d x0 = rpr::Vector3d::Zero(), v0 = rpr::Vector3d::Zero();
+  MotorTable table;  ///< --motor-csv
+  bool from_table = false;
+  std::unique_ptr<Reference> reference;  ///< --track
+};
+
+RunInputs read_run_inputs(const SimulateOptions& o, const std::optional<rpr::Vector3d>& q0,
+                          const std::optional<rpr::Vector3d>& dq0) {
+  RunInputs in;
+  in.T = o.duration;
+  in.x0 = q0.value_or(rpr::Vector3d::Zero());
+  in.v0 = dq0.value_or(rpr::Vector3d::Zero());
+  if (!o.motor_csv.empty()) {
+    in.table = read_motor_csv(o.motor_csv);
+    in.from_table = true;
+    if (o.duration_option->count() == 0) in.T = in.table.t.back();
   }
+  if (!o.track.empty()) {
+    const Trajectory traj = read_trajectory_csv(o.track);
+    in.reference = std::make_unique<Reference>(traj);
+    if (o.duration_option->count() == 0) in.T = traj.t.back();
+    rpr::Vector3d r, rd, rdd;
+    (*in.reference)(0.0, r, rd, rdd);
+    if (!q0) in.x0 = r;
+    if (!dq0) in.v0 = rd;
+  }
+  if (!(in.T > 0)) throw InputError("the simulation would end at t = " + format_g(in.T) + ": give --duration > 0");
+  require_row_count(in.T, o.dt_out, "--dt-out", "rows");
+  return in;
+}
+
+/// The motor torques of the run: constant (--torque), from the table (--motor-csv), or the computed-torque controller
+/// tracking the reference with its own model (the plant's, or --controller-model's).
+template <class ModelT>
+rpr::MotorTorqueFunction motor_function(const RunInputs& in, const ModelT& model,
+                                        const std::optional<rpr::ModelDescription>& belief, const rpr::Vector3d& torque,
+                                        const rpr::Vector3d& kp, const rpr::Vector3d& kd, rpr::FrictionSign friction) {
+  if (in.from_table) {
+    const MotorTable* table = &in.table;
+    return [table](double t, const rpr::Vector3d&, const rpr::Vector3d&) {
+      return rpr::Vector3d(interpolate_linear(table->t, table->motor[0], t),
+                           interpolate_linear(table->t, table->motor[1], t),
+                           interpolate_linear(table->t, table->motor[2], t));
+    };
+  }
+  if (in.reference) {
+    const Reference* ref = in.reference.get();
+    const rpr::ComputedTorque<ModelT> controller(belief ? ModelT(belief->parameters) : model, kp, kd, friction);
+    return [controller, ref](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
+      rpr::Vector3d r, rd, rdd;
+      (*ref)(t, r, rd, rdd);
+      return controller.motor_torques(q, qd, r, rd, rdd);
+    };
+  }
+  return rpr::constant_torque(torque);
+}
+
+/// Runs the simulator, the samples streamed to the file as they come (the memory does not grow with the duration);
+/// the file is put in place when the run is complete, or kept as <out>.partial.csv when it fails.
+template <class ModelT>
+rpr::SimulationResult simulate_to_file(rpr::Simulator<ModelT>& sim, const SimulateOptions& o, const RunInputs& in,
+                                       long periods_per_row, const rpr::MotorTorqueFunction& motor,
+                                       std::size_t& rows) {
+  AtomicOutput out(o.out);
+  SampleWriter writer(out.file());
+  sim.set_sample_callback([&writer](const rpr::Sample& s) { writer.write(s); });
+  rpr::SimulationResult result;
+  try {
+    if (periods_per_row > 0) {
+      const rpr::Sample last = run_sampled_control(sim, in.x0, in.v0, in.T, o.control_rate, periods_per_row, motor,
+                                                   writer);
+      result.t = last.t;
+      result.q = last.q;
+      result.limit_events = sim.limit_events();
+      result.stopped_at_limit = last.t < in.T;  // only a stop ends the periods early
+    } else {
+      sim.run(0.0, in.T, in.x0, in.v0, o.dt_out, motor, result);
+    }
+  } catch (const rpr::SimulationError& e) {
+    if (e.cause() == rpr::SimulationError::Cause::sample_callback_threw) std::rethrow_exception(e.callback_exception());
+    if (writer.count() == 0) throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no sample, no output)");
+    const std::string partial = partial_path(o.out);
+    out.keep_as(partial);
+    const std::string kept = writer.count() == 1 ? "the sample at t = " + format_g(writer.last_t()) + " s is in "
+                                                 : "the " + std::to_string(writer.count()) + " samples up to t = " +
+                                                       format_g(writer.last_t()) + " s are in ";
+    throw SimulationFailed("rpr simulate: " + std::string(e.what()) + "; " + kept + partial);
+  }
+  out.commit();
+  rows = writer.count();
+  return result;
+}
+
+int run(const SimulateOptions& o) {
+  // The command line first (exit code 2), then the files (exit code 1).
+  const int sources = !o.torque.empty() + !o.motor_csv.empty() + !o.track.empty();
+  if (sources > 1) throw UsageError("give at most one of --torque, --motor-csv and --track");
+  if (o.duration_option->count() > 0) require_duration_option(o.duration, "--duration");
+  if (o.duration_option->count() == 0 && o.motor_csv.empty() && o.track.empty())
+    throw UsageError("--duration is required (it defaults to the file's last time only with --motor-csv or --track)");
+  require_positive_option(o.rtol, "--rtol");
+  require_option_in(o.rtol, 1e-15, 1, "--rtol");
+  require_positive_option(o.dt_out, "--dt-out");
+  rpr::SimulationOptions options = solver_options(o);
   const std::optional<rpr::Vector3d> q0 =
       o.q0.empty() ? std::nullopt : std::optional<rpr::Vector3d>(parse_triplet(o.q0, "--q0"));
   const std::optional<rpr::Vector3d> dq0 =
@@ -197,18 +318,7 @@ int run(const SimulateOptions& o) {
   if (o.track.empty() && (o.kp_option->count() > 0 || o.kd_option->count() > 0))
     throw UsageError("--kp and --kd go with --track");
   if (o.track.empty() && !o.controller_model.empty()) throw UsageError("--controller-model goes with --track");
-  long periods_per_row = 0;
-  if (o.control_rate_option->count() > 0) {
-    if (o.track.empty()) throw UsageError("--control-rate goes with --track");
-    require_positive_option(o.control_rate, "--control-rate");
-    require_option_in(o.control_rate, 0, 1e7, "--control-rate");
-    // Rows at control instants only: the state between two of them is not the controller's business.
-    const double per_row = o.dt_out * o.control_rate;
-    periods_per_row = std::lround(per_row);
-    if (periods_per_row < 1 || std::abs(per_row - static_cast<double>(periods_per_row)) > 1e-9 * per_row)
-      throw UsageError("--dt-out (" + format_g(o.dt_out) + " s) must be a whole number of control periods (1 / " +
-                       format_g(o.control_rate) + " Hz)");
-  }
+  const long periods_per_row = control_periods_per_row(o);
   if (!o.model.given()) throw UsageError("--model FILE or --scheme N is required");
 
   const rpr::ModelDescription m = o.model.load();
@@ -221,79 +331,16 @@ int run(const SimulateOptions& o) {
       throw InputError(o.controller_model + ": scheme " + std::to_string(belief->scheme) +
                        ": the controller's model must be of the plant's scheme " + std::to_string(m.scheme));
   }
-  double T = o.duration;
-  rpr::Vector3d x0 = q0.value_or(rpr::Vector3d::Zero()), v0 = dq0.value_or(rpr::Vector3d::Zero());
-  MotorTable table;
-  std::unique_ptr<Reference> reference;
-  if (!o.motor_csv.empty()) {
-    table = read_motor_csv(o.motor_csv);
-    if (o.duration_option->count() == 0) T = table.t.back();
-  }
-  if (!o.track.empty()) {
-    const Trajectory traj = read_trajectory_csv(o.track);
-    reference = std::make_unique<Reference>(traj);
-    if (o.duration_option->count() == 0) T = traj.t.back();
-    rpr::Vector3d r, rd, rdd;
-    (*reference)(0.0, r, rd, rdd);
-    if (!q0) x0 = r;
-    if (!dq0) v0 = rd;
-  }
-  if (!(T > 0)) throw InputError("the simulation would end at t = " + format_g(T) + ": give --duration > 0");
-  require_row_count(T, o.dt_out, "--dt-out", "rows");
+  const RunInputs in = read_run_inputs(o, q0, dq0);
 
   return rpr::with_model(m.scheme, m.parameters, [&](const auto& model) {
     using ModelT = std::decay_t<decltype(model)>;
-    rpr::MotorTorqueFunction motor = rpr::constant_torque(torque);
-    if (!o.motor_csv.empty()) {
-      motor = [&table](double t, const rpr::Vector3d&, const rpr::Vector3d&) {
-        return rpr::Vector3d(interpolate_linear(table.t, table.motor[0], t),
-                             interpolate_linear(table.t, table.motor[1], t),
-                             interpolate_linear(table.t, table.motor[2], t));
-      };
-    } else if (reference) {
-      // The controller's own model: the plant's, or what the controller believes it to be (--controller-model).
-      const Reference* ref = reference.get();
-      const rpr::ComputedTorque<ModelT> controller(belief ? ModelT(belief->parameters) : model, kp, kd,
-                                                   options.friction);
-      motor = [controller, ref](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd) {
-        rpr::Vector3d r, rd, rdd;
-        (*ref)(t, r, rd, rdd);
-        return controller.motor_torques(q, qd, r, rd, rdd);
-      };
-    }
+    const rpr::MotorTorqueFunction motor = motor_function(in, model, belief, torque, kp, kd, options.friction);
     rpr::Simulator<ModelT> sim(model, options);
-    // The samples go to the file as they are produced (the memory does not grow with the duration); the file is
-    // put in place when the run is complete, or kept as <out>.partial.csv when it fails.
-    AtomicOutput out(o.out);
-    SampleWriter writer(out.file());
-    sim.set_sample_callback([&writer](const rpr::Sample& s) { writer.write(s); });
-    rpr::SimulationResult result;
-    try {
-      if (periods_per_row > 0) {
-        const rpr::Sample last = run_sampled_control(sim, x0, v0, T, o.control_rate, periods_per_row, motor, writer);
-        result.t = last.t;
-        result.q = last.q;
-        result.limit_events = sim.limit_events();
-        result.stopped_at_limit = last.t < T;  // only a stop ends the periods early
-      } else {
-        sim.run(0.0, T, x0, v0, o.dt_out, motor, result);
-      }
-    } catch (const rpr::SimulationError& e) {
-      if (e.cause() == rpr::SimulationError::Cause::sample_callback_threw)
-        std::rethrow_exception(e.callback_exception());
-      if (writer.count() == 0)
-        throw SimulationFailed("rpr simulate: " + std::string(e.what()) + " (no sample, no output)");
-      const std::string partial = partial_path(o.out);
-      out.keep_as(partial);
-      const std::string kept = writer.count() == 1
-                                   ? "the sample at t = " + format_g(writer.last_t()) + " s is in "
-                                   : "the " + std::to_string(writer.count()) +
-                                         " samples up to t = " + format_g(writer.last_t()) + " s are in ";
-      throw SimulationFailed("rpr simulate: " + std::string(e.what()) + "; " + kept + partial);
-    }
-    out.commit();
+    std::size_t rows = 0;
+    const rpr::SimulationResult result = simulate_to_file(sim, o, in, periods_per_row, motor, rows);
     std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
-                format_g(result.t).c_str(), writer.count(), o.out.c_str(), result.q(0), result.q(1), result.q(2));
+                format_g(result.t).c_str(), rows, o.out.c_str(), result.q(0), result.q(1), result.q(2));
     print_end_stop_events(result, options);
     return 0;
   });
