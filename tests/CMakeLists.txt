@@ -3,8 +3,18 @@ option(RPR_TEST_DOUBLE_ONLY "Typed tests of several scalars run their double cas
 find_package(nlohmann_json 3 REQUIRED)
 include(Catch)
 
+# Compile flags of the tests' own files, after the build's (CI's sanitizer build gives -O0: the header-only library
+# is compiled inside them, so it runs unoptimised there too, while the rpr program keeps the build's -O1).
+set(RPR_TEST_CXX_FLAGS "" CACHE STRING "Extra compile flags of the test executables")
+separate_arguments(_rpr_test_cxx_flags UNIX_COMMAND "${RPR_TEST_CXX_FLAGS}")
+add_compile_options(${_rpr_test_cxx_flags})
+
+# Catch2's main, compiled once for every test executable (it is the slowest file to compile of all).
+add_library(rpr_test_main OBJECT test_main.cpp)
+target_link_libraries(rpr_test_main PRIVATE rpr_project_flags Catch2::Catch2)
+
 add_executable(rpr_tests
-  test_main.cpp
+  $<TARGET_OBJECTS:rpr_test_main>
   test_dynamics.cpp
   test_derivatives.cpp
   test_inverse_kinematics.cpp
@@ -42,12 +52,12 @@ endif()
 catch_discover_tests(rpr_tests)
 
 # The planning layer (paths and the time-optimal motion along them): its own executable, fast.
-add_executable(rpr_planning_tests test_main.cpp test_planning_path.cpp test_planning_time_optimal.cpp)
+add_executable(rpr_planning_tests $<TARGET_OBJECTS:rpr_test_main> test_planning_path.cpp test_planning_time_optimal.cpp)
 target_link_libraries(rpr_planning_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2)
 catch_discover_tests(rpr_planning_tests)
 
 # Part catalogs and the selection of drives from them.
-add_executable(rpr_selection_tests test_main.cpp test_catalog.cpp test_selection.cpp)
+add_executable(rpr_selection_tests $<TARGET_OBJECTS:rpr_test_main> test_catalog.cpp test_selection.cpp)
 target_link_libraries(rpr_selection_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2)
 target_compile_definitions(rpr_selection_tests PRIVATE RPR_CATALOG_DIR="${PROJECT_SOURCE_DIR}/examples/catalogs")
 catch_discover_tests(rpr_selection_tests)
@@ -55,7 +65,7 @@ catch_discover_tests(rpr_selection_tests)
 # The simulation layer on CVODE: its own executable (it counts operator new), only with SUNDIALS. (The fixed-step
 # simulator of rpr::rpr is tested in rpr_tests as well, without SUNDIALS.)
 if(TARGET rpr::simulation)
-  add_executable(rpr_simulation_tests test_main.cpp test_simulation.cpp test_nvector_kernels.cpp allocation_counter.cpp)
+  add_executable(rpr_simulation_tests $<TARGET_OBJECTS:rpr_test_main> test_simulation.cpp test_nvector_kernels.cpp allocation_counter.cpp)
   target_link_libraries(rpr_simulation_tests PRIVATE rpr::simulation rpr_project_flags Catch2::Catch2)
   catch_discover_tests(rpr_simulation_tests)
 else()

@@ -4,7 +4,7 @@ set(RPR_TOOL_TEST_WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${RPR_TOOL_TEST_WORK_DIR})
 
 add_executable(rpr_tool_tests
-  ../test_main.cpp
+  $<TARGET_OBJECTS:rpr_test_main>
   test_csv_spline.cpp
   test_ik_profiles.cpp)
 target_include_directories(rpr_tool_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
@@ -15,7 +15,7 @@ target_compile_definitions(rpr_tool_tests PRIVATE
 catch_discover_tests(rpr_tool_tests TEST_PREFIX "tool: ")
 
 # End-to-end: runs the built rpr program (its path compiled in) in scratch directories under work/.
-add_executable(rpr_tool_cli_tests ../test_main.cpp test_cli.cpp test_cli_select.cpp)
+add_executable(rpr_tool_cli_tests $<TARGET_OBJECTS:rpr_test_main> test_cli.cpp test_cli_select.cpp)
 target_include_directories(rpr_tool_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rpr_tool_cli_tests PRIVATE rpr::model_file rpr_project_flags Catch2::Catch2)
 target_compile_definitions(rpr_tool_cli_tests PRIVATE
