@@ -70,6 +70,7 @@ template <int N, class Motor> class Runner final : public CaseRunner {
     rpr::SimulationOptions o;
     o.integrator = s.integrator;
     o.max_steps = 100000000;
+    o.model_end_stops = false;  // free motion, as the peers integrate it
     if (s.integrator == rpr::Integrator::rk4) {
       o.fixed_step = duration_ / static_cast<double>(s.steps);
     } else {

@@ -322,7 +322,8 @@ int run(const SimulateOptions& o) {
   if (!o.model.given()) throw UsageError("--model FILE or --scheme N is required");
 
   const rpr::ModelDescription m = o.model.load();
-  // The model's position limits are the end stops (its velocity and acceleration limits are not).
+  // The model's position limits are the end stops (its velocity and acceleration limits are not); none: no stops.
+  options.model_end_stops = false;
   if (o.end_stops != "none") options.limits = m.parameters.limits;
   std::optional<rpr::ModelDescription> belief;
   if (!o.controller_model.empty()) {

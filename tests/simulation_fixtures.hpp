@@ -8,17 +8,21 @@
 
 namespace rpr_test {
 
-/// The example arm of \p scheme with its own drives, friction removed.
+/// The example arm of \p scheme with its own drives, friction removed, and no position ranges: the simulators'
+/// end stops are the tests' own (SimulationOptions::limits).
 inline rpr::Parametersd without_friction(int scheme) {
   rpr::Parametersd p = rpr::example_parameters(scheme);
   for (auto& d : p.drives) d.viscous = d.coulomb = 0;
+  p.limits = rpr::JointLimits{};
   return p;
 }
 
 /// The example arm of \p scheme with frictionless drives of fixed ratios and rotor inertias (harmonic gears of 120 and
-/// -80, a ball screw of 2000 rad/m), on which the times and counts of the simulator tests are computed.
+/// -80, a ball screw of 2000 rad/m), on which the times and counts of the simulator tests are computed; no position
+/// ranges (the tests set their end stops).
 inline rpr::Parametersd frictionless(int scheme) {
   rpr::Parametersd p = rpr::example_parameters(scheme);
+  p.limits = rpr::JointLimits{};
   p.drives[0] = rpr::Drived().with_rotor_inertia(1.3e-4).with_gear_ratio(120.0);
   p.drives[1] = rpr::Drived().with_rotor_inertia(4.0e-5).with_gear_ratio(2000.0);
   p.drives[2] = rpr::Drived().with_rotor_inertia(3.3e-5).with_gear_ratio(-80.0);

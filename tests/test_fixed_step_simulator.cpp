@@ -1,6 +1,7 @@
 // The fixed-step simulator of rpr::rpr (rpr::FixedStepSimulator through rpr/rpr.hpp alone, no SUNDIALS): energy
 // conservation of a free motion, end-stop hits and elastic bounces of scheme 2's falling slide at their analytic
-// times, the options it takes, and the samples handed to a callback as they come.
+// times, the model's own position ranges as its end stops by default, the options it takes, and the samples handed to
+// a callback as they come.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -121,7 +122,7 @@ TEST_CASE("fixed-step simulator: rk4 by default, CVODE integrators rejected nami
   euler.integrator = rpr::Integrator::semi_implicit_euler;
   sim.set_options(euler);
   CHECK(sim.options().integrator == rpr::Integrator::semi_implicit_euler);
-  CHECK(sim.run(0.0, 0.01, Vector3d::Zero(), Vector3d::Zero(), 0.01, rpr::zero_torque()).samples.size() == 2);
+  CHECK(sim.run(0.0, 0.01, Vector3d(0, 0.3, 0), Vector3d::Zero(), 0.01, rpr::zero_torque()).samples.size() == 2);
 }
 
 TEST_CASE("fixed-step simulator: a sample callback takes the samples as they come, the same as those kept",
@@ -254,4 +255,62 @@ TEST_CASE("simulation and control take Eigen expressions wherever they take a ve
   CHECK(a.q() == b.q());
   CHECK(a.run(0.0, 0.01, q.reverse(), Vector3d::Zero(), 0.01, rpr::constant_torque(0.01 * qd)).q ==
         b.run(0.0, 0.01, Vector3d(0.4, 0.3, 0.2), Vector3d(0, 0, 0), 0.01, rpr::constant_torque(u)).q);
+}
+
+TEST_CASE("fixed-step simulator: the model's own position ranges are end stops unless model_end_stops is false",
+          "[fixed-step-simulator][end-stop]") {
+  // Scheme 2's slide falls from q20 at v0 onto the lower end of its model range: at the analytic time
+  // (v0 + sqrt(v0^2 + 2 a (q20 - lower))) / a, the options giving no limits of their own.
+  rpr_test::FallingSlide slide(rpr_test::frictionless(2));
+  slide.parameters.limits[1] = rpr::JointLimit::position(slide.lower, 1.0).with_velocity(2.0);
+  const rpr::Model2d model(slide.parameters);
+  const Vector3d q0(0.2, slide.q20, -0.3), qd0(1.0, slide.v0, 0.7);
+  rpr::SimulationOptions o;
+  o.integrator = rpr::Integrator::rk4;
+  o.fixed_step = 1e-3;
+  rpr::FixedStepSimulator<rpr::Model2d> sim(model, o);
+  CHECK(sim.end_stops()[1].lower == slide.lower);
+  CHECK(sim.end_stops()[1].upper == 1.0);
+  CHECK(std::isinf(sim.options().limits[1].lower));  // the options as given
+  const rpr::SimulationResult r = sim.run(0.0, 5.0, q0, qd0, 0.1, rpr::zero_torque());
+  REQUIRE(r.stopped_at_limit);
+  REQUIRE(r.limit_events.size() == 1);
+  CHECK(r.limit_events[0].joint == 1);
+  CHECK(std::abs(r.t - slide.time_to_stop()) < 1e-8);
+
+  // limits narrows the model's range: the stop 0.1 m higher is hit first.
+  o.limits[1] = rpr::JointLimit{slide.lower + 0.1, 5.0};
+  sim.set_options(o);
+  CHECK(sim.end_stops()[1].lower == slide.lower + 0.1);
+  CHECK(sim.end_stops()[1].upper == 1.0);
+  const double v = std::sqrt(slide.v0 * slide.v0 + 2 * slide.a * (slide.q20 - slide.lower - 0.1));
+  CHECK(std::abs(sim.run(0.0, 5.0, q0, qd0, 0.1, rpr::zero_torque()).t - (slide.v0 + v) / slide.a) < 1e-8);
+
+  // Off: only limits, here none; the slide falls through the model's range for the whole run.
+  o.limits = rpr::JointLimits{};
+  o.model_end_stops = false;
+  sim.set_options(o);
+  const rpr::SimulationResult free = sim.run(0.0, slide.time_to_stop() + 0.5, q0, qd0, 0.1, rpr::zero_torque());
+  CHECK(!free.stopped_at_limit);
+  CHECK(free.limit_events.empty());
+  CHECK(free.q(1) < slide.lower);
+
+  // Ranges that do not overlap: refused, naming the joint, the options in effect kept.
+  o.model_end_stops = true;
+  o.limits[1] = rpr::JointLimit{2.0, 3.0};
+  std::string field;
+  try {
+    sim.set_options(o);
+  } catch (const rpr::ParameterError& e) {
+    field = e.field();
+  }
+  CHECK(field == "limits[1]");
+  CHECK(!sim.options().model_end_stops);
+  // set_model() keeps the end stops in effect.
+  o.limits = rpr::JointLimits{};
+  sim.set_options(o);
+  rpr::Parametersd wider = slide.parameters;
+  wider.limits[1] = rpr::JointLimit::position(-5.0, 5.0);
+  sim.set_model(rpr::Model2d(wider));
+  CHECK(sim.end_stops()[1].lower == slide.lower);
 }

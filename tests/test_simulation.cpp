@@ -1022,7 +1022,8 @@ TEST_CASE("a failing run ends with a SimulationError and keeps its samples", "[s
     p.drives[2].viscous = 10.0;  // joint side n^2 b = 64000 N m s: an eigenvalue near -1e5 / s
     rpr::SimulationOptions o;
     o.integrator = rpr::Integrator::rk4;
-    o.fixed_step = 1e-3;  // far beyond RK4's stability limit for it
+    o.fixed_step = 1e-3;        // far beyond RK4's stability limit for it
+    o.model_end_stops = false;  // the blow-up, not an end stop, ends the run
     Sim<1> sim(rpr::Model1d(p), o);
     try {
       sim.run(0.0, 1.0, kQ0, kQd0, 0.01, rpr::zero_torque());

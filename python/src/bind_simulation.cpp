@@ -150,7 +150,7 @@ PySimulationResult simulate(const PyModel& model, const ArrayLike& q0_arg, const
                             const std::optional<std::string>& integrator, double rtol, const ArrayLike& atol,
                             long max_steps, double initial_step, double max_step, double fixed_step,
                             bool analytic_jacobian, const std::string& friction, const std::optional<ArrayLike>& limits,
-                            const std::string& on_limit, double restitution, double rest_velocity,
+                            bool model_end_stops, const std::string& on_limit, double restitution, double rest_velocity,
                             double event_time_tolerance) {
   const rpr::Vector3d q0 = vector_of<3>(q0_arg, "q0"), qd0 = vector_of<3>(qd0_arg, "qd0");
   rpr::SimulationOptions o;
@@ -173,6 +173,7 @@ PySimulationResult simulate(const PyModel& model, const ArrayLike& q0_arg, const
       throw rpr::ParameterError("limits", "expected shape (3, 2): (lower, upper) of each joint");
     for (int j = 0; j < 3; ++j) o.limits[j] = rpr::JointLimit{l.at(j, 0), l.at(j, 1)};
   }
+  o.model_end_stops = model_end_stops;
   o.on_limit = limit_action(on_limit);
   o.restitution = restitution;
   o.rest_velocity = rest_velocity;
@@ -252,7 +253,8 @@ void bind_simulation(nb::module_& m) {
         "rtol"_a = defaults.rtol, "atol"_a = defaults.atol(0), "max_steps"_a = defaults.max_steps,
         "initial_step"_a = defaults.initial_step, "max_step"_a = defaults.max_step,
         "fixed_step"_a = defaults.fixed_step, "analytic_jacobian"_a = defaults.analytic_jacobian,
-        "friction"_a = "smooth", "limits"_a = nb::none(), "on_limit"_a = "stop", "restitution"_a = defaults.restitution,
+        "friction"_a = "smooth", "limits"_a = nb::none(),
+        "model_end_stops"_a = defaults.model_end_stops, "on_limit"_a = "stop", "restitution"_a = defaults.restitution,
         "rest_velocity"_a = defaults.rest_velocity, "event_time_tolerance"_a = defaults.event_time_tolerance,
         "Forward-dynamics simulation from (q0, qd0) under motor torques, with joint end stops "
         "(rpr::Simulator; docs/simulation.md). The state x = (q, qd) follows\n\n"
@@ -275,7 +277,9 @@ void bind_simulation(nb::module_& m) {
         "    fixed_step: the step of rk4 and semi_implicit_euler [s].\n"
         "    analytic_jacobian: BDF uses the analytic Jacobian of the right-hand side.\n"
         "    friction: the Coulomb friction sign, \"smooth\" (differentiable) or \"exact\".\n"
-        "    limits: joint ranges, shape (3, 2), rows (lower, upper) (inf: no stop), or None.\n"
+        "    limits: end stops, shape (3, 2), rows (lower, upper) (inf: no stop), or None.\n"
+        "    model_end_stops: the model's own position ranges are end stops too (each joint stops at the narrower "
+        "of the two ranges); False: only limits.\n"
         "    on_limit: at a limit, \"stop\" the run or \"bounce\" (impact with restitution).\n"
         "    restitution: coefficient of restitution of an impact, in [0, 1].\n"
         "    rest_velocity: below this speed after an impact a joint rests against its stop [rad/s or m/s].\n"

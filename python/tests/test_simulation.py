@@ -14,9 +14,11 @@ CVODE = [i for i in INTEGRATORS if i.startswith("cvode")]
 
 
 def frictionless(scheme):
+    """The example arm without friction and without position ranges (the end stops are the tests' own)."""
     d = rpr.Model.example(scheme).to_dict()
     for drive in d["drives"]:
         drive["viscous"] = drive["coulomb"] = 0.0
+    del d["limits"]
     return rpr.Model.from_json(d)
 
 
@@ -73,6 +75,23 @@ def test_an_end_stop_hit_is_located_at_its_analytic_time():
         assert abs(r.t[-1] - t_hit) < (1e-3 if integrator == "semi_implicit_euler" else 1e-8)
 
 
+def test_the_models_position_ranges_are_end_stops_unless_model_end_stops_is_false():
+    d = frictionless(2).to_dict()
+    lower, q20, v0 = -0.3, 0.1, 0.2
+    d["limits"] = [{"position": [-3.0, 3.0]}, {"position": [lower, 1.0]}, {"position": [-3.0, 3.0]}]
+    m = rpr.Model.from_json(d)
+    a = slide_acceleration(m)
+    t_hit = (v0 + np.sqrt(v0 * v0 + 2 * a * (q20 - lower))) / a
+    r = rpr.simulate(m, [0.2, q20, -0.3], [1.0, v0, 0.7], 5.0, integrator="rk4", fixed_step=1e-3, dt_out=0.1)
+    assert r.stopped_at_limit and r.limit_events[0]["joint"] == 1 and abs(r.t[-1] - t_hit) < 1e-8
+    free = rpr.simulate(m, [0.2, q20, -0.3], [1.0, v0, 0.7], t_hit + 0.5, integrator="rk4", fixed_step=1e-3,
+                        dt_out=0.1, model_end_stops=False)
+    assert not free.stopped_at_limit and free.q[-1, 1] < lower
+    with pytest.raises(rpr.ParameterError, match="limits\\[1\\]"):
+        rpr.simulate(m, [0.2, q20, -0.3], [1.0, v0, 0.7], 1.0, integrator="rk4",
+                     limits=[[-np.inf, np.inf], [2.0, 3.0], [-np.inf, np.inf]])
+
+
 def test_the_integrators_agree():
     m = frictionless(1)
     ref = rpr.simulate(m, Q0, QD0, 1.0, integrator="rk4", fixed_step=2e-4, dt_out=0.25)
@@ -104,9 +123,10 @@ def test_motor_torques_constant_and_from_a_python_function():
 def test_samples_at_given_times():
     m = rpr.Model.example(1)
     times = [0.0, 0.1, 0.15, 0.4]
-    r = rpr.simulate(m, Q0, QD0, times=times, integrator="rk4")
+    # Free motion: the example arm would reach an end of its ranges before 0.4 s.
+    r = rpr.simulate(m, Q0, QD0, times=times, integrator="rk4", model_end_stops=False)
     assert r.t.tolist() == times
-    grid = rpr.simulate(m, Q0, QD0, 0.4, dt_out=0.05, integrator="rk4")
+    grid = rpr.simulate(m, Q0, QD0, 0.4, dt_out=0.05, integrator="rk4", model_end_stops=False)
     assert np.allclose(r.q[-1], grid.q[-1], rtol=0, atol=1e-9)
 
 

@@ -55,7 +55,7 @@ template <class Engine> class BasicSimulator {
 
   /// \brief A new simulator with the model, options and callbacks of \p other (its own engine).
   /// \param other the simulator to copy.
-  BasicSimulator(const BasicSimulator& other) : impl_(std::make_unique<Engine>(other.impl().model, other.impl().opt)) {
+  BasicSimulator(const BasicSimulator& other) : impl_(std::make_unique<Engine>(other.impl().model, other.impl().given)) {
     impl_->step_cb = other.impl().step_cb;
     impl_->sample_cb = other.impl().sample_cb;
   }
@@ -190,8 +190,12 @@ template <class Engine> class BasicSimulator {
   /// \param cb the callback.
   void set_sample_callback(SampleCallback cb) { impl().sample_cb = std::move(cb); }
 
-  /// \brief The options in use.
-  const SimulationOptions& options() const { return impl().opt; }
+  /// \brief The options as given (set_options(options()) changes nothing).
+  const SimulationOptions& options() const { return impl().given; }
+
+  /// \brief The end stops in effect: SimulationOptions::limits, narrowed to the model's own position ranges under
+  /// SimulationOptions::model_end_stops.
+  const JointLimits& end_stops() const { return impl().opt.limits; }
 
   /// \brief Validates and applies new options, ending a stepping; on a ParameterError the old ones stay. (Simulator:
   /// the CVODE memory is rebuilt only when the method changes between BDF and Adams, or is first needed; otherwise the

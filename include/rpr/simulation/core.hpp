@@ -152,7 +152,8 @@ template <class ModelT> class SimulationCore {
 
   // ---- configuration ------------------------------------------------------------------------------------------
   ModelT model;
-  SimulationOptions opt;
+  SimulationOptions opt;    // in effect: limits are the end stops (with the model's ranges where asked)
+  SimulationOptions given;  // as given (options())
   StepCallback step_cb;
   SampleCallback sample_cb;
   int nroots = 0;                    // end-stop slots: one per finite limit
@@ -183,9 +184,14 @@ template <class ModelT> class SimulationCore {
   const MotorTorqueFunction held_motor_fn{
       [this](double, const Vector3d&, const Vector3d&) -> Vector3d { return held_motor; }};
 
-  /// Takes options already validated: the end-stop slots of the finite limits.
+  /// Takes options already validated: the end stops (with the model's own ranges under model_end_stops; a
+  /// ParameterError where the two do not overlap, the old options kept) and the slots of their finite bounds.
   void apply_options(const SimulationOptions& o) {
+    JointLimits stops = o.limits;
+    if (o.model_end_stops) stops = narrower_end_stops(o.limits, model.parameters().limits);
     opt = o;
+    opt.limits = stops;
+    given = o;
     stepping = Stepping::off;
     nroots = 0;
     for (int j = 0; j < 3; ++j) {

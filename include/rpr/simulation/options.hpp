@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <string>
@@ -56,10 +57,15 @@ struct SimulationOptions {
   /// The sign function of Coulomb friction; smooth (v / sqrt(v^2 + v_eps^2), v_eps = the model's
   /// friction_regularisation()) keeps the right-hand side differentiable.
   FrictionSign friction = FrictionSign::smooth;
-  /// The end stops: the position range [lower, upper] of each joint (rpr::JointLimit, the model's type: a model's
-  /// own limits are `model.parameters().limits`); limits[0] is joint 1. An infinite bound is no stop; the velocity
-  /// and acceleration limits are not used by the simulator.
+  /// End stops: the position range [lower, upper] of each joint (rpr::JointLimit, the model's type); limits[0] is
+  /// joint 1. An infinite bound is no stop; the velocity and acceleration limits are not used by the simulator. With
+  /// model_end_stops (the default) the model's own position ranges are end stops as well, and each joint stops at
+  /// the narrower of the two ranges (the simulator's end_stops()).
   JointLimits limits{};
+  /// The model's own position ranges (`model.parameters().limits`) are end stops too, as `rpr simulate` runs; false:
+  /// only `limits` (infinite by default: no end stops). Taken from the model when the options are set (construction,
+  /// set_options()); set_model() keeps the end stops in effect.
+  bool model_end_stops = true;
   /// What a joint does at a finite limit.
   LimitAction on_limit = LimitAction::stop;
   /// Coefficient of restitution e of an end-stop impact under LimitAction::bounce, in [0, 1]:
@@ -97,6 +103,13 @@ inline std::string to_string(Integrator i) {
 /// \param i the integrator.
 inline bool is_cvode(Integrator i) { return i == Integrator::cvode_bdf || i == Integrator::cvode_adams; }
 
+
+/// \brief The end stops of both ranges, each joint's the narrower: [max(lower), min(upper)] (the other members of
+/// \p limits kept).
+/// \param limits the options' end stops (SimulationOptions::limits).
+/// \param model_ranges the model's own limits (`model.parameters().limits`).
+/// \throws ParameterError naming limits[j] where the two ranges of joint j do not overlap.
+inline JointLimits narrower_end_stops(const JointLimits& limits, const JointLimits& model_ranges);
 
 /// \brief Throws ParameterError naming the first invalid option, e.g. "rtol: must be > 0 (got 0)".
 ///
@@ -153,6 +166,21 @@ inline void validate(const SimulationOptions& o) {
     throw ParameterError("restitution", "must be in [0, 1] (got " + format_number(o.restitution) + ")");
   detail::require_non_negative(o.rest_velocity, "rest_velocity");
   detail::require_positive(o.event_time_tolerance, "event_time_tolerance");
+}
+
+inline JointLimits narrower_end_stops(const JointLimits& limits, const JointLimits& model_ranges) {
+  JointLimits out = limits;
+  for (std::size_t j = 0; j < 3; ++j) {
+    out[j].lower = std::max(limits[j].lower, model_ranges[j].lower);
+    out[j].upper = std::min(limits[j].upper, model_ranges[j].upper);
+    if (!(out[j].lower < out[j].upper))
+      throw ParameterError("limits[" + std::to_string(j) + "]",
+                           "[" + detail::format_number(limits[j].lower) + ", " + detail::format_number(limits[j].upper) +
+                               "] and the model's position range [" + detail::format_number(model_ranges[j].lower) +
+                               ", " + detail::format_number(model_ranges[j].upper) +
+                               "] do not overlap (model_end_stops = false: only limits)");
+  }
+  return out;
 }
 
 }  // namespace rpr
