@@ -1,6 +1,8 @@
 // The selection of drives from catalogs (rpr/sizing/selection.hpp) against enumerating every design with the drive
 // checks: the lightest fitting design, the best K, the largest worst margin and the Pareto front, for every scheme;
-// the couplings (the heavier drive 3 makes joints 1 and 2 need more); what an infeasible task reports.
+// the same with winding temperatures, a dwell and drives off the joints' axes; the couplings (the heavier drive 3
+// makes joints 1 and 2 need more); what an infeasible task reports; the bounds a refusal gives at other masses
+// against evaluating the motor torques there.
 #include <catch2/catch.hpp>
 #include <array>
 #include <cmath>
