@@ -118,9 +118,9 @@ rpr::Sample run_sampled_control(rpr::Simulator<ModelT>& sim, const rpr::Vector3d
 }
 
 /// One line per end-stop hit: which joint, which stop, when, how fast; and where a run stopped at one.
-void print_end_stop_events(const rpr::SimulationResult& result, const rpr::SimulationOptions& options) {
+void print_end_stop_events(const rpr::SimulationResult& result, const rpr::JointLimits& stops) {
   for (const rpr::LimitEvent& e : result.limit_events) {
-    const rpr::JointLimit& l = options.limits[static_cast<std::size_t>(e.joint)];
+    const rpr::JointLimit& l = stops[static_cast<std::size_t>(e.joint)];
     std::printf("end stop: joint %d hit its %s stop (q%d = %s) at t = %s s, at %s %s\n", e.joint + 1,
                 e.upper ? "upper" : "lower", e.joint + 1, format_g(e.upper ? l.upper : l.lower).c_str(),
                 format_g(e.t).c_str(), format_g(std::abs(e.qd(e.joint))).c_str(), e.joint == 1 ? "m/s" : "rad/s");
@@ -323,8 +323,7 @@ int run(const SimulateOptions& o) {
 
   const rpr::ModelDescription m = o.model.load();
   // The model's position limits are the end stops (its velocity and acceleration limits are not); none: no stops.
-  options.model_end_stops = false;
-  if (o.end_stops != "none") options.limits = m.parameters.limits;
+  options.model_end_stops = o.end_stops != "none";
   std::optional<rpr::ModelDescription> belief;
   if (!o.controller_model.empty()) {
     belief = rpr::read_model_file(o.controller_model);
@@ -342,7 +341,7 @@ int run(const SimulateOptions& o) {
     const rpr::SimulationResult result = simulate_to_file(sim, o, in, periods_per_row, motor, rows);
     std::printf("rpr simulate: scheme %d, t = 0 .. %s s, %zu rows -> %s; final q = (%.6g, %.6g, %.6g)\n", m.scheme,
                 format_g(result.t).c_str(), rows, o.out.c_str(), result.q(0), result.q(1), result.q(2));
-    print_end_stop_events(result, options);
+    print_end_stop_events(result, sim.end_stops());
     return 0;
   });
 }
