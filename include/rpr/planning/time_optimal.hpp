@@ -362,43 +362,22 @@ inline XInterval feasible_x_interval_by_pairs(const PhaseRow* rows, int count, d
   return out;
 }
 
-/// The x in [lo, hi] for which some u meets every row. Each row with a != 0 bounds u by r/a - (b/a) x; the largest
-/// lower bound L(x) is convex, the least upper bound U(x) concave, so g = L - U is convex and piecewise linear and
-/// {g <= 0} an interval. Its ends are found exactly by Newton steps on g from outside (each lands on the root of the
-/// active pieces, which for a convex g is never past the end: a few steps of O(rows) each). Rows with a = 0 bound x
-/// directly. The end x_max is named by the braking row (the lower bound on u) active there.
-inline XInterval feasible_x_interval_by_newton(const PhaseRow* rows, int count, double lo, double hi,
-                                               const ActiveConstraint& hi_label) {
-  XInterval out{lo, hi, hi_label};
+/// The rows of one grid point with a != 0 as lines u >= alpha - beta x (lower, the braking rows, a < 0) and
+/// u <= alpha - beta x (upper, a > 0): the largest lower bound L(x) is convex, the least upper bound U(x) concave, and
+/// g = L - U convex and piecewise linear (feasible_x_interval_by_newton()).
+struct PhaseEnvelope {
   struct Line {
-    double alpha, beta;  // u <= or >= alpha - beta x
+    double alpha, beta;
     const ActiveConstraint* label;
   };
   Line lower[2 * PhaseRows::kMax + 2], upper[2 * PhaseRows::kMax + 2];
   int n_lower = 0, n_upper = 0;
-  for (int k = 0; k < count; ++k) {
-    const PhaseRow& row = rows[k];
-    if (row.a > 0) {
-      upper[n_upper++] = Line{row.r / row.a, row.b / row.a, &row.label};
-    } else if (row.a < 0) {
-      lower[n_lower++] = Line{row.r / row.a, row.b / row.a, &row.label};
-    } else if (row.b > 0) {
-      if (row.r / row.b < out.hi) {
-        out.hi = row.r / row.b;
-        out.hi_label = row.label;
-      }
-    } else if (row.b < 0) {
-      out.lo = std::max(out.lo, row.r / row.b);
-    } else if (row.r < 0) {
-      out.lo = std::numeric_limits<double>::infinity();  // 0 <= r < 0: no x at all
-    }
-  }
-  if (out.empty() || n_lower == 0 || n_upper == 0) return out;
-  int il = 0, ip = 0;
-  // g(x) = L(x) - U(x) with the active pieces il, ip; tol: rounding of the bounds. Where pieces tie (a kink of g),
-  // the one of the steeper slope of g on the side searched is taken (leftwards: the largest slope beta_p - beta_l),
-  // whose line still supports the convex g, so that a kink is never taken for a flat g.
-  const auto g = [&](double x, double& tol, bool leftwards) {
+  int il = 0, ip = 0;  ///< the pieces active at the last evaluation of g
+
+  /// g(x) = L(x) - U(x), with the active pieces il, ip; tol: rounding of the bounds. Where pieces tie (a kink of g),
+  /// the one of the steeper slope of g on the side searched is taken (leftwards: the largest slope beta_p - beta_l),
+  /// whose line still supports the convex g, so that a kink is never taken for a flat g.
+  double g(double x, double& tol, bool leftwards) {
     double L = -std::numeric_limits<double>::infinity(), U = std::numeric_limits<double>::infinity();
     for (int k = 0; k < n_lower; ++k) L = std::max(L, lower[k].alpha - lower[k].beta * x);
     for (int k = 0; k < n_upper; ++k) U = std::min(U, upper[k].alpha - upper[k].beta * x);
@@ -414,13 +393,15 @@ inline XInterval feasible_x_interval_by_newton(const PhaseRow* rows, int count, 
           (ip < 0 || (leftwards ? upper[k].beta > upper[ip].beta : upper[k].beta < upper[ip].beta)))
         ip = k;
     return L - U;
-  };
-  const auto slope = [&]() { return upper[ip].beta - lower[il].beta; };
-  const auto set_empty = [&]() { out.lo = std::numeric_limits<double>::infinity(); };
-  double tol = 0;
-  // The upper end: from hi (or, unbounded, from where the pieces active at +infinity cross) leftwards.
-  double x = out.hi;
-  if (!std::isfinite(x)) {
+  }
+
+  /// The slope of g on the active pieces.
+  double slope() const { return upper[ip].beta - lower[il].beta; }
+
+  /// Where the search for the upper end starts when x is unbounded above: the root of the pieces active at +infinity
+  /// (past the end, not below \p lo), or NaN when g <= 0 for every large x (no upper end).
+  /// \return false when g > 0 for every large x: g is convex, so it falls nowhere and the set is empty.
+  bool start_at_infinity(double lo, double& x) const {
     int kl = 0, kp = 0;  // the lower line with the least beta, the upper one with the largest (ties: alpha)
     for (int k = 1; k < n_lower; ++k)
       if (lower[k].beta < lower[kl].beta || (lower[k].beta == lower[kl].beta && lower[k].alpha > lower[kl].alpha))
@@ -430,59 +411,78 @@ inline XInterval feasible_x_interval_by_newton(const PhaseRow* rows, int count, 
         kp = k;
     const double s_inf = upper[kp].beta - lower[kl].beta;
     if (s_inf < 0 || (s_inf == 0 && lower[kl].alpha <= upper[kp].alpha)) {
-      x = std::numeric_limits<double>::quiet_NaN();  // g <= 0 for every large x: no upper end
-    } else if (s_inf == 0) {
-      set_empty();  // g > 0 for every large x and convex: no point where it could fall
-      return out;
-    } else {
-      x = std::max(out.lo, (upper[kp].alpha - lower[kl].alpha) / s_inf);  // the root of those pieces: past the end
+      x = std::numeric_limits<double>::quiet_NaN();
+      return true;
+    }
+    if (s_inf == 0) return false;
+    x = std::max(lo, (upper[kp].alpha - lower[kl].alpha) / s_inf);
+    return true;
+  }
+
+  /// Newton steps on g from x outside the set toward its end: leftwards from above, else rightwards from below, not
+  /// past \p limit (the other end). Each lands on the root of the active pieces, which for a convex g is never past
+  /// the end. \return false if the set is empty.
+  bool newton_to_end(double& x, double limit, bool leftwards) {
+    double tol = 0;
+    for (int iter = 0;; ++iter) {
+      const double v = g(x, tol, leftwards);
+      if (v <= tol) return true;
+      const double s = slope();
+      if (!(leftwards ? s > 0 : s < 0) || iter > 4 * (n_lower + n_upper)) return false;
+      x -= v / s;
+      if (leftwards ? x < limit : x > limit) {
+        if (std::abs(x - limit) > 1e-9 * (1 + std::abs(limit))) return false;
+        x = limit;  // a single point, missed by rounding
+        return true;
+      }
     }
   }
-  if (!std::isnan(x)) {
-    for (int iter = 0;; ++iter) {
-      const double v = g(x, tol, true);
-      if (v <= tol) break;
-      const double s = slope();
-      if (!(s > 0) || iter > 4 * (n_lower + n_upper)) {
-        set_empty();
-        return out;
+};
+
+/// The x in [lo, hi] for which some u meets every row. Each row with a != 0 bounds u by r/a - (b/a) x; g = L - U
+/// (PhaseEnvelope) is convex and piecewise linear, so {g <= 0} is an interval. Its ends are found exactly by Newton
+/// steps on g from outside (a few steps of O(rows) each). Rows with a = 0 bound x directly. The end x_max is named by
+/// the braking row (the lower bound on u) active there.
+inline XInterval feasible_x_interval_by_newton(const PhaseRow* rows, int count, double lo, double hi,
+                                               const ActiveConstraint& hi_label) {
+  XInterval out{lo, hi, hi_label};
+  PhaseEnvelope e;
+  for (int k = 0; k < count; ++k) {
+    const PhaseRow& row = rows[k];
+    if (row.a > 0) {
+      e.upper[e.n_upper++] = PhaseEnvelope::Line{row.r / row.a, row.b / row.a, &row.label};
+    } else if (row.a < 0) {
+      e.lower[e.n_lower++] = PhaseEnvelope::Line{row.r / row.a, row.b / row.a, &row.label};
+    } else if (row.b > 0) {
+      if (row.r / row.b < out.hi) {
+        out.hi = row.r / row.b;
+        out.hi_label = row.label;
       }
-      x -= v / s;
-      if (x < out.lo) {
-        if (x < out.lo - 1e-9 * (1 + std::abs(out.lo))) {
-          set_empty();
-          return out;
-        }
-        x = out.lo;  // a single point, missed by rounding
-        break;
-      }
+    } else if (row.b < 0) {
+      out.lo = std::max(out.lo, row.r / row.b);
+    } else if (row.r < 0) {
+      out.lo = std::numeric_limits<double>::infinity();  // 0 <= r < 0: no x at all
     }
+  }
+  if (out.empty() || e.n_lower == 0 || e.n_upper == 0) return out;
+  const auto empty = [&out]() {
+    out.lo = std::numeric_limits<double>::infinity();
+    return out;
+  };
+  // The upper end: from hi (or, unbounded, from where the pieces active at +infinity cross) leftwards.
+  double x = out.hi;
+  if (!std::isfinite(x) && !e.start_at_infinity(out.lo, x)) return empty();
+  if (!std::isnan(x)) {
+    if (!e.newton_to_end(x, out.lo, true)) return empty();
     if (x < out.hi) {
       out.hi = x;
-      const bool braking_named = lower[il].label->any() || !upper[ip].label->any();
-      out.hi_label = braking_named ? *lower[il].label : *upper[ip].label;
+      const bool braking_named = e.lower[e.il].label->any() || !e.upper[e.ip].label->any();
+      out.hi_label = braking_named ? *e.lower[e.il].label : *e.upper[e.ip].label;
     }
   }
   // The lower end: from lo rightwards.
   x = out.lo;
-  for (int iter = 0;; ++iter) {
-    const double v = g(x, tol, false);
-    if (v <= tol) break;
-    const double s = slope();
-    if (!(s < 0) || iter > 4 * (n_lower + n_upper)) {
-      set_empty();
-      return out;
-    }
-    x -= v / s;
-    if (x > out.hi) {
-      if (x > out.hi + 1e-9 * (1 + std::abs(out.hi))) {
-        set_empty();
-        return out;
-      }
-      x = out.hi;  // a single point, missed by rounding
-      break;
-    }
-  }
+  if (!e.newton_to_end(x, out.hi, false)) return empty();
   out.lo = x;
   return out;
 }

@@ -515,12 +515,16 @@ template <int N, typename Motion> class DriveSelector {
     double tau_gear = 0, motor_side = 0;  ///< at the masses it failed with
     std::array<double, 3> masses{};
   };
+  /// The sums of a square witness over the intervals summed: J, and S+_k, S-_k.
+  struct SquareSums {
+    double integral = 0;
+    std::array<double, 3> up{}, down{};
+  };
   struct SquareWitness {
     bool set = false;
     const char* check = "";
     std::size_t motion = 0;
-    double integral = 0;                 ///< J over the intervals summed
-    std::array<double, 3> up{}, down{};  ///< S+_k, S-_k over the same intervals
+    SquareSums sums;
     std::array<double, 3> masses{};
   };
   /// What the search keeps of one pair of a joint once it is checked.
@@ -615,7 +619,7 @@ template <int N, typename Motion> class DriveSelector {
       d_lo[k] = box.lo[k] - w.masses[k];
       d_hi[k] = box.hi[k] - w.masses[k];
     }
-    return least_square_integral(w.integral, w.up, w.down, memo.n, memo.eta, d_lo, d_hi) >
+    return least_square_integral(w.sums.integral, w.sums.up, w.sums.down, memo.n, memo.eta, d_lo, d_hi) >
            square_limit(memo, w.motion).first;
   }
 
@@ -626,10 +630,6 @@ template <int N, typename Motion> class DriveSelector {
   }
 
   /// The sums of a square witness, an interval at a time (the trapezoid between samples i0 and i1 of motion t).
-  struct SquareSums {
-    double integral = 0;
-    std::array<double, 3> up{}, down{};
-  };
   void add_interval(SquareSums& sums, int j, std::size_t t, double h, std::size_t i0, double m0, std::size_t i1,
                     double m1) const {
     const double half = 0.5 * h;
@@ -650,7 +650,8 @@ template <int N, typename Motion> class DriveSelector {
   /// Joint j's checks with the pairs chosen so far (every drive that loads j among them): the drive checks of one
   /// drive (detail::SingleDriveAccumulator, as check_drives() runs them) over what the joint carries.
   const JointOutcome& check_joint(int j) {
-    const SelectionPair& own = chosen_[static_cast<std::size_t>(j)];
+    const std::size_t jj = static_cast<std::size_t>(j);
+    const SelectionPair& own = chosen_[jj];
     PairMemo& memo = memo_of(j, own);
     // A check that no drive's mass changes (speeds, the joint's range and rates) failed once fails for good.
     if (memo.independent) return *memo.independent;
@@ -669,132 +670,173 @@ template <int N, typename Motion> class DriveSelector {
     if (memo.square.set && square_refuses(memo, point(masses))) return refused(memo, memo.square.check);
 
     const JointLoads& carried = loads_of(j, loads_key);
+    PairCheck c{j, own, memo, masses, key, carried,
+                fill_drive(base_.drives[jj], catalog_.motors[own.motor], catalog_.gearboxes[own.gearbox])};
     ++checks_run_;
-    const std::size_t jj = static_cast<std::size_t>(j);
-    const Drived drive = fill_drive(base_.drives[jj], catalog_.motors[own.motor], catalog_.gearboxes[own.gearbox]);
-    if (!memo.rated) rate(memo, drive);
-    JointOutcome out;
-    // witnessed: the failure left a witness that refuses these masses again (not kept in the cache).
-    auto fail_early = [&](const char* check, bool independent, bool witnessed = false) -> const JointOutcome& {
-      out.margin = -std::numeric_limits<double>::infinity();
-      out.first_failure = check;
-      note_failure(memo, check);
-      if (independent) return *(memo.independent = out);
-      if (witnessed) return refused(memo, check);
-      return cache_.emplace(key, out).first->second;
-    };
+    if (!memo.rated) rate(memo, c.drive);
     // What acts on the motor side (the rotor's inertia, the friction) with this pair's drive, folded as the model
     // folds it.
-    DriveTerms terms;
-    terms.v_eps = base_.friction_regularisation;
-    detail::fold_drive(drive, terms.k, j);
-    const double rotor = terms.k.rotor(j);
-    auto motor_side = [&](const SampleView& v) {
-      return rotor * v.qdd + detail::friction_torque(terms, *v.qd_all, FrictionSign::exact)(j);
-    };
-    auto motor_torque_at = [&](std::size_t t, std::size_t i) {
-      const SampleView v = sample(t, i, j);
-      const double ms = motor_side(v);
-      const double through = (carried.gear[t][i] + ms) - ms;
-      return ms / drive.gear_ratio + gear_input_torque(through, v.qd, drive.gear_ratio, drive.efficiency);
-    };
-    auto witness_peak = [&](bool gear, std::size_t t, std::size_t i) -> const JointOutcome& {
-      memo.peak = PeakWitness{true, gear, t, i, carried.gear[t][i], motor_side(sample(t, i, j)), masses};
-      return fail_early(gear ? "gearbox_peak_torque" : "peak_torque", false, true);
-    };
-    auto witness_square = [&](const char* check, std::size_t t, const SquareSums& sums) -> const JointOutcome& {
-      memo.square = SquareWitness{true, check, t, sums.integral, sums.up, sums.down, masses};
-      return fail_early(check, false, true);
-    };
-    // Quick refusals, each a check the full run would fail by more than rounding: the speeds (no mass changes them),
-    // the gearbox's peak torque, the motor's torque where the gear carries most.
-    const double a = allowed();
-    const double speed = std::abs(drive.gear_ratio) * peak_speed_[jj];
-    if (drive.motor.max_speed && speed > *drive.motor.max_speed * kSure) return fail_early("max_speed", true);
-    if (drive.gearbox.max_input_speed && speed > *drive.gearbox.max_input_speed * kSure)
-      return fail_early("gearbox_input_speed", true);
-    if (drive.gearbox.peak_torque && carried.peak_gear > *drive.gearbox.peak_torque * a)
-      return witness_peak(true, carried.peak_motion, carried.peak_sample);
-    if (drive.motor.peak_torque &&
-        std::abs(motor_torque_at(carried.peak_motion, carried.peak_sample)) > *drive.motor.peak_torque * a)
-      return witness_peak(false, carried.peak_motion, carried.peak_sample);
-
-    // The hot samples alone: their largest |M_D| bounds the peak from below, and the trapezoids of the intervals
-    // that end at them bound the integral of M_D^2 from below (every trapezoid adds >= 0).
-    if (drive.motor.peak_torque || memo.rated_torque || memo.heat > 0) {
-      for (std::size_t t = 0; t < motions_.size(); ++t) {
-        const auto [square_limit_t, square_check] = square_limit(memo, t);
-        SquareSums sums;
-        for (std::size_t i : carried.hot[t]) {
-          const double m = motor_torque_at(t, i);
-          if (drive.motor.peak_torque && std::abs(m) > *drive.motor.peak_torque * a) return witness_peak(false, t, i);
-          if (i == 0) continue;
-          add_interval(sums, j, t, sample(t, i, j).t - sample(t, i - 1, j).t, i - 1, motor_torque_at(t, i - 1), i, m);
-        }
-        if (sums.integral > square_limit_t) return witness_square(square_check, t, sums);
-      }
-    }
-
+    c.terms.v_eps = base_.friction_regularisation;
+    detail::fold_drive(c.drive, c.terms.k, j);
+    if (const JointOutcome* r = quick_refusal(c)) return *r;
+    if (const JointOutcome* r = hot_sample_refusal(c)) return *r;
     bool fails_for_any_mass = false;
+    for (std::size_t t = 0; t < motions_.size(); ++t)
+      if (const JointOutcome* r = check_motion(c, t, fails_for_any_mass)) return *r;
+    if (c.out.margin >= 0) memo.fit = true;
+    else note_failure(memo, c.out.first_failure.value_or("margin"));
+    if (fails_for_any_mass) return *(memo.independent = c.out);
+    return cache_.emplace(key, c.out).first->second;
+  }
+
+  /// One check of joint j's pair (check_joint()): the masses and key it runs at, the loads the joint carries, the
+  /// pair's drive and its motor-side terms, the outcome so far.
+  struct PairCheck {
+    int j;
+    const SelectionPair& own;
+    PairMemo& memo;
+    std::array<double, 3> masses;
+    Key key;
+    const JointLoads& carried;
+    Drived drive;
+    DriveTerms terms{};
+    JointOutcome out{};
+  };
+
+  /// The torque on the motor side of joint c.j's gear at a sample: the rotor's inertia and the friction.
+  double motor_side(const PairCheck& c, const SampleView& v) const {
+    return c.terms.k.rotor(c.j) * v.qdd + detail::friction_torque(c.terms, *v.qd_all, FrictionSign::exact)(c.j);
+  }
+
+  /// The motor torque M_D at sample i of motion t.
+  double motor_torque_at(const PairCheck& c, std::size_t t, std::size_t i) const {
+    const SampleView v = sample(t, i, c.j);
+    const double ms = motor_side(c, v);
+    const double through = (c.carried.gear[t][i] + ms) - ms;
+    return ms / c.drive.gear_ratio + gear_input_torque(through, v.qd, c.drive.gear_ratio, c.drive.efficiency);
+  }
+
+  /// The pair fails \p check before the full run: for good (\p independent), by a witness that refuses these masses
+  /// again (\p witnessed: not kept in the cache), or at these masses.
+  const JointOutcome& fail_early(PairCheck& c, const char* check, bool independent, bool witnessed = false) {
+    c.out.margin = -std::numeric_limits<double>::infinity();
+    c.out.first_failure = check;
+    note_failure(c.memo, check);
+    if (independent) return *(c.memo.independent = c.out);
+    if (witnessed) return refused(c.memo, check);
+    return cache_.emplace(c.key, c.out).first->second;
+  }
+
+  /// A peak refused at sample i of motion t (the gearbox's: \p gear, else the motor's) becomes the pair's witness.
+  const JointOutcome& witness_peak(PairCheck& c, bool gear, std::size_t t, std::size_t i) {
+    c.memo.peak = PeakWitness{true, gear, t, i, c.carried.gear[t][i], motor_side(c, sample(t, i, c.j)), c.masses};
+    return fail_early(c, gear ? "gearbox_peak_torque" : "peak_torque", false, true);
+  }
+
+  /// An integral of M_D^2 refused on motion t by \p check becomes the pair's witness.
+  const JointOutcome& witness_square(PairCheck& c, const char* check, std::size_t t, const SquareSums& sums) {
+    c.memo.square = SquareWitness{true, check, t, sums, c.masses};
+    return fail_early(c, check, false, true);
+  }
+
+  /// Quick refusals, each a check the full run would fail by more than rounding: the speeds (no mass changes them),
+  /// the gearbox's peak torque, the motor's torque where the gear carries most. \return the outcome, or null.
+  const JointOutcome* quick_refusal(PairCheck& c) {
+    const Drived& drive = c.drive;
+    const double a = allowed();
+    const double speed = std::abs(drive.gear_ratio) * peak_speed_[static_cast<std::size_t>(c.j)];
+    if (drive.motor.max_speed && speed > *drive.motor.max_speed * kSure) return &fail_early(c, "max_speed", true);
+    if (drive.gearbox.max_input_speed && speed > *drive.gearbox.max_input_speed * kSure)
+      return &fail_early(c, "gearbox_input_speed", true);
+    if (drive.gearbox.peak_torque && c.carried.peak_gear > *drive.gearbox.peak_torque * a)
+      return &witness_peak(c, true, c.carried.peak_motion, c.carried.peak_sample);
+    if (drive.motor.peak_torque &&
+        std::abs(motor_torque_at(c, c.carried.peak_motion, c.carried.peak_sample)) > *drive.motor.peak_torque * a)
+      return &witness_peak(c, false, c.carried.peak_motion, c.carried.peak_sample);
+    return nullptr;
+  }
+
+  /// The hot samples alone: their largest |M_D| bounds the peak from below, and the trapezoids of the intervals that
+  /// end at them bound the integral of M_D^2 from below (every trapezoid adds >= 0). \return the outcome, or null.
+  const JointOutcome* hot_sample_refusal(PairCheck& c) {
+    const std::optional<double>& peak = c.drive.motor.peak_torque;
+    if (!(peak || c.memo.rated_torque || c.memo.heat > 0)) return nullptr;
+    const double a = allowed();
+    for (std::size_t t = 0; t < motions_.size(); ++t) {
+      const auto [square_limit_t, square_check] = square_limit(c.memo, t);
+      SquareSums sums;
+      for (std::size_t i : c.carried.hot[t]) {
+        const double m = motor_torque_at(c, t, i);
+        if (peak && std::abs(m) > *peak * a) return &witness_peak(c, false, t, i);
+        if (i == 0) continue;
+        add_interval(sums, c.j, t, sample(t, i, c.j).t - sample(t, i - 1, c.j).t, i - 1,
+                     motor_torque_at(c, t, i - 1), i, m);
+      }
+      if (sums.integral > square_limit_t) return &witness_square(c, square_check, t, sums);
+    }
+    return nullptr;
+  }
+
+  /// The full run of the drive checks on motion t, refusing early on what only grows along the cycle (the peaks and
+  /// the integral of M_D^2); the checks' worst margin goes into c.out, and \p fails_for_any_mass is set when a check
+  /// that no mass changes fails. \return the outcome of an early refusal, or null.
+  const JointOutcome* check_motion(PairCheck& c, std::size_t t, bool& fails_for_any_mass) {
+    const Drived& drive = c.drive;
+    const int j = c.j;
+    const double a = allowed();
     const std::optional<double>& peak = drive.motor.peak_torque;
     const std::optional<double>& supply = drive.motor.supply_voltage;
-    for (std::size_t t = 0; t < motions_.size(); ++t) {
-      SingleDriveAccumulator acc;
-      acc.configure(drive);
-      const std::vector<double>& g = carried.gear[t];
-      // The integral of M_D^2 only grows: past what the RMS torque or the mean temperature allows, the pair fails.
-      const auto [square_limit_t, square_check] = square_limit(memo, t);
-      SquareSums sums;
-      double t_first = 0, t_prev = 0, m_prev = 0;
-      for (int pass = 1; pass <= (acc.has_heat() ? 2 : 1); ++pass) {
-        for (std::size_t i = 0; i < g.size(); ++i) {
-          const SampleView v = sample(t, i, j);
-          const double ms = motor_side(v);
-          const double h = i == 0 ? 0.0 : v.t - t_prev;
-          if (acc.add(v.t, h, i == 0, pass, v.q, v.qd, v.qdd, g[i] + ms, ms, 0.0) !=
-              SingleDriveAccumulator::Overflow::none)
-            throw Error("drive selection: the loads of joint " + std::to_string(j + 1) + " overflow with motor " +
-                        catalog_.motors[own.motor].key + " and gearbox " + catalog_.gearboxes[own.gearbox].key);
-          if (i == 0) t_first = v.t;
-          t_prev = v.t;
-          if (pass != 1) continue;
-          // Early refusals on what only grows along the cycle: the peaks and the integral of M_D^2.
-          const DriveFigures& f = acc.figures();
-          const double m = acc.last_motor_torque();
-          if (i > 0) add_products(sums, j, t, 0.5 * h, i - 1, m_prev, i, m);
-          m_prev = m;
-          if (peak && f.peak_torque > *peak * a) return witness_peak(false, t, i);
-          if (acc.torque_square_integral() > square_limit_t) {
-            sums.integral = acc.torque_square_integral();
-            return witness_square(square_check, t, sums);
-          }
-          if (supply && f.peak_voltage && *f.peak_voltage > *supply * a) return fail_early("voltage", false);
-          if (drive.gearbox.peak_torque && f.peak_gear_torque > *drive.gearbox.peak_torque * a)
-            return witness_peak(true, t, i);
+    SingleDriveAccumulator acc;
+    acc.configure(drive);
+    const std::vector<double>& g = c.carried.gear[t];
+    // The integral of M_D^2 only grows: past what the RMS torque or the mean temperature allows, the pair fails.
+    const auto [square_limit_t, square_check] = square_limit(c.memo, t);
+    SquareSums sums;
+    double t_first = 0, t_prev = 0, m_prev = 0;
+    for (int pass = 1; pass <= (acc.has_heat() ? 2 : 1); ++pass) {
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const SampleView v = sample(t, i, j);
+        const double ms = motor_side(c, v);
+        const double h = i == 0 ? 0.0 : v.t - t_prev;
+        if (acc.add(v.t, h, i == 0, pass, v.q, v.qd, v.qdd, g[i] + ms, ms, 0.0) !=
+            SingleDriveAccumulator::Overflow::none)
+          throw Error("drive selection: the loads of joint " + std::to_string(j + 1) + " overflow with motor " +
+                      catalog_.motors[c.own.motor].key + " and gearbox " + catalog_.gearboxes[c.own.gearbox].key);
+        if (i == 0) t_first = v.t;
+        t_prev = v.t;
+        if (pass != 1) continue;
+        const DriveFigures& f = acc.figures();
+        const double m = acc.last_motor_torque();
+        if (i > 0) add_products(sums, j, t, 0.5 * h, i - 1, m_prev, i, m);
+        m_prev = m;
+        if (peak && f.peak_torque > *peak * a) return &witness_peak(c, false, t, i);
+        if (acc.torque_square_integral() > square_limit_t) {
+          sums.integral = acc.torque_square_integral();
+          return &witness_square(c, square_check, t, sums);
         }
-        const double duration = t_prev - t_first;
-        if (pass == 1) {
-          acc.finish_cycle(duration);
-          acc.start_steady_cycle(duration);
-        } else {
-          acc.finish_heat(drive.motor.ambient_temperature);
-        }
+        if (supply && f.peak_voltage && *f.peak_voltage > *supply * a) return &fail_early(c, "voltage", false);
+        if (drive.gearbox.peak_torque && f.peak_gear_torque > *drive.gearbox.peak_torque * a)
+          return &witness_peak(c, true, t, i);
       }
-      const DriveReport r = acc.report(drive, base_.limits[jj], j);
-      for (const DriveCheck& c : r.checks) {
-        if (!c.ok && !out.first_failure) out.first_failure = c.name();
-        if (!c.ok && is_mass_independent(c.kind)) fails_for_any_mass = true;
-        if (c.margin < out.margin) {
-          out.margin = c.margin;
-          out.worst = c;
-          out.worst_motion = t;
-        }
+      const double duration = t_prev - t_first;
+      if (pass == 1) {
+        acc.finish_cycle(duration);
+        acc.start_steady_cycle(duration);
+      } else {
+        acc.finish_heat(drive.motor.ambient_temperature);
       }
     }
-    if (out.margin >= 0) memo.fit = true;
-    else note_failure(memo, out.first_failure.value_or("margin"));
-    if (fails_for_any_mass) return *(memo.independent = out);
-    return cache_.emplace(key, out).first->second;
+    const DriveReport r = acc.report(drive, base_.limits[static_cast<std::size_t>(j)], j);
+    for (const DriveCheck& check : r.checks) {
+      if (!check.ok && !c.out.first_failure) c.out.first_failure = check.name();
+      if (!check.ok && is_mass_independent(check.kind)) fails_for_any_mass = true;
+      if (check.margin < c.out.margin) {
+        c.out.margin = check.margin;
+        c.out.worst = check;
+        c.out.worst_motion = t;
+      }
+    }
+    return nullptr;
   }
 
   /// The outcome of a pair refused by what it proved before.
@@ -988,10 +1030,6 @@ template <int N, typename Motion> class DriveSelector {
   std::size_t checks_run_ = 0;
   SelectionResult result_;
 };
-
-}  // namespace detail
-
-namespace detail {
 
 /// The rounding allowance of the bounds from a failure, relative to the sizes they sum.
 constexpr double kWitnessRounding = 1e-12;

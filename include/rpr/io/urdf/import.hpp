@@ -154,8 +154,9 @@ struct UrdfTree {
 
 inline bool is_moving(const UrdfJoint& j) { return j.type != "fixed"; }
 
-inline UrdfTree urdf_tree(const UrdfRobot& robot) {
-  UrdfTree t;
+/// The links and joints indexed and checked: each defined once, joints between defined links, of known types, each
+/// link the child of one joint at most.
+inline void index_links_and_joints(const UrdfRobot& robot, UrdfTree& t) {
   if (robot.links.empty()) throw UrdfError("", "the robot has no links");
   for (std::size_t k = 0; k < robot.links.size(); ++k)
     if (!t.link_index.emplace(robot.links[k].name, k).second)
@@ -179,6 +180,10 @@ inline UrdfTree urdf_tree(const UrdfRobot& robot) {
     if (j.type == "floating" || j.type == "planar")
       throw UrdfError(where, "type " + j.type + ": an R-P-R arm has revolute and prismatic joints only");
   }
+}
+
+/// The root link: the one link that is no joint's child.
+inline void find_root(const UrdfRobot& robot, UrdfTree& t) {
   std::string roots;
   for (const UrdfLink& l : robot.links)
     if (!t.parent_joint.count(l.name)) {
@@ -187,8 +192,10 @@ inline UrdfTree urdf_tree(const UrdfRobot& robot) {
     }
   if (t.root.empty()) throw UrdfError("", "every link is the child of a joint: the joints form a loop");
   if (roots != "'" + t.root + "'") throw UrdfError("", "the robot has several root links (" + roots + "): one tree is");
+}
 
-  // Depth first from the root: poses at q = 0 and the moving link each link is fixed to.
+/// Depth first from the root: poses at q = 0 and the moving link each link is fixed to.
+inline void pose_links(const UrdfRobot& robot, UrdfTree& t) {
   t.pose[t.root] = Placementd{};
   t.owner[t.root] = t.root;
   std::vector<std::string> stack{t.root};
@@ -206,8 +213,10 @@ inline UrdfTree urdf_tree(const UrdfRobot& robot) {
   if (t.pose.size() != robot.links.size())
     for (const UrdfLink& l : robot.links)
       if (!t.pose.count(l.name)) throw UrdfError(quoted("link", l.name), "not connected to the root: a loop of joints");
+}
 
-  // The moving joints must be three, one after the other.
+/// The moving joints: three, one after the other from the root, revolute, prismatic, revolute.
+inline void find_moving_chain(const UrdfRobot& robot, UrdfTree& t) {
   std::string names;
   std::size_t count = 0;
   for (const UrdfJoint& j : robot.joints)
@@ -246,6 +255,16 @@ inline UrdfTree urdf_tree(const UrdfRobot& robot) {
                                                    ", but joint " + std::to_string(i + 1) + " of every scheme is " +
                                                    kWanted[i] + " (R-P-R)");
   }
+}
+
+/// The tree of \p robot with its chain of three moving joints.
+/// \throws UrdfError naming the link or joint that breaks it.
+inline UrdfTree urdf_tree(const UrdfRobot& robot) {
+  UrdfTree t;
+  index_links_and_joints(robot, t);
+  find_root(robot, t);
+  pose_links(robot, t);
+  find_moving_chain(robot, t);
   return t;
 }
 
@@ -268,21 +287,19 @@ struct SchemeMatch {
   double departure = 0;
 };
 
-/// Matches the geometry \p g against scheme N: the slide's axis, joint 3's axis, the pivot on joint 3's axis, the
-/// gripper at the pivot plus o3^0 (the column frame of docs/model.md at q = 0).
-template <int N> SchemeMatch match_scheme(const UrdfChainGeometry& g, double tol, const UrdfRprModel* given) {
-  using T = Scheme<N>;
-  SchemeMatch m;
-  const std::string scheme = "scheme " + std::to_string(N);
-  const std::string j2 = quoted("joint", g.joint_names[1]), j3 = quoted("joint", g.joint_names[2]);
-  const Vector3d z = g.a1;
-  auto fail = [&](const std::string& why) {
-    m.why = why;
-    return m;
-  };
-  // The slide and joint 3's axis: along z0, or across it; the first axis across z0 fixes e_r.
-  std::optional<Matrix3d> R;  // columns e_t, e_r, z0 in the root frame
-  auto axis_in_column = [&](const Vector3d& a, int column_axis, const std::string& who, const char* does) {
+/// The column frame (columns e_t, e_r, z0 in the root frame) as a scheme's axes fix it: z0 along joint 1's axis, e_r
+/// from the first axis across it, else from the pivot's offset. A failed check leaves the reason in m.why.
+struct ColumnFrameFit {
+  const UrdfChainGeometry& g;
+  double tol;
+  std::string scheme;  ///< "scheme N", for the reasons
+  SchemeMatch& m;
+  std::optional<Matrix3d> R;
+
+  /// Whether axis \p a (of \p who, which \p does that) lies along the column frame's axis \p column_axis: along z0, or
+  /// across it, the first axis across z0 fixing e_r; the angle off goes into m.departure.
+  bool axis_along(const Vector3d& a, int column_axis, const std::string& who, const char* does) {
+    const Vector3d& z = g.a1;
     const double to_z = angle_between(a, z);
     const std::string wanted = who + ": " + scheme + " " + does + " along " + column_axis_name(column_axis);
     if (column_axis == kZ) {
@@ -303,126 +320,177 @@ template <int N> SchemeMatch match_scheme(const UrdfChainGeometry& g, double tol
     const Vector3d across = (a - a.dot(z) * z).normalized();
     if (!R) {
       // e_t = e_r x z0: the column frame from one of its horizontal axes.
-      const Vector3d e_r = column_axis == kY ? across : Vector3d(z.cross(across));
-      Matrix3d frame;
-      frame << e_r.cross(z), e_r, z;
-      R = frame;
+      set_from_e_r(column_axis == kY ? across : Vector3d(z.cross(across)));
       return true;
     }
     const double off = angle_between(across, R->col(column_axis));
     if (off > tol) {
-      m.why = wanted + ", but its axis is at " + brief_number(degrees(off)) + " deg to that (e_r is set by " + j2 +
-              "'s axis" +
+      m.why = wanted + ", but its axis is at " + brief_number(degrees(off)) + " deg to that (e_r is set by " +
+              quoted("joint", g.joint_names[1]) + "'s axis" +
               (off > kPi - tol ? "; reversed: reversing it changes the sign of the joint's coordinate)" : ")");
       return false;
     }
     m.departure = std::max(m.departure, off);
     return true;
-  };
-  if (!axis_in_column(g.a2, T::slide_axis, j2, "slides")) return m;
-  if (!axis_in_column(g.a3, T::joint3_axis, j3, "turns")) return m;
-  const Vector3d P1 = T::template pivot0<double>(1.0, 0.0), P2 = T::template pivot0<double>(0.0, 1.0);
-  const Vector3d o3 = T::template gripper0<double>(1.0);
-  const Vector3d d = g.p3 - g.p1;
-  if (!R) {
-    // No axis across z0 (a vertical slide and a vertical joint 3): e_r from the pivot's offset from joint 1's axis.
-    // The pivot's horizontal direction h = h_t e_t + h_r e_r (column frame) lies along `toward` in the root frame.
-    const Vector3d h = Vector3d((P1 + P2).x(), (P1 + P2).y(), 0);
+  }
+
+  /// No axis across z0 (a vertical slide and a vertical joint 3): e_r from the pivot's offset from joint 1's axis. The
+  /// pivot's horizontal direction h = h_t e_t + h_r e_r (column frame, \p pivot: P1 + P2) lies along `toward` in the
+  /// root frame. \return false (m.why set) if neither gives a direction.
+  bool from_pivot_offset(const Vector3d& pivot, const std::string& arm) {
+    const Vector3d& z = g.a1;
+    const std::string j3 = quoted("joint", g.joint_names[2]);
+    const Vector3d h = Vector3d(pivot.x(), pivot.y(), 0), d = g.p3 - g.p1;
     const Vector3d across = d - d.dot(z) * z;
-    if (h.norm() == 0) return fail(j3 + ": " + scheme + " has no axis across joint 1's to set e_r by");
-    if (across.norm() <= tol * g.scale)
-      return fail(j3 + ": its axis is joint 1's axis, but " + scheme + " has it " + length_formula(P1, P2) +
-                  " away (the arm)");
+    if (h.norm() == 0) {
+      m.why = j3 + ": " + scheme + " has no axis across joint 1's to set e_r by";
+      return false;
+    }
+    if (across.norm() <= tol * g.scale) {
+      m.why = j3 + ": its axis is joint 1's axis, but " + scheme + " has it " + arm + " away (the arm)";
+      return false;
+    }
     const Vector3d toward = across.normalized(), hn = h.normalized();
-    const Vector3d e_r = hn.y() * toward - hn.x() * toward.cross(z);
+    set_from_e_r(hn.y() * toward - hn.x() * toward.cross(z));
+    return true;
+  }
+
+ private:
+  void set_from_e_r(const Vector3d& e_r) {
     Matrix3d frame;
-    frame << e_r.cross(z), e_r, z;
+    frame << e_r.cross(g.a1), e_r, g.a1;
     R = frame;
   }
-  // The pivot on joint 3's axis and the gripper, linear in the base origin's height h along z0, the pivot's place t
-  // on joint 3's axis and the lengths:
-  //   p1 + h z + R (l1 P1 + l2 P2) = p3 + t a3,   p1 + h z + R (l1 P1 + l2 P2 + l3 o3) = tip.
+};
+
+/// The pivot on joint 3's axis and the gripper, linear in the unknowns x = (h, t, l1, l2, l3): the base origin's
+/// height h along z0, the pivot's place t on joint 3's axis and the lengths:
+/// \f$ p_1 + h z + R (l_1 P_1 + l_2 P_2) = p_3 + t a_3,\; p_1 + h z + R (l_1 P_1 + l_2 P_2 + l_3 o_3) = tip \f$.
+struct PlacementSystem {
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  using Unknowns = Eigen::Matrix<double, 5, 1>;
   Eigen::Matrix<double, 6, 5> A = Eigen::Matrix<double, 6, 5>::Zero();
-  A.col(0) << z, z;
-  A.col(1) << -g.a3, Vector3d::Zero();
-  A.col(2) << *R * P1, *R * P1;
-  A.col(3) << *R * P2, *R * P2;
-  A.col(4) << Vector3d::Zero(), *R * o3;
-  Eigen::Matrix<double, 6, 1> b;
-  b << d, g.tip - g.p1;
-  std::vector<int> columns;
-  for (int c = 0; c < 5; ++c)
-    if (c < 2 || A.col(c).norm() > 0) columns.push_back(c);
-  auto solve = [&](const std::vector<int>& cols, Eigen::VectorXd& x) {
+  Vector6 b = Vector6::Zero();
+
+  PlacementSystem(const UrdfChainGeometry& g, const Matrix3d& R, const Vector3d& P1, const Vector3d& P2,
+                  const Vector3d& o3) {
+    A.col(0) << g.a1, g.a1;
+    A.col(1) << -g.a3, Vector3d::Zero();
+    A.col(2) << R * P1, R * P1;
+    A.col(3) << R * P2, R * P2;
+    A.col(4) << Vector3d::Zero(), R * o3;
+    b << g.p3 - g.p1, g.tip - g.p1;
+  }
+
+  /// Least squares on the unknowns \p cols against \p rhs. \return false if their columns are dependent.
+  bool solve(const std::vector<int>& cols, const Vector6& rhs, Eigen::VectorXd& x) const {
     Eigen::MatrixXd Ac(6, static_cast<Eigen::Index>(cols.size()));
     for (std::size_t k = 0; k < cols.size(); ++k) Ac.col(static_cast<Eigen::Index>(k)) = A.col(cols[k]);
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Ac);
     if (qr.rank() < static_cast<Eigen::Index>(cols.size())) return false;
-    x = qr.solve(b);
+    x = qr.solve(rhs);
     return true;
-  };
-  Eigen::VectorXd x;
-  bool lengths_given = false, height_free = false;
-  const std::vector<int> all_columns = columns;
-  if (!solve(columns, x)) {
-    // The base origin's height is free (the scheme sets the pivot's height by a length): fixed by the lengths of
-    // <rpr:model> where the file has it, else at joint 1's origin.
-    lengths_given = given != nullptr;
-    if (lengths_given) {
-      for (int i = 0; i < 3; ++i) b -= A.col(2 + i) * given->lengths[i];
-      columns = {0, 1};
-    } else {
-      columns.erase(columns.begin());
-      height_free = true;
-    }
-    if (!solve(columns, x)) return fail("the joints leave " + scheme + " undetermined");
-    if (lengths_given)
-      for (int i = 0; i < 3; ++i) b += A.col(2 + i) * given->lengths[i];
   }
-  Eigen::Matrix<double, 5, 1> full = Eigen::Matrix<double, 5, 1>::Zero();
-  if (lengths_given)
-    for (int i = 0; i < 3; ++i) full(2 + i) = A.col(2 + i).norm() > 0 ? given->lengths[i] : 0.0;
-  for (std::size_t k = 0; k < columns.size(); ++k) full(columns[k]) = x(static_cast<Eigen::Index>(k));
-  for (int i = 0; i < 3 && height_free; ++i) {
-    // Joint 1's origin at or above the pivot gives the length that sets the pivot's height (its column is z0's)
-    // <= 0: that length is then the longest of the others the geometry gives, and the base origin's height follows.
-    // Along joint 1's axis the base origin changes no dynamics, only where rpr's frames sit.
-    if (A.col(2 + i) != A.col(0) || full(2 + i) > tol * g.scale) continue;
+
+  /// The unknowns with x on \p cols and \p fixed elsewhere.
+  static Unknowns scatter(const std::vector<int>& cols, const Eigen::VectorXd& x, Unknowns fixed) {
+    for (std::size_t k = 0; k < cols.size(); ++k) fixed(cols[k]) = x(static_cast<Eigen::Index>(k));
+    return fixed;
+  }
+};
+
+/// Where the base origin's height is free and joint 1's origin is at or above the pivot, the length whose column is
+/// z0's (it sets the pivot's height) comes out <= 0: it is then set to the longest of the others the geometry gives,
+/// and the base origin's height follows. Along joint 1's axis the base origin changes no dynamics, only where rpr's
+/// frames sit.
+template <int N>
+void set_height_by_length(const PlacementSystem& sys, const std::vector<int>& columns, double tol_length,
+                          PlacementSystem::Unknowns& full) {
+  for (int i = 0; i < 3; ++i) {
+    if (sys.A.col(2 + i) != sys.A.col(0) || full(2 + i) > tol_length) continue;
     double longest = 0;
     for (int k = 0; k < 3; ++k)
-      if (k != i && T::uses_length[k]) longest = std::max(longest, full(2 + k));
+      if (k != i && Scheme<N>::uses_length[k]) longest = std::max(longest, full(2 + k));
     std::vector<int> fixed_length;
-    for (const int c : all_columns)
+    for (const int c : columns)
       if (c != 2 + i) fixed_length.push_back(c);
-    b -= A.col(2 + i) * longest;
-    const bool solved = solve(fixed_length, x);
-    b += A.col(2 + i) * longest;
-    if (!solved) break;
-    full.setZero();
-    for (std::size_t k = 0; k < fixed_length.size(); ++k) full(fixed_length[k]) = x(static_cast<Eigen::Index>(k));
+    Eigen::VectorXd x;
+    if (!sys.solve(fixed_length, sys.b - sys.A.col(2 + i) * longest, x)) return;
+    full = PlacementSystem::scatter(fixed_length, x, PlacementSystem::Unknowns::Zero());
     full(2 + i) = longest;
   }
-  const Eigen::Matrix<double, 6, 1> residual = A * full - b;
+}
+
+/// The unknowns of \p sys. Where the base origin's height is free (the scheme sets the pivot's height by a length),
+/// it is fixed by the lengths of \<rpr:model\> where the file has it, else by set_height_by_length().
+/// \return them, or nothing if the joints leave them undetermined.
+template <int N>
+std::optional<PlacementSystem::Unknowns> solve_placement(const PlacementSystem& sys, const UrdfRprModel* given,
+                                                         double tol_length) {
+  std::vector<int> columns;
+  for (int c = 0; c < 5; ++c)
+    if (c < 2 || sys.A.col(c).norm() > 0) columns.push_back(c);
+  Eigen::VectorXd x;
+  if (sys.solve(columns, sys.b, x)) return PlacementSystem::scatter(columns, x, PlacementSystem::Unknowns::Zero());
+  if (given != nullptr) {
+    PlacementSystem::Vector6 rhs = sys.b;
+    PlacementSystem::Unknowns full = PlacementSystem::Unknowns::Zero();
+    for (int i = 0; i < 3; ++i) {
+      rhs -= sys.A.col(2 + i) * given->lengths[i];
+      full(2 + i) = sys.A.col(2 + i).norm() > 0 ? given->lengths[i] : 0.0;
+    }
+    if (!sys.solve({0, 1}, rhs, x)) return std::nullopt;
+    return PlacementSystem::scatter({0, 1}, x, full);
+  }
+  const std::vector<int> without_height(columns.begin() + 1, columns.end());
+  if (!sys.solve(without_height, sys.b, x)) return std::nullopt;
+  PlacementSystem::Unknowns full = PlacementSystem::scatter(without_height, x, PlacementSystem::Unknowns::Zero());
+  set_height_by_length<N>(sys, columns, tol_length, full);
+  return full;
+}
+
+/// Matches the geometry \p g against scheme N: the slide's axis, joint 3's axis, the pivot on joint 3's axis, the
+/// gripper at the pivot plus o3^0 (the column frame of docs/model.md at q = 0).
+template <int N> SchemeMatch match_scheme(const UrdfChainGeometry& g, double tol, const UrdfRprModel* given) {
+  using T = Scheme<N>;
+  SchemeMatch m;
+  const std::string scheme = "scheme " + std::to_string(N);
+  const std::string j3 = quoted("joint", g.joint_names[2]);
+  const double tol_length = tol * g.scale;
+  auto fail = [&](const std::string& why) {
+    m.why = why;
+    return m;
+  };
+  const Vector3d P1 = T::template pivot0<double>(1.0, 0.0), P2 = T::template pivot0<double>(0.0, 1.0);
+  const Vector3d o3 = T::template gripper0<double>(1.0);
+  ColumnFrameFit frame{g, tol, scheme, m, std::nullopt};
+  if (!frame.axis_along(g.a2, T::slide_axis, quoted("joint", g.joint_names[1]), "slides")) return m;
+  if (!frame.axis_along(g.a3, T::joint3_axis, j3, "turns")) return m;
+  if (!frame.R && !frame.from_pivot_offset(P1 + P2, length_formula(P1, P2))) return m;
+  const PlacementSystem sys(g, *frame.R, P1, P2, o3);
+  const std::optional<PlacementSystem::Unknowns> full = solve_placement<N>(sys, given, tol_length);
+  if (!full) return fail("the joints leave " + scheme + " undetermined");
+  const Eigen::Matrix<double, 6, 1> residual = sys.A * *full - sys.b;
   const double pivot_off = residual.head<3>().norm(), tip_off = residual.tail<3>().norm();
-  if (pivot_off > tol * g.scale)
+  if (pivot_off > tol_length)
     return fail(j3 + ": " + scheme + " has joint 3's axis through the pivot at " + length_formula(P1, P2) +
                 " from the base origin (on joint 1's axis) at q2 = 0, but the axis misses every such point by " +
                 brief_number(pivot_off) + " m");
-  if (tip_off > tol * g.scale)
+  if (tip_off > tol_length)
     return fail(quoted("link", g.tip_link) + ": " + scheme + " has the gripper at " +
                 length_formula(Vector3d::Zero(), Vector3d::Zero(), o3) + " from the pivot at q = 0, but the link is " +
                 brief_number(tip_off) + " m from any such point");
   m.departure = std::max(m.departure, std::max(pivot_off, tip_off) / g.scale);
   for (int i = 0; i < 3; ++i) {
     m.measured[i] = T::uses_length[i];
-    m.lengths[i] = full(2 + i);
-    if (T::uses_length[i] && !(m.lengths[i] > tol * g.scale))
+    m.lengths[i] = (*full)(2 + i);
+    if (T::uses_length[i] && !(m.lengths[i] > tol_length))
       return fail((i == 2 ? quoted("link", g.tip_link) : j3) + ": " + scheme + " needs l" + std::to_string(i + 1) +
                   " > 0, the joints give " + brief_number(m.lengths[i]) +
                   " m (where it is negative, the axis that sets e_r points the other way; reversing it changes the "
                   "sign of its joint's coordinate)");
   }
-  m.base = Placementd{*R, g.p1 + full(0) * z};
+  m.base = Placementd{*frame.R, g.p1 + (*full)(0) * g.a1};
   m.matches = true;
   return m;
 }
