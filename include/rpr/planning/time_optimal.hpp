@@ -27,8 +27,10 @@
 ///   adds to the bound, \f$ \sqrt{x} \f$ is replaced by its tangent at x_0, \f$ \sqrt{x} \le \sqrt{x_0}/2 +
 ///   x / (2\sqrt{x_0}) \f$, where it relieves the bound, by \f$ \sqrt{x} \ge \min(x / \sqrt{x_0}, \sqrt{x_0}) \f$
 ///   (two linear inequalities). Both hold for every x >= 0 and are exact at x = x_0, so every solution is feasible;
-///   x_0 starts at the speed limit (or 1) and is set to the solution and solved again (TimeOptimalOptions::
-///   linearization_rounds): the previous solution stays feasible, so the result only gets faster;
+///   x_0 starts at the speed limit (or 1) and is set to the solution and solved again (at most TimeOptimalOptions::
+///   linearization_rounds times, until a round changes the duration by less than 1e-6 of it; without such terms the
+///   rows do not depend on x_0 and one solve is the answer): the previous solution stays feasible, so the result
+///   only gets faster;
 /// - between the grid points: each step's u meets the constraints at both ends of its segment (grid point i's at
 ///   (u, x_i), grid point i+1's at (u, x_i + 2 Delta u): the interpolation discretisation of the method, still
 ///   linear), so that what is left between them is of second order in the grid step; then the motion is sampled at
@@ -76,7 +78,7 @@ struct TimeOptimalOptions {
   int gridpoints = 1000;     ///< K, the grid points on s in [0, 1] (>= 2)
   double start_speed = 0;    ///< the path speed \f$ \dot s \f$ at s = 0 [1/s]; 0: from rest
   double end_speed = 0;      ///< the path speed at s = 1 [1/s]; 0: to rest
-  int linearization_rounds = 6;  ///< solves with the square-root terms linearised at the previous solution (>= 1)
+  int linearization_rounds = 6;  ///< at most this many solves with the square-root terms linearised at the last (>= 1)
   double dt = 1e-3;          ///< the step at which the motion is sampled and every sample checked [s]
   int max_margin_rounds = 40;  ///< how often limits may be tightened before giving up
   /// Also meet the checks of the whole cycle (RMS torque, winding temperature, the gearbox's mean cubic torque):
@@ -193,6 +195,8 @@ struct PhaseRows {
   std::vector<int> count;
   std::vector<double> x_cap;
   std::vector<ActiveConstraint> x_cap_label;
+  /// Whether a row has a square-root term, and so depends on the linearisation point.
+  bool linearized = false;
   explicit PhaseRows(int k)
       : rows(static_cast<std::size_t>(k) * kMax), count(static_cast<std::size_t>(k), 0),
         x_cap(static_cast<std::size_t>(k)), x_cap_label(static_cast<std::size_t>(k)) {}
@@ -208,6 +212,7 @@ struct PhaseRows {
 /// a u + b x + c + v sqrt(x) <= U, with sqrt(x) bounded linearly about x0 so that the rows imply the bound.
 inline void add_upper_bound(PhaseRows& rows, int i, double a, double b, double c, double v, double U, double x0,
                             const ActiveConstraint& label) {
+  if (v != 0) rows.linearized = true;
   if (v > 0) {  // sqrt(x) <= sqrt(x0)/2 + x / (2 sqrt(x0)): the tangent
     const double r0 = std::sqrt(x0);
     rows.add(i, a, b + v / (2 * r0), U - c - v * r0 / 2, label);
@@ -773,15 +778,23 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
 
   for (int margin_round = 0;; ++margin_round) {
     // The first linearisation point: the speed cap where there is one, else 1.
+    rows.linearized = false;
     for (int i = 0; i < K; ++i) {
       detail::build_phase_rows(rows, i, model, stages[sz(i)], 1.0, at_rest(i), out.limit_factor);
       const double cap = rows.x_cap[sz(i)];
       x0[sz(i)] = std::isfinite(cap) && cap > 0 ? cap : 1.0;
     }
-    for (int round = 0; round < options.linearization_rounds; ++round) {
-      for (int i = 0; i < K; ++i)
-        detail::build_phase_rows(rows, i, model, stages[sz(i)], x0[sz(i)], at_rest(i), out.limit_factor);
+    // Without square-root terms the rows do not depend on x0: one solve is the answer. With them, the rounds stop
+    // once one changes the duration by less than 1e-6 of it (each round's motion is feasible and no slower).
+    const bool linearized = rows.linearized;
+    double previous_duration = std::numeric_limits<double>::infinity();
+    for (int round = 0; round < (linearized ? options.linearization_rounds : 1); ++round) {
+      if (linearized)
+        for (int i = 0; i < K; ++i)
+          detail::build_phase_rows(rows, i, model, stages[sz(i)], x0[sz(i)], at_rest(i), out.limit_factor);
       detail::solve_phase_plane(rows, out.s, x_start, x_end, reach, scratch, out);
+      if (previous_duration - out.duration <= 1e-6 * out.duration) break;
+      previous_duration = out.duration;
       double x_max = 0;
       for (double x : out.x) x_max = std::max(x_max, x);
       for (int i = 0; i < K; ++i) x0[sz(i)] = std::max(out.x[sz(i)], 1e-9 * x_max + 1e-300);
