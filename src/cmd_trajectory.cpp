@@ -18,7 +18,8 @@ namespace {
 
 struct TrajectoryOptions {
   ModelChoice model;
-  std::string from, to, from_xyz, to_xyz, vmax, amax, profile = "quintic", out, waypoints;
+  std::string from, to, from_xyz, to_xyz, vmax, amax, profile = "quintic", out, waypoints, gripper_waypoints,
+      phase_plane;
   double duration = 0, dt = 0.01, dwell = 0;
   int gridpoints = 1000;
   bool fastest = false, within_limits = false, time_optimal = false;
@@ -32,16 +33,20 @@ struct TrajectoryOptions {
 int run_time_optimal_command(const TrajectoryOptions& o) {
   if (!o.model.given())
     throw UsageError("--time-optimal needs the model's joint limits and drives: give --model FILE or --scheme N");
-  if (o.waypoints.empty()) throw UsageError("--time-optimal needs --waypoints FILE (columns q1,q2,q3)");
+  if (o.waypoints.empty() == o.gripper_waypoints.empty())
+    throw UsageError("--time-optimal needs one path: --waypoints FILE (columns q1,q2,q3) or --gripper-waypoints FILE "
+                     "(columns x,y,z)");
   if (!o.from.empty() || !o.to.empty() || !o.from_xyz.empty() || !o.to_xyz.empty() || o.fastest || !o.vmax.empty() ||
       !o.amax.empty() || o.duration_option->count() > 0 || o.profile_option->count() > 0)
-    throw UsageError("--time-optimal takes the path from --waypoints: it excludes --from, --to, --from-xyz, --to-xyz, "
+    throw UsageError("--time-optimal takes the path from --waypoints or --gripper-waypoints: it excludes --from, --to, --from-xyz, --to-xyz, "
                      "--profile, --duration, --vmax, --amax and --fastest");
   require_positive_option(o.dt, "--dt");
   require_option_in(o.dwell, 0, kMaxDuration, "--dwell");
   TimeOptimalRequest request;
   request.waypoints = o.waypoints;
+  request.gripper_waypoints = o.gripper_waypoints;
   request.out = o.out;
+  request.phase_plane = o.phase_plane;
   request.gridpoints = o.gridpoints;
   request.dt = o.dt;
   request.dwell = o.dwell;
@@ -79,10 +84,53 @@ std::vector<std::string> broken_limits(const rpr::JointLimits& limits, const rpr
   return out;
 }
 
+/// The start and the target in joint space: given, or by the inverse kinematics of the gripper positions (the start
+/// nearest q = 0, the target nearest the start). \return the model (loaded after the positions are read), if given.
+rpr::ModelDescription resolve_endpoints(const TrajectoryOptions& o, rpr::Vector3d& from, rpr::Vector3d& to) {
+  from = to = rpr::Vector3d::Zero();
+  const rpr::Vector3d from_target =
+      o.from_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.from_xyz, "--from-xyz");
+  const rpr::Vector3d to_target = o.to_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.to_xyz, "--to-xyz");
+  if (!o.from.empty()) from = parse_triplet(o.from, "--from");
+  if (!o.to.empty()) to = parse_triplet(o.to, "--to");
+  rpr::ModelDescription m;
+  if (o.model.given()) m = o.model.load();
+  if (!o.from_xyz.empty()) from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
+  if (!o.to_xyz.empty()) to = solve_gripper_ik(m, to_target, from, "--to-xyz");
+  return m;
+}
+
+/// Streams the samples of \p motion every \p dt to \p path: each is checked, then written; a sample that is not
+/// finite ends the command (and removes the temporary) with a message naming it, the quantity and the motion that
+/// gave it. \return the number of samples written.
+std::size_t write_point_to_point(const std::string& path, const rpr::Vector3d& from, const rpr::Vector3d& to,
+                                 const PointToPoint& motion, double dt) {
+  AtomicOutput out(path);
+  TrajectoryWriter writer(out.file());
+  std::size_t count = 0;
+  for_each_point_to_point_sample(from, motion, dt, [&](const TrajectorySample& s) {
+    const double values[9] = {s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.qdd(0), s.qdd(1), s.qdd(2)};
+    static const char* names[9] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "ddq1", "ddq2", "ddq3"};
+    for (int i = 0; i < 9; ++i)
+      if (!std::isfinite(values[i])) {
+        const int j = i % 3;
+        throw InputError("rpr trajectory: sample " + std::to_string(count + 1) + " (t = " + format_g(s.t) +
+                         " s): " + names[i] + " is not finite (" + format_g(values[i]) + "): joint " +
+                         std::to_string(j + 1) + " moves " + format_g(to(j) - from(j)) + " " +
+                         profile_math::unit(j, false, false) + " in " + format_g(motion.T) + " s");
+      }
+    writer.write(s.t, s.q, s.qd, s.qdd);
+    ++count;
+  });
+  out.commit();
+  return count;
+}
+
 int run(const TrajectoryOptions& o) {
   if (o.time_optimal) return run_time_optimal_command(o);
-  if (!o.waypoints.empty() || o.gridpoints_option->count() > 0)
-    throw UsageError("--waypoints and --gridpoints go with --time-optimal");
+  if (!o.waypoints.empty() || !o.gripper_waypoints.empty() || !o.phase_plane.empty() ||
+      o.gridpoints_option->count() > 0)
+    throw UsageError("--waypoints, --gripper-waypoints, --phase-plane and --gridpoints go with --time-optimal");
   ProfileSpec spec;
   spec.kind = o.profile == "trapezoidal" ? ProfileKind::trapezoidal : ProfileKind::quintic;
   if (o.duration_option->count() > 0) {
@@ -103,17 +151,8 @@ int run(const TrajectoryOptions& o) {
   const bool cartesian = !o.from_xyz.empty() || !o.to_xyz.empty();
   if (cartesian && !o.model.given())
     throw UsageError("--from-xyz/--to-xyz need the model's lengths: give --model FILE or --scheme N");
-  rpr::Vector3d from = rpr::Vector3d::Zero(), to = rpr::Vector3d::Zero();
-  const rpr::Vector3d from_target =
-      o.from_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.from_xyz, "--from-xyz");
-  const rpr::Vector3d to_target = o.to_xyz.empty() ? rpr::Vector3d::Zero() : parse_triplet(o.to_xyz, "--to-xyz");
-  if (!o.from.empty()) from = parse_triplet(o.from, "--from");
-  if (!o.to.empty()) to = parse_triplet(o.to, "--to");
-  rpr::ModelDescription m;
-  if (o.model.given()) m = o.model.load();
-  if (!o.from_xyz.empty()) from = solve_gripper_ik(m, from_target, rpr::Vector3d::Zero(), "--from-xyz");
-  if (!o.to_xyz.empty()) to = solve_gripper_ik(m, to_target, from, "--to-xyz");
-
+  rpr::Vector3d from, to;
+  const rpr::ModelDescription m = resolve_endpoints(o, from, to);
   PointToPoint motion;
   std::string limited_by;
   if (o.fastest) {
@@ -136,26 +175,7 @@ int run(const TrajectoryOptions& o) {
   if (o.within_limits && !broken.empty())
     throw InputError("rpr trajectory: --within-limits: " + broken.front() +
                      (broken.size() > 1 ? " (and " + std::to_string(broken.size() - 1) + " more)" : ""));
-  // Streamed: each sample is checked, then written; a sample that is not finite ends the command (and removes the
-  // temporary) with a message naming it, the quantity and the motion that gave it.
-  AtomicOutput out(o.out);
-  TrajectoryWriter writer(out.file());
-  std::size_t count = 0;
-  for_each_point_to_point_sample(from, motion, o.dt, [&](const TrajectorySample& s) {
-    const double values[9] = {s.q(0), s.q(1), s.q(2), s.qd(0), s.qd(1), s.qd(2), s.qdd(0), s.qdd(1), s.qdd(2)};
-    static const char* names[9] = {"q1", "q2", "q3", "dq1", "dq2", "dq3", "ddq1", "ddq2", "ddq3"};
-    for (int i = 0; i < 9; ++i)
-      if (!std::isfinite(values[i])) {
-        const int j = i % 3;
-        throw InputError("rpr trajectory: sample " + std::to_string(count + 1) + " (t = " + format_g(s.t) +
-                         " s): " + names[i] + " is not finite (" + format_g(values[i]) + "): joint " +
-                         std::to_string(j + 1) + " moves " + format_g(to(j) - from(j)) + " " +
-                         profile_math::unit(j, false, false) + " in " + format_g(motion.T) + " s");
-      }
-    writer.write(s.t, s.q, s.qd, s.qdd);
-    ++count;
-  });
-  out.commit();
+  const std::size_t count = write_point_to_point(o.out, from, to, motion, o.dt);
 
   std::printf("rpr trajectory: %s from q = %s to q = %s in %s s, %zu samples -> %s\n", o.profile.c_str(),
               triple(from).c_str(), triple(to).c_str(), format_g(motion.T).c_str(), count, o.out.c_str());
@@ -206,12 +226,20 @@ void add_trajectory_command(CLI::App& app, Action& action) {
                 "Fail (exit code 1, nothing written) where the motion breaks the model's joint limits (velocity, "
                 "acceleration, position range); without it such a motion is written with a warning per joint");
   cmd->add_flag("--time-optimal", opt->time_optimal,
-                "The fastest motion along the not-a-knot cubic spline through --waypoints, rest to rest, under the "
+                "The fastest motion along the not-a-knot cubic spline through --waypoints (or the straight gripper "
+                "segments through --gripper-waypoints), rest to rest, under the "
                 "model's joint limits and drive ratings (peak torque through the gear, gearbox peak torque and input "
                 "speed, motor speed, supply voltage); every sample checked; prints the duration and the active "
                 "constraints");
   cmd->add_option("--waypoints", opt->waypoints,
                   "With --time-optimal: CSV of joint waypoints, header q1,q2,q3, at s_i = i / (n - 1)");
+  cmd->add_option("--gripper-waypoints", opt->gripper_waypoints,
+                  "With --time-optimal, instead of --waypoints: CSV of gripper points O3, header x,y,z [m]; the path "
+                  "is the straight segments between them, the arm at rest at each (inverse kinematics on one "
+                  "branch: the solution nearest q = 0 inside the joint ranges at the first, then followed)");
+  cmd->add_option("--phase-plane", opt->phase_plane,
+                  "With --time-optimal: also write the phase plane as CSV (s, sdot, max_sdot: the maximum-velocity "
+                  "curve, empty where unbounded, t); rpr-plot draws it");
   opt->gridpoints_option = cmd->add_option("--gridpoints", opt->gridpoints,
                                            "With --time-optimal: grid points on the path parameter (default 1000)");
   cmd->add_option("--out", opt->out, "Output trajectory CSV")->required();

@@ -52,7 +52,8 @@ endif()
 catch_discover_tests(rpr_tests)
 
 # The planning layer (paths and the time-optimal motion along them): its own executable, fast.
-add_executable(rpr_planning_tests $<TARGET_OBJECTS:rpr_test_main> test_planning_path.cpp test_planning_time_optimal.cpp)
+add_executable(rpr_planning_tests $<TARGET_OBJECTS:rpr_test_main> test_planning_path.cpp test_planning_time_optimal.cpp
+                                  test_planning_gripper_path.cpp)
 target_link_libraries(rpr_planning_tests PRIVATE rpr::rpr rpr_project_flags Catch2::Catch2)
 catch_discover_tests(rpr_planning_tests)
 

@@ -10,20 +10,12 @@
 #include <vector>
 
 #include "rpr/planning/time_optimal.hpp"
+#include "planning_fixtures.hpp"
 #include "rpr/rpr.hpp"
 
 namespace {
 
-// The example arm of a scheme without any drive rating or joint limit: the tests add the ones they mean.
-rpr::Parametersd unconstrained_parameters(int scheme) {
-  rpr::Parametersd p = rpr::example_parameters(scheme);
-  for (auto& d : p.drives) {
-    d.motor = rpr::MotorRating();
-    d.gearbox = rpr::GearboxRating();
-  }
-  for (auto& l : p.limits) l = rpr::JointLimit();
-  return p;
-}
+using rpr_test::unconstrained_parameters;
 
 // The middle of the example arm's joint ranges, where every scheme's arm is away from its end stops.
 rpr::Vector3d middle_pose() { return rpr::Vector3d(0.2, 0.4, 0.3); }

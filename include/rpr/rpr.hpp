@@ -37,6 +37,7 @@
 #include "rpr/parameters/parameters.hpp"
 #include "rpr/model/presets.hpp"
 #include "rpr/parameters/validation.hpp"
+#include "rpr/planning/gripper_path.hpp"
 #include "rpr/planning/spline_path.hpp"
 #include "rpr/planning/time_optimal.hpp"
 #include "rpr/schemes/registry.hpp"

@@ -58,3 +58,34 @@ def test_without_numpy_it_says_how_to_get_it(tmp_path):
     assert r.returncode == 1
     assert "rpr-plot needs numpy and matplotlib" in r.stderr and "pip install numpy matplotlib" in r.stderr
     assert not (tmp_path / "a.png").exists()
+
+
+def test_phase_plane_and_peak_torques(tmp_path):
+    pytest.importorskip("matplotlib")
+    # A phase-plane file as rpr trajectory --time-optimal --phase-plane writes it: the maximum-velocity curve empty
+    # (unbounded) at the ends, where the arm stands.
+    s = np.linspace(0.0, 1.0, 51)
+    lines = ["s,sdot,max_sdot,t"]
+    for i, x in enumerate(s):
+        cap = "" if i in (0, 50) else f"{2.0 + np.sin(3 * x):.6g}"
+        lines.append(f"{x:.6g},{min(1.5, 4 * x * (1 - x) * 1.5):.6g},{cap},{x:.6g}")
+    (tmp_path / "phase.csv").write_text("\n".join(lines) + "\n")
+    r = run(tmp_path / "phase.csv", "-o", tmp_path / "phase.png")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "phase.png").stat().st_size > 10000
+    # Mixed with a time series it is refused, naming the file.
+    write_csv(tmp_path / "traj.csv", {"t": np.arange(3.0), "q1": np.arange(3.0)})
+    r = run(tmp_path / "phase.csv", tmp_path / "traj.csv", "-o", tmp_path / "mixed.png")
+    assert r.returncode != 0 and "phase.csv: a phase-plane file (columns s, sdot) is plotted alone" in r.stderr
+    assert not (tmp_path / "mixed.png").exists()
+    # Motor torques with the model's peak torques as limits; a file that is not a model is named.
+    t = np.linspace(0.0, 1.0, 21)
+    write_csv(tmp_path / "loads.csv", {"t": t, "motor1": np.sin(t), "motor2": 0 * t, "motor3": np.cos(t)})
+    (tmp_path / "model.json").write_text('{"drives": [{"motor": {"peak_torque": 2.5}}, {}, {"motor": {}}]}')
+    r = run(tmp_path / "loads.csv", "--model", tmp_path / "model.json", "-o", tmp_path / "loads.png")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "loads.png").stat().st_size > 10000
+    (tmp_path / "bad.json").write_text("[1, 2")
+    r = run(tmp_path / "loads.csv", "--model", tmp_path / "bad.json", "-o", tmp_path / "bad.png")
+    assert r.returncode != 0 and "bad.json: not a model file" in r.stderr
+    assert not (tmp_path / "bad.png").exists()

@@ -307,11 +307,21 @@ def make_case(rng, models):
         n = rng.randint(2, 5)
         slide = (0.35, 0.7) if inp.scheme == 3 else (0.1, 0.7)
         rows = [[fmt(rng.uniform(-1.5, 1.5)), fmt(rng.uniform(*slide)), fmt(rng.uniform(-1.5, 1.5))] for _ in range(n)]
-        files["waypoints.csv"] = csv_text(rng, [["q1", "q2", "q3"]], rows, mutate)
-        opts = [("--time-optimal", None), ("--waypoints", "waypoints.csv"),
-                ("--gridpoints", str(rng.choice([20, 100, 300]))), ("--dt", fmt(rng.choice([0.005, 0.01, 0.05])))]
+        if rng.random() < 0.4:
+            # Straight gripper segments through points in space (some out of reach or through a singularity).
+            rows = [[fmt(rng.uniform(-0.8, 0.8)), fmt(rng.uniform(-0.8, 0.8)), fmt(rng.uniform(0.0, 1.2))]
+                    for _ in range(n)]
+            files["waypoints.csv"] = csv_text(rng, [["x", "y", "z"]], rows, mutate)
+            opts = [("--time-optimal", None), ("--gripper-waypoints", "waypoints.csv")]
+        else:
+            files["waypoints.csv"] = csv_text(rng, [["q1", "q2", "q3"]], rows, mutate)
+            opts = [("--time-optimal", None), ("--waypoints", "waypoints.csv")]
+        opts += [("--gridpoints", str(rng.choice([20, 100, 300]))), ("--dt", fmt(rng.choice([0.005, 0.01, 0.05])))]
         if rng.random() < 0.3:
             opts.append(("--dwell", fmt(rng.uniform(0, 1))))
+        if rng.random() < 0.3:
+            opts.append(("--phase-plane", "phase.csv"))
+            outputs.append("phase.csv")
         opts.append(("--out", "t.csv"))
         outputs.append("t.csv")
     elif command == "trajectory":
@@ -396,15 +406,19 @@ def make_case(rng, models):
 
 
 def finite_csv(path):
-    """None if every cell after the header is a finite number, else what is wrong."""
+    """None if every cell after the header is a finite number, else what is wrong. An empty cell is allowed only in
+    the column max_sdot of a phase plane (the maximum-velocity curve where nothing bounds it)."""
     with open(path, newline="") as f:
         lines = f.read().split("\n")
     if not lines or not lines[0]:
         return "no header"
+    header = lines[0].split(",")
     for n, line in enumerate(lines[1:], start=2):
         if not line:
             continue
-        for cell in line.split(","):
+        for c, cell in enumerate(line.split(",")):
+            if cell == "" and c < len(header) and header[c] == "max_sdot":
+                continue
             try:
                 x = float(cell)
             except ValueError:

@@ -1,9 +1,12 @@
 // End-to-end tests of the rpr program: each command on good input, and each kind of bad input (exit code, one line
 // on stderr naming the file and the field or line, no output file left behind).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
+#include <sstream>
 
 #include "csv.hpp"
 #include "loads.hpp"
@@ -1195,17 +1198,95 @@ TEST_CASE("cli: trajectory --time-optimal - along the waypoints, every drive che
                  "columns.csv:1: header: expected the columns q1,q2,q3 (missing q3)");
   // Usage: exit 2.
   expect_failure(dir, "trajectory --time-optimal --scheme 1 --out bad.csv", 2,
-                 "rpr trajectory: --time-optimal needs --waypoints FILE (columns q1,q2,q3) (see rpr trajectory "
-                 "--help)");
+                 "rpr trajectory: --time-optimal needs one path: --waypoints FILE (columns q1,q2,q3) or "
+                 "--gripper-waypoints FILE (columns x,y,z) (see rpr trajectory --help)");
   expect_failure(dir, "trajectory --time-optimal --waypoints w.csv --out bad.csv", 2,
                  "rpr trajectory: --time-optimal needs the model's joint limits and drives: give --model FILE or "
                  "--scheme N (see rpr trajectory --help)");
   expect_failure(dir, "trajectory --time-optimal --waypoints w.csv --scheme 1 --from 0,0,0 --out bad.csv", 2,
-                 "rpr trajectory: --time-optimal takes the path from --waypoints: it excludes --from, --to, "
+                 "rpr trajectory: --time-optimal takes the path from --waypoints or --gripper-waypoints: it excludes "
+                 "--from, --to, "
                  "--from-xyz, --to-xyz, --profile, --duration, --vmax, --amax and --fastest (see rpr trajectory "
                  "--help)");
   expect_failure(dir, "trajectory --waypoints w.csv --from 0,0.3,0 --to 1,0.4,0 --out bad.csv", 2,
-                 "rpr trajectory: --waypoints and --gridpoints go with --time-optimal (see rpr trajectory --help)");
+                 "rpr trajectory: --waypoints, --gripper-waypoints, --phase-plane and --gridpoints go with "
+                 "--time-optimal (see rpr trajectory --help)");
   expect_failure(dir, "trajectory --time-optimal --waypoints w.csv --scheme 1 --gridpoints 1 --out bad.csv", 2,
                  "rpr trajectory: --gridpoints must be in [2, 10000000], got 1 (see rpr trajectory --help)");
+}
+
+TEST_CASE("cli: trajectory --time-optimal --gripper-waypoints - straight gripper segments, the phase plane, errors",
+          "[tool][cli][time_optimal]") {
+  const fs::path dir = rpr_tool_test::work_dir("cli_time_optimal_gripper");
+  const std::vector<rpr::Vector3d> poses{rpr::Vector3d(0.2, 0.35, 0.3), rpr::Vector3d(0.7, 0.5, 0.15),
+                                         rpr::Vector3d(1.1, 0.4, -0.25)};
+  for (int scheme = 1; scheme <= rpr::kSchemeCount; ++scheme) {
+    CAPTURE(scheme);
+    const std::string model = "--scheme " + std::to_string(scheme);
+    std::vector<rpr::Vector3d> w;
+    std::string csv = "x,y,z\n";
+    rpr::with_model(scheme, rpr::example_parameters(scheme), [&](const auto& m) {
+      for (const rpr::Vector3d& q : poses) w.push_back(rpr::gripper_position(m, q));
+      return 0;
+    });
+    for (const rpr::Vector3d& p : w)
+      csv += rpr_tool::format_g(p(0)) + "," + rpr_tool::format_g(p(1)) + "," + rpr_tool::format_g(p(2)) + "\n";
+    write_file(dir / "g.csv", csv);
+    RunResult r;
+    expect_success(dir, "trajectory --time-optimal --gripper-waypoints g.csv " + model +
+                            " --dt 0.005 --gridpoints 400 --phase-plane phase.csv --out t.csv",
+                   &r);
+    CHECK(r.out.find("time-optimal along straight gripper segments (at rest at each waypoint) through 3 waypoints") !=
+          std::string::npos);
+    CHECK(r.out.find("phase plane (s, sdot, max_sdot, t on the grid) -> phase.csv") != std::string::npos);
+    const rpr_tool::Trajectory traj = rpr_tool::read_trajectory_csv((dir / "t.csv").string());
+    REQUIRE(traj.size() > 10);
+    // Every sample's gripper on the two segments, by the library's forward kinematics.
+    rpr::with_model(scheme, rpr::example_parameters(scheme), [&](const auto& m) {
+      double off = 0;
+      for (std::size_t k = 0; k < traj.size(); ++k) {
+        const rpr::Vector3d p = rpr::gripper_position(m, traj.q[k]);
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+          const rpr::Vector3d d = w[i + 1] - w[i];
+          const double t = std::min(1.0, std::max(0.0, (p - w[i]).dot(d) / d.squaredNorm()));
+          best = std::min(best, (w[i] + t * d - p).norm());
+        }
+        off = std::max(off, best);
+      }
+      CHECK(off < 1e-9);
+      CHECK((rpr::gripper_position(m, traj.q.front()) - w.front()).norm() < 1e-12);
+      CHECK((rpr::gripper_position(m, traj.q.back()) - w.back()).norm() < 1e-12);
+      return 0;
+    });
+    expect_success(dir, "loads " + model + " --trajectory t.csv --require-fit", &r);
+    // The phase plane: one row per grid point, the solution under the maximum-velocity curve, the time law's end at
+    // the duration.
+    const std::string phase = rpr_tool_test::read_file(dir / "phase.csv");
+    CHECK(phase.rfind("s,sdot,max_sdot,t\n", 0) == 0);
+    std::size_t rows = 0;
+    double last_t = 0;
+    std::istringstream lines(phase.substr(phase.find('\n') + 1));
+    for (std::string line; std::getline(lines, line); ++rows) {
+      double s = 0, sdot = 0, max_sdot = 0, t = 0;
+      REQUIRE(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &s, &sdot, &max_sdot, &t) == 4);
+      CHECK(sdot <= max_sdot * (1 + 1e-9) + 1e-12);
+      last_t = t;
+    }
+    CHECK(rows == 400);
+    CHECK(last_t == Approx(traj.t.back()).epsilon(1e-9));
+  }
+  // Bad input: exit 1, naming the file and the waypoint or segment; nothing written.
+  const rpr::Vector3d p0 = rpr::gripper_position(rpr::Model<double, 1>(rpr::example_parameters(1)), poses[0]);
+  write_file(dir / "far.csv", "x,y,z\n" + rpr_tool::format_g(p0(0)) + "," + rpr_tool::format_g(p0(1)) + "," +
+                                  rpr_tool::format_g(p0(2)) + "\n50,0,0\n");
+  expect_failure(dir, "trajectory --time-optimal --gripper-waypoints far.csv --scheme 1 --phase-plane p.csv --out bad.csv",
+                 1, "rpr trajectory --time-optimal: far.csv: gripper path: segment 0 (waypoints 0 to 1) at s = ", true);
+  write_file(dir / "joints.csv", "q1,q2,q3\n0,0.3,0\n1,0.4,0.5\n");
+  expect_failure(dir, "trajectory --time-optimal --gripper-waypoints joints.csv --scheme 1 --out bad.csv", 1,
+                 "joints.csv:1: header: expected the columns x,y,z (missing x)");
+  expect_failure(dir, "trajectory --time-optimal --gripper-waypoints joints.csv --waypoints joints.csv --scheme 1 --out "
+                 "bad.csv", 2,
+                 "rpr trajectory: --time-optimal needs one path: --waypoints FILE (columns q1,q2,q3) or "
+                 "--gripper-waypoints FILE (columns x,y,z) (see rpr trajectory --help)");
 }
