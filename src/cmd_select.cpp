@@ -59,11 +59,8 @@ nlohmann::ordered_json design_json(const rpr::Catalog& c, const rpr::DriveDesign
   return o;
 }
 
-int run(const SelectOptions& o) {
-  require_option_in(o.dwell, 0, kMaxDuration, "--dwell");
-  if (o.top < 1 || o.top > 1000) throw UsageError("--top: must be in [1, 1000] (got " + std::to_string(o.top) + ")");
-  const rpr::ModelDescription m = o.model.load();
-  rpr::Catalog catalog;
+/// The selection the options ask for: the catalogs, the motions and the search.
+rpr::SelectionResult select(const SelectOptions& o, const rpr::ModelDescription& m, rpr::Catalog& catalog) {
   try {
     catalog = rpr::read_catalog(o.motors, o.gearboxes,
                                 o.compatibility.empty() ? std::nullopt : std::optional<std::string>(o.compatibility));
@@ -89,23 +86,27 @@ int run(const SelectOptions& o) {
     }
     return 0;
   });
-  for (const std::string& s : r.left_out) std::printf("left out: %s\n", s.c_str());
-  if (!r.feasible()) {
-    std::printf("no design fits every motion:\n");
-    for (int j = 0; j < 3; ++j) {
-      const rpr::JointExclusions& e = r.joints[static_cast<std::size_t>(j)];
-      std::string most;
-      std::size_t count = 0;
-      for (const auto& [check, n] : e.by_check)
-        if (n > count) most = check, count = n;
-      std::printf("  joint %d: %zu candidate pairs, %zu checked, %zu never fit%s\n", j + 1, e.pairs,
-                   e.checked, e.never_fit,
-                   count > 0 ? (" (most excluded by " + most + ": " + std::to_string(count) + ")").c_str() : "");
-    }
-    std::fprintf(stderr, "rpr select: no design fits every motion (nothing written)\n");
-    return kExitDoesNotFit;
+  return r;
+}
+
+/// Why no design fits: per joint, its pairs and the check that excluded most of them.
+void print_exclusions(const rpr::SelectionResult& r) {
+  std::printf("no design fits every motion:\n");
+  for (int j = 0; j < 3; ++j) {
+    const rpr::JointExclusions& e = r.joints[static_cast<std::size_t>(j)];
+    std::string most;
+    std::size_t count = 0;
+    for (const auto& [check, n] : e.by_check)
+      if (n > count) most = check, count = n;
+    std::printf("  joint %d: %zu candidate pairs, %zu checked, %zu never fit%s\n", j + 1, e.pairs, e.checked,
+                e.never_fit,
+                count > 0 ? (" (most excluded by " + most + ": " + std::to_string(count) + ")").c_str() : "");
   }
-  // Outputs: the model with the best design, and the summary; both whole or not at all.
+}
+
+/// The model with the best design, and the summary if asked: both whole or not at all.
+void write_outputs(const SelectOptions& o, const rpr::ModelDescription& m, const rpr::Catalog& catalog,
+                   const rpr::SelectionResult& r) {
   rpr::ModelDescription best = m;
   best.parameters = rpr::with_design(m.parameters, catalog, r.designs.front());
   std::unique_ptr<AtomicOutput> model_out, summary_out;
@@ -125,6 +126,10 @@ int run(const SelectOptions& o) {
   }
   model_out->commit();
   if (summary_out) summary_out->commit();
+}
+
+/// The best designs, a row per drive, and the Pareto front.
+void print_designs(const SelectOptions& o, const rpr::Catalog& catalog, const rpr::SelectionResult& r) {
   std::printf("best %zu design%s by %s (%zu joint checks, %zu designs reached):\n", r.designs.size(),
               r.designs.size() == 1 ? "" : "s", o.objective.c_str(), r.joint_checks, r.designs_visited);
   std::printf("%4s %9s %9s  %-7s %-22s %-22s %10s  %s\n", "rank", "mass_kg", "margin_%", "joint", "motor", "gearbox",
@@ -146,10 +151,25 @@ int run(const SelectOptions& o) {
   }
   if (!r.pareto.empty()) {
     std::printf("Pareto front, total mass against worst margin:");
-    for (const rpr::DriveDesign& d : r.pareto)
-      std::printf(" (%.3f kg, %.1f %%)", d.mass, 100 * d.worst_margin);
+    for (const rpr::DriveDesign& d : r.pareto) std::printf(" (%.3f kg, %.1f %%)", d.mass, 100 * d.worst_margin);
     std::printf("\n");
   }
+}
+
+int run(const SelectOptions& o) {
+  require_option_in(o.dwell, 0, kMaxDuration, "--dwell");
+  if (o.top < 1 || o.top > 1000) throw UsageError("--top: must be in [1, 1000] (got " + std::to_string(o.top) + ")");
+  const rpr::ModelDescription m = o.model.load();
+  rpr::Catalog catalog;
+  const rpr::SelectionResult r = select(o, m, catalog);
+  for (const std::string& s : r.left_out) std::printf("left out: %s\n", s.c_str());
+  if (!r.feasible()) {
+    print_exclusions(r);
+    std::fprintf(stderr, "rpr select: no design fits every motion (nothing written)\n");
+    return kExitDoesNotFit;
+  }
+  write_outputs(o, m, catalog, r);
+  print_designs(o, catalog, r);
   std::printf("wrote %s\n", o.out_model.c_str());
   return kExitOk;
 }
