@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include <rpr/rpr.hpp>
 #include <rpr/simulation.hpp>
 
 #include "simulation_cases.hpp"

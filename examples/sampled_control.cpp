@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <rpr/rpr.hpp>
 #include <rpr/simulation.hpp>
 
 namespace {

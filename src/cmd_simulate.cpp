@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <rpr/rpr.hpp>
 #include <rpr/simulation.hpp>
 #include <type_traits>
 

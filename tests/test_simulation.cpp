@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "rpr/rpr.hpp"
 #include "rpr/simulation.hpp"
 #include "simulation_fixtures.hpp"
 #include "test_support.hpp"
