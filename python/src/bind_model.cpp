@@ -139,17 +139,11 @@ std::string model_repr(const PyModel& m) {
          ", payload_mass=" + format_number(p.payload.mass) + ")";
 }
 
-}  // namespace
+using ModelClass = nb::class_<PyModel>;
 
-void bind_model(nb::module_& m) {
-  nb::class_<PyModel>(m, "Model",
-                      rpr_py::scheme_doc("A manipulator of one of the schemes {schemes} (the paper's Fig. 1-3): its parameters, validated, "
-                      "and the coefficients of its dynamics folded from them once (rpr::Model).\n\n"
-                      "Build it with Model.from_json (a model file or a dict in its layout, docs/tool.md \"Model "
-                      "file\"), Model.example or Model.paper_uniform. An invalid parameter raises rpr.ParameterError "
-                      "(a ValueError) whose field names it, e.g. \"links[1].inertia\". Models can be copied and "
-                      "pickled."))
-      .def_static(
+/// The constructors: from a model file or dict, the example arm, the paper's uniform links.
+void def_constructors(ModelClass& c) {
+  c.def_static(
           "from_json",
           [](const std::variant<nb::dict, std::filesystem::path>& source) {
             if (const nb::dict* d = std::get_if<nb::dict>(&source)) return from_dict(*d);
@@ -192,8 +186,12 @@ void bind_model(nb::module_& m) {
           "    lengths: l1, l2, l3 [m].\n"
           "    masses: m1, m2, m3 [kg].\n"
           "    principal: shape (3, 3), row i the moments (I_xi, I_yi, I_zi) of link i+1 [kg m^2].\n"
-          "    payload_mass: mass of the point payload at O3 [kg] (>= 0)."))
-      .def(
+          "    payload_mass: mass of the point payload at O3 [kg] (>= 0)."));
+}
+
+/// The model as a dict, a model file, URDF and MJCF.
+void def_exports(ModelClass& c) {
+  c.def(
           "to_dict",
           [](const PyModel& self) {
             return Dict(nb::borrow<nb::dict>(to_python(rpr::model_to_json(description(self)))));
@@ -234,8 +232,12 @@ void bind_model(nb::module_& m) {
             return rpr::to_mjcf(self.scheme(), self.parameters(), o);
           },
           "The MJCF text of the model with the default options of rpr::MjcfExportOptions (rpr::to_mjcf, "
-          "docs/interop.md): ranges and force limits from the model, a motor of gear n on each joint.")
-      .def_prop_ro("scheme", &PyModel::scheme, rpr_py::scheme_doc("The kinematic scheme: {schemes}."))
+          "docs/interop.md): ranges and force limits from the model, a motor of gear n on each joint.");
+}
+
+/// The parameters users read and set: scheme, lengths, gravity, friction, gears, masses, payload.
+void def_properties(ModelClass& c) {
+  c.def_prop_ro("scheme", &PyModel::scheme, rpr_py::scheme_doc("The kinematic scheme: {schemes}."))
       .def_prop_ro(
           "lengths", [](const PyModel& self) { return self.parameters().lengths; }, "l1, l2, l3 [m].")
       .def_prop_rw(
@@ -286,8 +288,12 @@ void bind_model(nb::module_& m) {
           "Args:\n"
           "    mass: the payload's mass [kg] (>= 0).\n"
           "    com: its centre of mass in frame 3 [m].\n"
-          "    inertia: Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the centre of mass, frame-3 axes [kg m^2].")
-      .def(
+          "    inertia: Ixx, Iyy, Izz, Ixy, Ixz, Iyz about the centre of mass, frame-3 axes [kg m^2].");
+}
+
+/// Copies, pickling and the repr.
+void def_copy_and_pickle(ModelClass& c) {
+  c.def(
           "copy", [](const PyModel& self) { return PyModel(self); }, "An independent copy of the model.")
       .def("__copy__", [](const PyModel& self) { return PyModel(self); })
       .def(
@@ -298,6 +304,22 @@ void bind_model(nb::module_& m) {
            })
       .def("__setstate__", [](PyModel& self, const nb::dict& state) { new (&self) PyModel(from_dict(state)); })
       .def("__repr__", &model_repr);
+}
+
+}  // namespace
+
+void bind_model(nb::module_& m) {
+  ModelClass c(m, "Model",
+                      rpr_py::scheme_doc("A manipulator of one of the schemes {schemes} (the paper's Fig. 1-3): its parameters, validated, "
+                      "and the coefficients of its dynamics folded from them once (rpr::Model).\n\n"
+                      "Build it with Model.from_json (a model file or a dict in its layout, docs/tool.md \"Model "
+                      "file\"), Model.example or Model.paper_uniform. An invalid parameter raises rpr.ParameterError "
+                      "(a ValueError) whose field names it, e.g. \"links[1].inertia\". Models can be copied and "
+                      "pickled."));
+  def_constructors(c);
+  def_exports(c);
+  def_properties(c);
+  def_copy_and_pickle(c);
 }
 
 }  // namespace rpr_py

@@ -16,6 +16,7 @@
 #include "py_arrays.hpp"
 #include "py_model.hpp"
 #ifdef RPR_PYTHON_HAS_CVODE
+#include "rpr/rpr.hpp"
 #include "rpr/simulation.hpp"
 #endif
 

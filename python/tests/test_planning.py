@@ -54,6 +54,40 @@ def test_bad_waypoints_are_named():
 
 
 @pytest.mark.parametrize("scheme", range(1, rpr.SCHEME_COUNT + 1))
+def test_gripper_waypoints_give_straight_segments_at_rest_at_each_corner(scheme):
+    # The gripper points of three poses, on the branch of the first: every sample's gripper (by forward kinematics)
+    # on the two segments, the arm standing at the middle corner, every drive check passed.
+    m = rpr.Model.example(scheme)
+    poses = np.array([[0.2, 0.35, 0.3], [0.7, 0.5, 0.15], [1.1, 0.4, 0.45]])  # one branch: q3 of one sign
+    points = rpr.gripper_position(m, poses)
+    r = rpr.time_optimal(m, gripper_waypoints=points, reference=poses[0], gridpoints=500, dt=2e-3)
+    p = rpr.gripper_position(m, r["q"])
+
+    def distance(x):
+        best = np.inf
+        for a, b in zip(points[:-1], points[1:]):
+            t = np.clip(np.dot(x - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+            best = min(best, np.linalg.norm(a + t * (b - a) - x))
+        return best
+
+    assert max(distance(x) for x in p) < 1e-9
+    assert np.allclose(r["q"][0], poses[0], atol=1e-9) and np.allclose(r["q"][-1], poses[-1], atol=1e-9)
+    corner = int(np.argmin(np.linalg.norm(p - points[1], axis=1)))
+    assert np.linalg.norm(r["qd"][corner]) < 0.05 * np.max(np.linalg.norm(r["qd"], axis=1))
+    assert rpr.check_drives(m, r["t"], r["q"], r["qd"], r["qdd"])["fits"]
+    with pytest.raises(rpr.ParameterError, match="either waypoints"):
+        rpr.time_optimal(m, poses, gripper_waypoints=points)
+    with pytest.raises(rpr.ParameterError, match="either waypoints"):
+        rpr.time_optimal(m)
+    with pytest.raises(rpr.ParameterError, match="reference"):
+        rpr.time_optimal(m, poses, reference=poses[0])
+    with pytest.raises(rpr.Error, match="waypoint 1 is waypoint 0 again"):
+        rpr.time_optimal(m, gripper_waypoints=[points[0], points[0]])
+    with pytest.raises(rpr.Error, match="waypoint 0: .*out of reach"):
+        rpr.time_optimal(m, gripper_waypoints=[100 * points[0], points[1]])
+
+
+@pytest.mark.parametrize("scheme", range(1, rpr.SCHEME_COUNT + 1))
 def test_the_duration_agrees_with_toppra_on_the_same_spline_and_constraints(scheme):
     toppra = pytest.importorskip("toppra")
     import toppra.algorithm as algo
