@@ -741,11 +741,12 @@ inline std::string ActiveConstraint::name() const {
   return "joint " + std::to_string(joint + 1) + " " + check_name(kind);
 }
 
-template <int N, typename Path>
-TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, const Path& path,
-                                                const TimeOptimalOptions& options) {
-  const int K = options.gridpoints;
-  if (K < 2) throw Error("time-optimal motion: gridpoints must be at least 2, got " + std::to_string(K));
+namespace detail {
+
+/// The options' checks of time_optimal_parameterization().
+inline void check_time_optimal_options(const TimeOptimalOptions& options) {
+  if (options.gridpoints < 2)
+    throw Error("time-optimal motion: gridpoints must be at least 2, got " + std::to_string(options.gridpoints));
   if (!(options.start_speed >= 0 && std::isfinite(options.start_speed)))
     throw Error("time-optimal motion: start_speed must be finite and >= 0");
   if (!(options.end_speed >= 0 && std::isfinite(options.end_speed)))
@@ -754,8 +755,37 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
   if (options.linearization_rounds < 1) throw Error("time-optimal motion: linearization_rounds must be at least 1");
   if (!(options.dwell >= 0 && std::isfinite(options.dwell)))
     throw Error("time-optimal motion: dwell must be finite and >= 0");
-  const auto sz = [](int i) { return static_cast<std::size_t>(i); };
+}
 
+/// Where a pointwise check of the samples fails, its limit is tightened (by twice the excess, for that drive and that
+/// check only; a position range left between the grid points is an error). \return whether every pointwise check
+/// passed; \p failing names the last that did not.
+inline bool tighten_failing_limits(const DriveCheckReport& report, TimeOptimalResult& out, std::string& failing) {
+  bool all_pass = true;
+  for (int j = 0; j < 3; ++j)
+    for (const DriveCheck& c : report.drives[static_cast<std::size_t>(j)].checks) {
+      if (c.ok || !is_pointwise_check(c.kind)) continue;
+      all_pass = false;
+      failing = "joint " + std::to_string(j + 1) + " " + c.name() + " (" + format_number(c.value) + " > " +
+                format_number(c.limit) + (c.time ? " at t = " + format_number(*c.time) : std::string()) + ")";
+      if (c.kind == DriveCheckKind::position)
+        throw Error("time-optimal motion: joint " + std::to_string(j + 1) +
+                    " leaves its position range between the grid points (" + failing + ")");
+      const double excess = c.value / c.limit - 1;
+      double& f = out.limit_factor[static_cast<std::size_t>(j)][static_cast<std::size_t>(c.kind)];
+      f *= 1 - std::min(0.5, std::max(2 * excess, 1e-9));
+    }
+  return all_pass;
+}
+
+}  // namespace detail
+
+template <int N, typename Path>
+TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, const Path& path,
+                                                const TimeOptimalOptions& options) {
+  detail::check_time_optimal_options(options);
+  const int K = options.gridpoints;
+  const auto sz = [](int i) { return static_cast<std::size_t>(i); };
   TimeOptimalResult out;
   out.s.resize(sz(K));
   for (int i = 0; i < K; ++i) out.s[sz(i)] = static_cast<double>(i) / static_cast<double>(K - 1);
@@ -807,22 +837,8 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
 
     // Every sample checked; a failing pointwise check tightens its limit.
     const DriveCheckReport report = detail::check_samples(model, out, path, options);
-    bool all_pass = true;
     std::string failing;
-    for (int j = 0; j < 3; ++j)
-      for (const DriveCheck& c : report.drives[sz(j)].checks) {
-        if (c.ok || !detail::is_pointwise_check(c.kind)) continue;
-        all_pass = false;
-        failing = "joint " + std::to_string(j + 1) + " " + c.name() + " (" + detail::format_number(c.value) + " > " +
-                  detail::format_number(c.limit) +
-                  (c.time ? " at t = " + detail::format_number(*c.time) : std::string()) + ")";
-        if (c.kind == DriveCheckKind::position)
-          throw Error("time-optimal motion: joint " + std::to_string(j + 1) +
-                      " leaves its position range between the grid points (" + failing + ")");
-        const double excess = c.value / c.limit - 1;
-        double& f = out.limit_factor[sz(j)][static_cast<std::size_t>(c.kind)];
-        f *= 1 - std::min(0.5, std::max(2 * excess, 1e-9));
-      }
+    const bool all_pass = detail::tighten_failing_limits(report, out, failing);
     if (all_pass) {
       out.margin_rounds = margin_round;
       if (options.cycle_checks && !report.fits()) detail::slow_to_fit_cycle(model, path, options, report, out);

@@ -249,17 +249,31 @@ inline void check_motor_header(const CsvTable& t) {
   });
 }
 
+/// The parts of a catalog file, a row each: every column of \p for_each_column read (read_catalog_field()), the key
+/// checked unique, then \p finish_row(row, part) for what the part's own kind adds.
+template <typename Part, typename ForEachColumn, typename FinishRow>
+std::vector<Part> read_part_rows(const CsvTable& t, const char* what, ForEachColumn for_each_column,
+                                 FinishRow finish_row) {
+  if (t.rows.empty()) throw FileError(t.file + ": no " + what + " rows (an empty catalog)");
+  std::map<std::string, std::size_t> lines;
+  std::vector<Part> parts;
+  for (const CsvRow& row : t.rows) {
+    Part part;
+    part.line = row.line;
+    for_each_column([&](const ColumnInfo& c, auto member) { read_catalog_field(t, row, c, part, member); });
+    check_catalog_key(t, row, part.key, lines);
+    finish_row(row, part);
+    parts.push_back(std::move(part));
+  }
+  return parts;
+}
+
+/// The motors: max_cont_torque from k_t I_nom where a row gives I_nom and no max_cont_torque.
 inline std::vector<MotorPart> read_motor_rows(const CsvTable& t) {
   const ColumnInfo i_nom = motor_nominal_current_column();
-  if (t.rows.empty()) throw FileError(t.file + ": no motor rows (an empty catalog)");
   const std::optional<std::size_t> i_nom_col = t.column(i_nom.name);
-  std::map<std::string, std::size_t> lines;
-  std::vector<MotorPart> motors;
-  for (const CsvRow& row : t.rows) {
-    MotorPart m;
-    m.line = row.line;
-    for_each_motor_column([&](const ColumnInfo& c, auto member) { read_catalog_field(t, row, c, m, member); });
-    check_catalog_key(t, row, m.key, lines);
+  const auto columns = [](auto&& f) { for_each_motor_column(f); };
+  return read_part_rows<MotorPart>(t, "motor", columns, [&](const CsvRow& row, MotorPart& m) {
     const char* cont_what = "max_cont_torque";
     if (i_nom_col) {
       const std::optional<double> current = catalog_number(t, row, *i_nom_col, i_nom);
@@ -276,9 +290,7 @@ inline std::vector<MotorPart> read_motor_rows(const CsvTable& t) {
       }
     }
     check_torque_order(t, row, m.max_int_torque, m.max_cont_torque, "N m", cont_what);
-    motors.push_back(std::move(m));
-  }
-  return motors;
+  });
 }
 
 /// The header of a gearboxes file must name every required column.
@@ -286,21 +298,14 @@ inline void check_gearbox_header(const CsvTable& t) {
   for_each_gearbox_column([&](const ColumnInfo& c, auto) { require_column(t, c); });
 }
 
+/// The gearboxes: the kind of transmission from the type, the torque order in its unit.
 inline std::vector<GearboxPart> read_gearbox_rows(const CsvTable& t) {
-  if (t.rows.empty()) throw FileError(t.file + ": no gearbox rows (an empty catalog)");
-  std::map<std::string, std::size_t> lines;
-  std::vector<GearboxPart> gearboxes;
-  for (const CsvRow& row : t.rows) {
-    GearboxPart g;
-    g.line = row.line;
-    for_each_gearbox_column([&](const ColumnInfo& c, auto member) { read_catalog_field(t, row, c, g, member); });
-    check_catalog_key(t, row, g.key, lines);
+  const auto columns = [](auto&& f) { for_each_gearbox_column(f); };
+  return read_part_rows<GearboxPart>(t, "gearbox", columns, [&](const CsvRow& row, GearboxPart& g) {
     g.kind = transmission_kind(g.type);
     check_torque_order(t, row, g.max_int_torque, g.max_cont_torque,
                        g.kind == TransmissionKind::linear ? "N" : "N m", "max_cont_torque");
-    gearboxes.push_back(std::move(g));
-  }
-  return gearboxes;
+  });
 }
 
 /// The header of a compatibility file must name the columns motor and gearboxes.
