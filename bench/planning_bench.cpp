@@ -34,12 +34,14 @@ template <int N> void time_optimal(benchmark::State& state, int gridpoints, bool
   rpr::TimeOptimalOptions options;
   options.gridpoints = gridpoints;
   options.cycle_checks = cycle_checks;
+  std::size_t grid_bytes = 0;
   for (auto _ : state) {
     const rpr::TimeOptimalResult r = rpr::time_optimal_parameterization(model, path, options);
     benchmark::DoNotOptimize(r.duration);
+    grid_bytes = r.grid_bytes;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * gridpoints);
-  state.counters["grid_bytes"] = static_cast<double>(rpr::time_optimal_bytes_per_gridpoint()) * gridpoints;
+  state.counters["grid_bytes"] = static_cast<double>(grid_bytes);
 }
 
 /// The problem of python/examples/time_optimal_vs_toppra.py: the example arm's links and rotor inertias, drives

@@ -110,6 +110,9 @@ struct TimeOptimalResult {
   double time_scale = 1;
   /// The cycle check that made the slowing necessary (joint < 0: none).
   ActiveConstraint cycle_limit;
+  /// The memory the grid took [bytes]: the rows of the linear bounds (the largest part), the dynamics along the path,
+  /// the controllable sets, the linearisation points and the vectors here.
+  std::size_t grid_bytes = 0;
 };
 
 /// \brief A sampled motion: times and joint positions, velocities and accelerations.
@@ -164,9 +167,10 @@ struct ActiveInterval {
 /// \return the intervals in order along the path.
 inline std::vector<ActiveInterval> active_intervals(const TimeOptimalResult& result);
 
-/// \brief The memory time_optimal_parameterization() takes per grid point [bytes]: the rows of its constraints (the
-/// largest share), the dynamics along the path, the controllable set, the linearisation point and the result's
-/// vectors; a grid of K points takes K times this.
+/// \brief The most memory time_optimal_parameterization() takes per grid point [bytes], with every constraint stated at
+/// every grid point (72 rows of linear bounds, the largest share), the dynamics along the path, the
+/// controllable set, the linearisation point and the result's vectors; a grid of K points takes at most K times this
+/// (TimeOptimalResult::grid_bytes: what a call took).
 inline std::size_t time_optimal_bytes_per_gridpoint();
 
 // ---- implementation ------------------------------------------------------------------------------------------------
@@ -188,24 +192,41 @@ struct PathStage {
   Vector3d coulomb_moving;          ///< |n| tau_c sgn(q')
 };
 
-/// The rows of every grid point, allocated once per call.
+/// The rows of every grid point, one after the other (grid point i's from begin[i], count[i] of them): built in the
+/// order of the grid after clear(), their storage kept from round to round.
 struct PhaseRows {
-  static constexpr int kMax = 96;
-  std::vector<PhaseRow> rows;  // kMax per grid point
+  /// The most rows a grid point can have: per joint 2 for the acceleration, 2 for the gearbox's torque and 10 each
+  /// for the motor's torque and its voltage (5 bounds, each up to 2 rows where a square-root term relieves it).
+  static constexpr int kMax = 72;
+  std::vector<PhaseRow> rows;
+  std::vector<std::size_t> begin;
   std::vector<int> count;
   std::vector<double> x_cap;
   std::vector<ActiveConstraint> x_cap_label;
   /// Whether a row has a square-root term, and so depends on the linearisation point.
   bool linearized = false;
   explicit PhaseRows(int k)
-      : rows(static_cast<std::size_t>(k) * kMax), count(static_cast<std::size_t>(k), 0),
-        x_cap(static_cast<std::size_t>(k)), x_cap_label(static_cast<std::size_t>(k)) {}
-  PhaseRow* at(int i) { return rows.data() + static_cast<std::size_t>(i) * kMax; }
+      : begin(static_cast<std::size_t>(k), 0), count(static_cast<std::size_t>(k), 0),
+        x_cap(static_cast<std::size_t>(k)), x_cap_label(static_cast<std::size_t>(k)) {
+    rows.reserve(static_cast<std::size_t>(k) * 16);
+  }
+  void clear() { rows.clear(); }
+  const PhaseRow* at(int i) const { return rows.data() + begin[static_cast<std::size_t>(i)]; }
+  /// Starts grid point i's rows (after those of i - 1).
+  void start(int i) {
+    begin[static_cast<std::size_t>(i)] = rows.size();
+    count[static_cast<std::size_t>(i)] = 0;
+  }
   void add(int i, double a, double b, double r, const ActiveConstraint& label) {
-    int& n = count[static_cast<std::size_t>(i)];
     // Rows that cannot bind (0 <= r) are dropped; a row 0 <= r < 0 is kept: it makes the point infeasible.
     if (a == 0 && b == 0 && r >= 0) return;
-    at(i)[n++] = PhaseRow{a, b, r, label};
+    rows.push_back(PhaseRow{a, b, r, label});
+    ++count[static_cast<std::size_t>(i)];
+  }
+  /// The memory held [bytes].
+  std::size_t bytes() const {
+    return rows.capacity() * sizeof(PhaseRow) +
+           begin.size() * (sizeof(std::size_t) + sizeof(int) + sizeof(double) + sizeof(ActiveConstraint));
   }
 };
 
@@ -248,14 +269,16 @@ inline void add_motor_bound(PhaseRows& rows, int i, const PathStage& st, int j, 
     add_upper_bound(rows, i, -(au + k * st.gear_u(j)), -(bx + k * st.gear_x(j)), -(cc + k * st.gear_0(j)), -v, limit,
                     x0, label);
   };
+  // Without losses (eta = 1) both branches are one line: stated once.
+  const bool lossy = drive != back;
   if (dq > 0) {
     upper(drive, c);
-    upper(back, c);
+    if (lossy) upper(back, c);
     lower(back, c);
   } else if (dq < 0) {
     upper(back, c);
     lower(drive, c);
-    lower(back, c);
+    if (lossy) lower(back, c);
   } else {
     upper(drive, c);
     lower(drive, c);
@@ -283,7 +306,7 @@ inline void cap_speed(PhaseRows& rows, int i, double k_dq, double limit, const A
 template <int N>
 void build_phase_rows(PhaseRows& rows, int i, const Model<double, N>& model, const PathStage& st, double x0,
                       bool at_rest, const std::array<std::array<double, 12>, 3>& factor) {
-  rows.count[static_cast<std::size_t>(i)] = 0;
+  rows.start(i);
   rows.x_cap[static_cast<std::size_t>(i)] = std::numeric_limits<double>::infinity();
   rows.x_cap_label[static_cast<std::size_t>(i)] = ActiveConstraint{};
   const auto& p = model.parameters();
@@ -585,10 +608,10 @@ std::vector<PathStage> path_stages(const Model<double, N>& model, const Path& pa
 inline int step_rows(const PhaseRows& rows, int i, double two_delta, PhaseRow* out) {
   const int K = static_cast<int>(rows.count.size());
   int n = 0;
-  const PhaseRow* own = rows.rows.data() + static_cast<std::size_t>(i) * PhaseRows::kMax;
+  const PhaseRow* own = rows.at(i);
   for (int k = 0; k < rows.count[static_cast<std::size_t>(i)]; ++k) out[n++] = own[k];
   if (i + 1 < K) {
-    const PhaseRow* next = own + PhaseRows::kMax;
+    const PhaseRow* next = rows.at(i + 1);
     for (int k = 0; k < rows.count[static_cast<std::size_t>(i + 1)]; ++k)
       out[n++] = PhaseRow{next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label};
   }
@@ -809,6 +832,7 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
   for (int margin_round = 0;; ++margin_round) {
     // The first linearisation point: the speed cap where there is one, else 1.
     rows.linearized = false;
+    rows.clear();
     for (int i = 0; i < K; ++i) {
       detail::build_phase_rows(rows, i, model, stages[sz(i)], 1.0, at_rest(i), out.limit_factor);
       const double cap = rows.x_cap[sz(i)];
@@ -819,9 +843,11 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
     const bool linearized = rows.linearized;
     double previous_duration = std::numeric_limits<double>::infinity();
     for (int round = 0; round < (linearized ? options.linearization_rounds : 1); ++round) {
-      if (linearized)
+      if (linearized) {
+        rows.clear();
         for (int i = 0; i < K; ++i)
           detail::build_phase_rows(rows, i, model, stages[sz(i)], x0[sz(i)], at_rest(i), out.limit_factor);
+      }
       detail::solve_phase_plane(rows, out.s, x_start, x_end, reach, scratch, out);
       if (previous_duration - out.duration <= 1e-6 * out.duration) break;
       previous_duration = out.duration;
@@ -829,18 +855,18 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
       for (double x : out.x) x_max = std::max(x_max, x);
       for (int i = 0; i < K; ++i) x0[sz(i)] = std::max(out.x[sz(i)], 1e-9 * x_max + 1e-300);
     }
-    for (int i = 0; i < K; ++i) {
-      const detail::XInterval mv = detail::feasible_x_interval(rows.at(i), rows.count[sz(i)], 0, rows.x_cap[sz(i)],
-                                                               rows.x_cap_label[sz(i)]);
-      out.max_x[sz(i)] = mv.hi;
-    }
-
     // Every sample checked; a failing pointwise check tightens its limit.
     const DriveCheckReport report = detail::check_samples(model, out, path, options);
     std::string failing;
     const bool all_pass = detail::tighten_failing_limits(report, out, failing);
     if (all_pass) {
       out.margin_rounds = margin_round;
+      for (int i = 0; i < K; ++i)
+        out.max_x[sz(i)] = detail::feasible_x_interval(rows.at(i), rows.count[sz(i)], 0, rows.x_cap[sz(i)],
+                                                       rows.x_cap_label[sz(i)]).hi;
+      out.grid_bytes = rows.bytes() + stages.size() * sizeof(detail::PathStage) +
+                       reach.size() * sizeof(detail::XInterval) + x0.size() * sizeof(double) +
+                       out.s.size() * (5 * sizeof(double) + sizeof(ActiveConstraint));
       if (options.cycle_checks && !report.fits()) detail::slow_to_fit_cycle(model, path, options, report, out);
       return out;
     }
@@ -900,7 +926,8 @@ inline std::vector<ActiveInterval> active_intervals(const TimeOptimalResult& res
 }
 
 inline std::size_t time_optimal_bytes_per_gridpoint() {
-  return detail::PhaseRows::kMax * sizeof(detail::PhaseRow) + sizeof(int) + sizeof(double) + sizeof(ActiveConstraint) +
+  return detail::PhaseRows::kMax * sizeof(detail::PhaseRow) + sizeof(std::size_t) + sizeof(int) + sizeof(double) +
+         sizeof(ActiveConstraint) +
          sizeof(detail::PathStage) + sizeof(detail::XInterval) + sizeof(double) + 5 * sizeof(double) +
          sizeof(ActiveConstraint);
 }
