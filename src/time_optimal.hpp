@@ -125,6 +125,10 @@ inline int run_time_optimal(const rpr::ModelDescription& m, const TimeOptimalReq
   if (result.time_scale > 1)
     std::printf("slowed %s times uniformly so that %s over the cycle passes (the pointwise optimum breaks it)\n",
                 format_short(result.time_scale).c_str(), result.cycle_limit.name().c_str());
+  if (result.margin_scale > 1)
+    std::printf("margin: slowed uniformly by a factor 1 + %s so that every sample meets the pointwise limits between "
+                "the grid points\n",
+                format_short(result.margin_scale - 1).c_str());
   for (int j = 0; j < 3; ++j)
     for (std::size_t k = 0; k < result.limit_factor[0].size(); ++k)
       if (result.limit_factor[static_cast<std::size_t>(j)][k] < 1)

@@ -246,6 +246,61 @@ TEST_CASE("time-optimal: every sample of a path of every scheme meets every limi
   }
 }
 
+TEST_CASE("time-optimal: the samples' small excess between the grid points is taken back by a uniform slowing, a "
+          "larger one by tightened limits",
+          "[planning][time_optimal]") {
+  // The problem the toppra comparison states: plain joint-torque bounds (efficiency 1), velocity and acceleration.
+  const double tau_max[3] = {60.0, 250.0, 15.0}, velocity[3] = {2.0, 0.8, 3.0}, acceleration[3] = {8.0, 4.0, 12.0};
+  const rpr::CubicSplinePath path({rpr::Vector3d(-0.6, 0.25, -0.8), rpr::Vector3d(0.2, 0.5, 0.3),
+                                   rpr::Vector3d(0.9, 0.35, 1.1), rpr::Vector3d(1.3, 0.6, 0.2)});
+  for (int scheme = 1; scheme <= rpr::kSchemeCount; ++scheme) {
+    CAPTURE(scheme);
+    rpr::Parametersd p = unconstrained_parameters(scheme);
+    for (int j = 0; j < 3; ++j) {
+      rpr::MotorRating motor;
+      motor.peak_torque = tau_max[j] / std::abs(p.drives[j].gear_ratio);
+      p.drives[j] = p.drives[j].with_efficiency(1.0).with_viscous(0.0).with_coulomb(0.01).with_motor(motor);
+      p.limits[j] = rpr::JointLimit().with_velocity(velocity[j]).with_acceleration(acceleration[j]);
+    }
+    rpr::with_model(scheme, p, [&](const auto& model) {
+      // The largest use of a pointwise limit over the samples of a motion at options.dt.
+      const auto worst_use = [&](const rpr::TimeOptimalResult& r, double dt) {
+        const rpr::SampledMotion m = rpr::sample_time_optimal(r, path, dt);
+        double worst = 0;
+        for (std::size_t k = 0; k < m.t.size(); ++k)
+          worst = std::max(worst, largest_use(model, m.q[k], m.qd[k], m.qdd[k]));
+        return worst;
+      };
+      rpr::TimeOptimalOptions options;
+      options.cycle_checks = false;
+      const rpr::TimeOptimalResult r = rpr::time_optimal_parameterization(model, path, options);
+      CHECK(r.margin_rounds == 0);
+      CHECK(r.margin_scale > 1);
+      CHECK(r.margin_scale < 1 + 2e-3);
+      for (const auto& drive : r.limit_factor)
+        for (double f : drive) CHECK(f == 1);
+      CHECK(worst_use(r, options.dt) <= 1.0);
+      // The same motion without the slowing breaks a limit between the grid points: the slowing is needed.
+      rpr::TimeOptimalResult fast = r;
+      const double k = r.margin_scale;
+      for (double& x : fast.x) x *= k * k;
+      for (double& u : fast.u) u *= k * k;
+      for (double& t : fast.t) t /= k;
+      fast.duration /= k;
+      CHECK(worst_use(fast, options.dt) > 1.0);
+      // A coarse grid leaves more than the slowing takes back: the failing limits are tightened instead.
+      options.gridpoints = 30;
+      const rpr::TimeOptimalResult coarse = rpr::time_optimal_parameterization(model, path, options);
+      CHECK(coarse.margin_rounds >= 1);
+      bool tightened = false;
+      for (const auto& drive : coarse.limit_factor)
+        for (double f : drive) tightened = tightened || f < 1;
+      CHECK(tightened);
+      CHECK(worst_use(coarse, options.dt) <= 1.0);
+    });
+  }
+}
+
 TEST_CASE("time-optimal: the cycle's checks by the least uniform slowing of the pointwise optimum",
           "[planning][time_optimal]") {
   // Slowed by k in time: t k, qd / k, qdd / k^2 (computed here from the pointwise optimum's samples).

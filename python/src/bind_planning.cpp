@@ -98,6 +98,7 @@ Dict time_optimal(const PyModel& model, const std::optional<ArrayLike>& waypoint
   out["max_sdot"] = array_of(max_sdot);
   out["active"] = active;
   out["time_scale"] = r.time_scale;
+  out["margin_scale"] = r.margin_scale;
   return Dict(out);
 }
 
@@ -127,7 +128,8 @@ void bind_planning(nb::module_& m) {
         "Returns:\n"
         "    dict: t (K,), q, qd, qdd (K, 3), duration [s], the phase plane s, sdot and max_sdot (the maximum-velocity "
         "curve, inf where nothing bounds it) on the grid, active (the constraints active along the path: s_begin, "
-        "s_end, constraint), time_scale.\n\n"
+        "s_end, constraint), time_scale (the slowing for the cycle's checks), margin_scale (the slowing that takes the "
+        "samples between the grid points back within the pointwise limits).\n\n"
         "Raises:\n"
         "    rpr.ParameterError: both or neither of waypoints and gripper_waypoints.\n"
         "    rpr.Error: a path outside a joint's range, or where a drive cannot hold the arm still, naming the joint, "

@@ -34,9 +34,11 @@
 /// - between the grid points: each step's u meets the constraints at both ends of its segment (grid point i's at
 ///   (u, x_i), grid point i+1's at (u, x_i + 2 Delta u): the interpolation discretisation of the method, still
 ///   linear), so that what is left between them is of second order in the grid step; then the motion is sampled at
-///   TimeOptimalOptions::dt, every sample checked with the drive
-///   checks (DriveCheckAccumulator) and the joint limits, and where a pointwise check fails its limit is tightened
-///   (for that drive and that check only) and the whole problem solved again, until every sample passes;
+///   TimeOptimalOptions::dt and every sample checked with the drive checks (DriveCheckAccumulator) and the joint
+///   limits. An excess of at most 1e-4 of a limit (parts in 10^5 at the default grid on smooth paths) is taken back
+///   by slowing the whole motion uniformly in time by about twice it (TimeOptimalResult::margin_scale); a larger one
+///   tightens the failing check's limit (for that drive and that check only) and the whole problem is solved again,
+///   until every sample passes;
 /// - the checks of the whole cycle (RMS torque, winding temperature, the gearbox's mean cubic torque) are not
 ///   pointwise: where the pointwise optimum breaks one, it is slowed uniformly in time by the least factor that meets
 ///   them (TimeOptimalOptions::cycle_checks). Optimal to the grid's resolution are the pointwise limits alone.
@@ -110,6 +112,10 @@ struct TimeOptimalResult {
   double time_scale = 1;
   /// The cycle check that made the slowing necessary (joint < 0: none).
   ActiveConstraint cycle_limit;
+  /// The factor the solution was slowed by uniformly in time (x / k^2, u / k^2, t k) so that every sample meets the
+  /// pointwise limits where the interpolation between grid points breaks them by a little (1: not slowed); the
+  /// grid's x, u and t are those of the slowed motion.
+  double margin_scale = 1;
   /// The memory the grid took [bytes]: the rows of the linear bounds (the largest part), the dynamics along the path,
   /// the controllable sets, the linearisation points and the vectors here.
   std::size_t grid_bytes = 0;
@@ -708,6 +714,28 @@ template <int N, typename Path>
 DriveCheckReport check_samples(const Model<double, N>& model, const TimeOptimalResult& result, const Path& path,
                                const TimeOptimalOptions& options);
 
+/// What the pointwise checks of a report break: whether any fails, whether a position range is left, and the
+/// largest excess value / limit - 1.
+struct PointwiseFailures {
+  bool any = false, position = false;
+  double excess = 0;
+};
+
+inline PointwiseFailures pointwise_failures(const DriveCheckReport& report) {
+  PointwiseFailures f;
+  for (const auto& drive : report.drives)
+    for (const DriveCheck& c : drive.checks) {
+      if (c.ok || !is_pointwise_check(c.kind)) continue;
+      f.any = true;
+      if (c.kind == DriveCheckKind::position) f.position = true;
+      f.excess = std::max(f.excess, c.value / c.limit - 1);
+    }
+  return f;
+}
+
+/// The largest excess that slowing uniformly is asked to remove; a larger one tightens the limits that fail instead.
+constexpr double kSlowingExcess = 1e-4;
+
 /// The motion slowed uniformly in time by \p k: x / k^2, u / k^2, t k.
 inline TimeOptimalResult slowed(const TimeOptimalResult& r, double k) {
   TimeOptimalResult out = r;
@@ -742,6 +770,34 @@ void slow_to_fit_cycle(const Model<double, N>& model, const Path& path, const Ti
       lo = mid;
   }
   out = slowed(out, hi);
+}
+
+/// Where the samples break pointwise limits by at most kSlowingExcess (the interpolation between the grid points
+/// leaves parts in 10^5 at the default grid), the motion slowed uniformly in time by k = 1 + 2 e, e the largest
+/// excess, and checked again; k grows by 1 + 2 e' for what is left (at most three tries). Speeds fall as 1/k,
+/// accelerations and the inertial forces as 1/k^2; the limits' sets are convex and hold rest, so slowing takes the
+/// samples back in.
+/// \return whether every sample passes; then \p out is the slowed motion (margin_scale) and \p report its checks.
+template <int N, typename Path>
+bool slow_to_pass_samples(const Model<double, N>& model, const Path& path, const TimeOptimalOptions& options,
+                          DriveCheckReport& report, TimeOptimalResult& out) {
+  PointwiseFailures f = pointwise_failures(report);
+  double k = 1;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (f.position || !(f.excess > 0 && f.excess <= kSlowingExcess)) return false;
+    k *= 1 + 2 * f.excess;
+    TimeOptimalResult trial = slowed(out, k);
+    DriveCheckReport trial_report = check_samples(model, trial, path, options);
+    f = pointwise_failures(trial_report);
+    if (!f.any) {
+      trial.time_scale = out.time_scale;
+      trial.margin_scale = out.margin_scale * k;
+      out = std::move(trial);
+      report = std::move(trial_report);
+      return true;
+    }
+  }
+  return false;
 }
 
 template <int N, typename Path>
@@ -855,10 +911,11 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
       for (double x : out.x) x_max = std::max(x_max, x);
       for (int i = 0; i < K; ++i) x0[sz(i)] = std::max(out.x[sz(i)], 1e-9 * x_max + 1e-300);
     }
-    // Every sample checked; a failing pointwise check tightens its limit.
-    const DriveCheckReport report = detail::check_samples(model, out, path, options);
-    std::string failing;
-    const bool all_pass = detail::tighten_failing_limits(report, out, failing);
+    // Every sample checked. A small excess is taken back by slowing uniformly, a larger one (or one the slowing does
+    // not remove) tightens the failing limits for the next round.
+    DriveCheckReport report = detail::check_samples(model, out, path, options);
+    const bool all_pass =
+        !detail::pointwise_failures(report).any || detail::slow_to_pass_samples(model, path, options, report, out);
     if (all_pass) {
       out.margin_rounds = margin_round;
       for (int i = 0; i < K; ++i)
@@ -870,6 +927,8 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
       if (options.cycle_checks && !report.fits()) detail::slow_to_fit_cycle(model, path, options, report, out);
       return out;
     }
+    std::string failing;
+    detail::tighten_failing_limits(report, out, failing);
     if (margin_round + 1 >= options.max_margin_rounds)
       throw Error("time-optimal motion: the sampled motion still breaks " + failing + " after " +
                   std::to_string(margin_round + 1) + " tightenings of the limits");
