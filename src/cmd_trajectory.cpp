@@ -38,8 +38,8 @@ int run_time_optimal_command(const TrajectoryOptions& o) {
                      "(columns x,y,z)");
   if (!o.from.empty() || !o.to.empty() || !o.from_xyz.empty() || !o.to_xyz.empty() || o.fastest || !o.vmax.empty() ||
       !o.amax.empty() || o.duration_option->count() > 0 || o.profile_option->count() > 0)
-    throw UsageError("--time-optimal takes the path from --waypoints or --gripper-waypoints: it excludes --from, --to, --from-xyz, --to-xyz, "
-                     "--profile, --duration, --vmax, --amax and --fastest");
+    throw UsageError("--time-optimal takes the path from --waypoints or --gripper-waypoints: it excludes --from, --to, "
+                     "--from-xyz, --to-xyz, --profile, --duration, --vmax, --amax and --fastest");
   require_positive_option(o.dt, "--dt");
   require_option_in(o.dwell, 0, kMaxDuration, "--dwell");
   TimeOptimalRequest request;

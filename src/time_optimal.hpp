@@ -8,7 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <memory>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -106,13 +106,14 @@ inline int run_time_optimal(const rpr::ModelDescription& m, const TimeOptimalReq
   AtomicOutput out(r.out);
   TrajectoryWriter writer(out.file());
   for (std::size_t k = 0; k < motion.t.size(); ++k) writer.write(motion.t[k], motion.q[k], motion.qd[k], motion.qdd[k]);
-  std::unique_ptr<AtomicOutput> phase;
+  // Both files written before either is committed, so that a failure leaves neither.
+  std::optional<AtomicOutput> phase;
   if (!r.phase_plane.empty()) {
-    phase = std::make_unique<AtomicOutput>(r.phase_plane);
+    phase.emplace(r.phase_plane);
     write_phase_plane(phase->file(), result);
-    phase->commit();
   }
   out.commit();
+  if (phase) phase->commit();
 
   std::printf("rpr trajectory: time-optimal along %s through %zu waypoints in %s s, %zu samples -> %s\n",
               gripper ? "straight gripper segments (at rest at each waypoint)" : "the not-a-knot spline",

@@ -1,8 +1,9 @@
 """The time-optimal motion along a spline through joint waypoints by rpr.time_optimal and by toppra on the same
 problem (the same not-a-knot spline; joint velocity, acceleration and torque limits; Coulomb friction as toppra's
-dry-friction term; 1000 grid points): both durations, both run times from one run, and the phase plane.
+dry-friction term; 1000 grid points unless --gridpoints): both durations, both run times from one run, rpr's uniform
+slowing for its samples between the grid points, and the phase plane.
 
-    python python/examples/time_optimal_vs_toppra.py [--scheme N] [--repeat R] [--out phase_plane.png]
+    python python/examples/time_optimal_vs_toppra.py [--scheme N] [--repeat R] [--gridpoints K] [--out phase_plane.png]
 
 Needs numpy, toppra and (for --out) matplotlib.
 """
@@ -41,6 +42,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scheme", type=int, default=1)
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--gridpoints", type=int, default=1000, help="grid points of both (default 1000)")
     ap.add_argument("--out", default=None, help="PNG of the phase plane")
     args = ap.parse_args()
     import toppra
@@ -50,7 +52,7 @@ def main():
     model, frictionless, dry, tau_max, vlim, alim, waypoints = problem(args.scheme)
 
     def rpr_run():
-        return rpr.time_optimal(model, waypoints, gridpoints=1000, cycle_checks=False)
+        return rpr.time_optimal(model, waypoints, gridpoints=args.gridpoints, cycle_checks=False)
 
     def toppra_run():
         path = toppra.SplineInterpolator(np.linspace(0, 1, len(waypoints)), waypoints)
@@ -59,7 +61,7 @@ def main():
             dry, discretization_scheme=constraint.DiscretizationType.Interpolation)
         solver = algo.TOPPRA([constraint.JointVelocityConstraint(np.column_stack([-vlim, vlim])),
                               constraint.JointAccelerationConstraint(np.column_stack([-alim, alim])), torque],
-                             path, gridpoints=np.linspace(0, 1, 1000), parametrizer="ParametrizeConstAccel")
+                             path, gridpoints=np.linspace(0, 1, args.gridpoints), parametrizer="ParametrizeConstAccel")
         return solver, solver.compute_trajectory()
 
     def timed(f):
@@ -72,11 +74,14 @@ def main():
 
     r, t_rpr = timed(rpr_run)
     (solver, traj), t_toppra = timed(toppra_run)
-    print(f"scheme {args.scheme}, {len(waypoints)} waypoints, 1000 grid points, median of {args.repeat} runs")
+    print(f"scheme {args.scheme}, {len(waypoints)} waypoints, {args.gridpoints} grid points, median of {args.repeat} "
+          "runs")
     print(f"rpr.time_optimal:            duration {r['duration']:.6f} s, {1e3 * t_rpr:8.2f} ms (every sample checked)")
     print(f"toppra compute_trajectory:   duration {traj.duration:.6f} s, {1e3 * t_toppra:8.2f} ms")
     print(f"durations differ by {100 * (r['duration'] / traj.duration - 1):+.3f} %; rpr is {t_toppra / t_rpr:.1f}x "
           "faster")
+    print(f"rpr's uniform slowing for its samples between the grid points: margin_scale = 1 + "
+          f"{r['margin_scale'] - 1:.2g}")
     tau = rpr.inverse_dynamics(model, r["q"], r["qd"], r["qdd"])
     print(f"rpr's largest |tau| / limit over its samples: {np.max(np.abs(tau) / tau_max):.6f}")
     ts = np.linspace(0, traj.duration, 2000)

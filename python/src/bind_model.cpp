@@ -310,12 +310,13 @@ void def_copy_and_pickle(ModelClass& c) {
 
 void bind_model(nb::module_& m) {
   ModelClass c(m, "Model",
-                      rpr_py::scheme_doc("A manipulator of one of the schemes {schemes} (the paper's Fig. 1-3): its parameters, validated, "
-                      "and the coefficients of its dynamics folded from them once (rpr::Model).\n\n"
-                      "Build it with Model.from_json (a model file or a dict in its layout, docs/tool.md \"Model "
-                      "file\"), Model.example or Model.paper_uniform. An invalid parameter raises rpr.ParameterError "
-                      "(a ValueError) whose field names it, e.g. \"links[1].inertia\". Models can be copied and "
-                      "pickled."));
+               rpr_py::scheme_doc("A manipulator of one of the schemes {schemes} (the paper's Fig. 1-3): its "
+                                  "parameters, validated, and the coefficients of its dynamics folded from them once "
+                                  "(rpr::Model).\n\n"
+                                  "Build it with Model.from_json (a model file or a dict in its layout, docs/tool.md "
+                                  "\"Model file\"), Model.example or Model.paper_uniform. An invalid parameter raises "
+                                  "rpr.ParameterError (a ValueError) whose field names it, e.g. "
+                                  "\"links[1].inertia\". Models can be copied and pickled."));
   def_constructors(c);
   def_exports(c);
   def_properties(c);

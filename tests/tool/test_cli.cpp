@@ -1280,13 +1280,18 @@ TEST_CASE("cli: trajectory --time-optimal --gripper-waypoints - straight gripper
   const rpr::Vector3d p0 = rpr::gripper_position(rpr::Model<double, 1>(rpr::example_parameters(1)), poses[0]);
   write_file(dir / "far.csv", "x,y,z\n" + rpr_tool::format_g(p0(0)) + "," + rpr_tool::format_g(p0(1)) + "," +
                                   rpr_tool::format_g(p0(2)) + "\n50,0,0\n");
-  expect_failure(dir, "trajectory --time-optimal --gripper-waypoints far.csv --scheme 1 --phase-plane p.csv --out bad.csv",
-                 1, "rpr trajectory --time-optimal: far.csv: gripper path: segment 0 (waypoints 0 to 1) at s = ", true);
+  expect_failure(dir,
+                 "trajectory --time-optimal --gripper-waypoints far.csv --scheme 1 --phase-plane p.csv "
+                 "--out bad.csv",
+                 1,
+                 "rpr trajectory --time-optimal: far.csv: gripper path: segment 0 (waypoints 0 to 1) at s = ", true);
   write_file(dir / "joints.csv", "q1,q2,q3\n0,0.3,0\n1,0.4,0.5\n");
   expect_failure(dir, "trajectory --time-optimal --gripper-waypoints joints.csv --scheme 1 --out bad.csv", 1,
                  "joints.csv:1: header: expected the columns x,y,z (missing x)");
-  expect_failure(dir, "trajectory --time-optimal --gripper-waypoints joints.csv --waypoints joints.csv --scheme 1 --out "
-                 "bad.csv", 2,
+  expect_failure(dir,
+                 "trajectory --time-optimal --gripper-waypoints joints.csv --waypoints joints.csv --scheme 1 "
+                 "--out bad.csv",
+                 2,
                  "rpr trajectory: --time-optimal needs one path: --waypoints FILE (columns q1,q2,q3) or "
                  "--gripper-waypoints FILE (columns x,y,z) (see rpr trajectory --help)");
 }

@@ -116,7 +116,7 @@ template <int N> void GripperPolylinePath<N>::follow_segment(std::size_t k, doub
   // The first point of segment k is the last of segment k - 1 (or q at p_0).
   const Vector3d start = table_.back();
   if (k > 0) table_.push_back(start);
-  Vector3d q_prev = start, dq_prev = derivatives(start, Place{k, 0.0}).dq;
+  Vector3d q_prev = start, dq_prev = Vector3d::Zero();  // dq_prev: set at i = 0, used from i = 1
   for (int i = 0; i <= kTableSteps; ++i) {
     const Place at{k, static_cast<double>(i) / kTableSteps};
     Vector3d q = q_prev;

@@ -736,14 +736,14 @@ inline PointwiseFailures pointwise_failures(const DriveCheckReport& report) {
 /// The largest excess that slowing uniformly is asked to remove; a larger one tightens the limits that fail instead.
 constexpr double kSlowingExcess = 1e-4;
 
-/// The motion slowed uniformly in time by \p k: x / k^2, u / k^2, t k.
+/// The motion slowed uniformly in time by \p k: x / k^2, u / k^2, t k (the caller records why: time_scale or
+/// margin_scale).
 inline TimeOptimalResult slowed(const TimeOptimalResult& r, double k) {
   TimeOptimalResult out = r;
   for (double& x : out.x) x /= k * k;
   for (double& u : out.u) u /= k * k;
   for (double& t : out.t) t *= k;
   out.duration *= k;
-  out.time_scale *= k;
   return out;
 }
 
@@ -770,6 +770,7 @@ void slow_to_fit_cycle(const Model<double, N>& model, const Path& path, const Ti
       lo = mid;
   }
   out = slowed(out, hi);
+  out.time_scale *= hi;
 }
 
 /// Where the samples break pointwise limits by at most kSlowingExcess (the interpolation between the grid points
@@ -777,11 +778,11 @@ void slow_to_fit_cycle(const Model<double, N>& model, const Path& path, const Ti
 /// excess, and checked again; k grows by 1 + 2 e' for what is left (at most three tries). Speeds fall as 1/k,
 /// accelerations and the inertial forces as 1/k^2; the limits' sets are convex and hold rest, so slowing takes the
 /// samples back in.
+/// \param f what the samples of \p out break (pointwise_failures() of \p report).
 /// \return whether every sample passes; then \p out is the slowed motion (margin_scale) and \p report its checks.
 template <int N, typename Path>
 bool slow_to_pass_samples(const Model<double, N>& model, const Path& path, const TimeOptimalOptions& options,
-                          DriveCheckReport& report, TimeOptimalResult& out) {
-  PointwiseFailures f = pointwise_failures(report);
+                          PointwiseFailures f, DriveCheckReport& report, TimeOptimalResult& out) {
   double k = 1;
   for (int attempt = 0; attempt < 3; ++attempt) {
     if (f.position || !(f.excess > 0 && f.excess <= kSlowingExcess)) return false;
@@ -790,8 +791,7 @@ bool slow_to_pass_samples(const Model<double, N>& model, const Path& path, const
     DriveCheckReport trial_report = check_samples(model, trial, path, options);
     f = pointwise_failures(trial_report);
     if (!f.any) {
-      trial.time_scale = out.time_scale;
-      trial.margin_scale = out.margin_scale * k;
+      trial.margin_scale *= k;
       out = std::move(trial);
       report = std::move(trial_report);
       return true;
@@ -837,14 +837,12 @@ inline void check_time_optimal_options(const TimeOptimalOptions& options) {
 }
 
 /// Where a pointwise check of the samples fails, its limit is tightened (by twice the excess, for that drive and that
-/// check only; a position range left between the grid points is an error). \return whether every pointwise check
-/// passed; \p failing names the last that did not.
-inline bool tighten_failing_limits(const DriveCheckReport& report, TimeOptimalResult& out, std::string& failing) {
-  bool all_pass = true;
+/// check only; a position range left between the grid points is an error). \return the last failing check, named.
+inline std::string tighten_failing_limits(const DriveCheckReport& report, TimeOptimalResult& out) {
+  std::string failing;
   for (int j = 0; j < 3; ++j)
     for (const DriveCheck& c : report.drives[static_cast<std::size_t>(j)].checks) {
       if (c.ok || !is_pointwise_check(c.kind)) continue;
-      all_pass = false;
       failing = "joint " + std::to_string(j + 1) + " " + c.name() + " (" + format_number(c.value) + " > " +
                 format_number(c.limit) + (c.time ? " at t = " + format_number(*c.time) : std::string()) + ")";
       if (c.kind == DriveCheckKind::position)
@@ -854,7 +852,7 @@ inline bool tighten_failing_limits(const DriveCheckReport& report, TimeOptimalRe
       double& f = out.limit_factor[static_cast<std::size_t>(j)][static_cast<std::size_t>(c.kind)];
       f *= 1 - std::min(0.5, std::max(2 * excess, 1e-9));
     }
-  return all_pass;
+  return failing;
 }
 
 }  // namespace detail
@@ -914,8 +912,8 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
     // Every sample checked. A small excess is taken back by slowing uniformly, a larger one (or one the slowing does
     // not remove) tightens the failing limits for the next round.
     DriveCheckReport report = detail::check_samples(model, out, path, options);
-    const bool all_pass =
-        !detail::pointwise_failures(report).any || detail::slow_to_pass_samples(model, path, options, report, out);
+    const detail::PointwiseFailures failures = detail::pointwise_failures(report);
+    const bool all_pass = !failures.any || detail::slow_to_pass_samples(model, path, options, failures, report, out);
     if (all_pass) {
       out.margin_rounds = margin_round;
       for (int i = 0; i < K; ++i)
@@ -927,8 +925,7 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
       if (options.cycle_checks && !report.fits()) detail::slow_to_fit_cycle(model, path, options, report, out);
       return out;
     }
-    std::string failing;
-    detail::tighten_failing_limits(report, out, failing);
+    const std::string failing = detail::tighten_failing_limits(report, out);
     if (margin_round + 1 >= options.max_margin_rounds)
       throw Error("time-optimal motion: the sampled motion still breaks " + failing + " after " +
                   std::to_string(margin_round + 1) + " tightenings of the limits");
