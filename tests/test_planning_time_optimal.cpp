@@ -288,6 +288,14 @@ TEST_CASE("time-optimal: the samples' small excess between the grid points is ta
       for (double& t : fast.t) t /= k;
       fast.duration /= k;
       CHECK(worst_use(fast, options.dt) > 1.0);
+      // The excess the grid alone estimates for that motion (second differences along it), against what dense
+      // samples of it break.
+      const std::vector<rpr::detail::PathStage> stages = rpr::detail::path_stages(model, path, fast.s);
+      const double estimate =
+          rpr::detail::estimated_excess_between_grid_points(model, stages, fast, fast.limit_factor);
+      const double sampled = worst_use(fast, 1e-5) - 1;
+      CHECK(sampled > 0);
+      CHECK(estimate == Approx(sampled).epsilon(0.1));
       // A coarse grid leaves more than the slowing takes back: the failing limits are tightened instead.
       options.gridpoints = 30;
       const rpr::TimeOptimalResult coarse = rpr::time_optimal_parameterization(model, path, options);
@@ -411,5 +419,32 @@ TEST_CASE("time-optimal: bad input names the joint, s and the constraint", "[pla
     const rpr::TimeOptimalResult r = rpr::time_optimal_parameterization(model, path);
     CHECK(std::isfinite(r.duration));
     CHECK(r.duration > 0);
+  });
+}
+
+TEST_CASE("time-optimal: the samples handed one at a time are those sample_time_optimal holds",
+          "[planning][time_optimal]") {
+  const rpr::CubicSplinePath path(example_waypoints());
+  rpr::with_model(2, rpr::example_parameters(2), [&](const auto& model) {
+    rpr::TimeOptimalOptions options;
+    options.gridpoints = 200;
+    options.cycle_checks = false;
+    const rpr::TimeOptimalResult r = rpr::time_optimal_parameterization(model, path, options);
+    const rpr::SampledMotion held = rpr::sample_time_optimal(r, path, 2e-3);
+    std::size_t k = 0;
+    bool same = true;
+    rpr::for_each_time_optimal_sample(r, path, 2e-3,
+                                      [&](double t, const rpr::Vector3d& q, const rpr::Vector3d& qd,
+                                          const rpr::Vector3d& qdd) {
+                                        same = same && k < held.t.size() && t == held.t[k] && q == held.q[k] &&
+                                               qd == held.qd[k] && qdd == held.qdd[k];
+                                        ++k;
+                                      });
+    CHECK(same);
+    CHECK(k == held.t.size());
+    CHECK(held.t.back() == r.duration);
+    const auto count = [](double, const rpr::Vector3d&, const rpr::Vector3d&, const rpr::Vector3d&) {};
+    CHECK_THROWS_WITH(rpr::for_each_time_optimal_sample(r, path, 0.0, count),
+                      Catch::Matchers::Contains("dt must be finite"));
   });
 }

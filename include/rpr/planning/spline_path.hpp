@@ -88,10 +88,17 @@ class CubicSpline {
   /// \return i in [0, n - 2].
   std::size_t piece_index(double x) const;
 
- private:
+  /// \brief Value and derivatives at \p x by the cubic of piece \p i (splines on the same knots share piece_index()).
+  /// \param i the piece's index, in [0, n - 2].
+  /// \param x the abscissa.
+  /// \return y, y' and y'' at x.
   SplinePoint evaluate_piece(std::size_t i, double x) const;
 
-  std::vector<double> t_, y_, s_;
+ private:
+  /// The pieces' u^2 and u^3 coefficients (the class's description), formed once.
+  void store_pieces();
+
+  std::vector<double> t_, y_, s_, c2_, c3_;
 };
 
 /// \brief A point of a joint path: the positions and their first and second derivatives in the path parameter s.
@@ -157,6 +164,7 @@ inline CubicSpline::CubicSpline(std::vector<double> t, std::vector<double> y, Sp
   }
   if (ends == SplineEnds::not_a_knot && n == 2) {  // the straight line
     s_[0] = s_[1] = d[0];
+    store_pieces();
     return;
   }
   if (ends == SplineEnds::not_a_knot && n == 3) {  // the parabola through the three points
@@ -164,6 +172,7 @@ inline CubicSpline::CubicSpline(std::vector<double> t, std::vector<double> y, Sp
     s_[0] = d[0] - c * h[0];
     s_[1] = d[0] + c * h[0];
     s_[2] = d[0] + c * (2 * (t_[2] - t_[0]) - h[0]);
+    store_pieces();
     return;
   }
   // Tridiagonal system sub[i] s[i-1] + diag[i] s[i] + sup[i] s[i+1] = rhs[i].
@@ -197,6 +206,19 @@ inline CubicSpline::CubicSpline(std::vector<double> t, std::vector<double> y, Sp
   }
   s_[m] = rhs[m] / diag[m];
   for (std::size_t i = m; i-- > 0;) s_[i] = (rhs[i] - sup[i] * s_[i + 1]) / diag[i];
+  store_pieces();
+}
+
+inline void CubicSpline::store_pieces() {
+  const std::size_t pieces = t_.size() - 1;
+  c2_.assign(pieces, 0.0);
+  c3_.assign(pieces, 0.0);
+  for (std::size_t i = 0; i < pieces; ++i) {
+    const double h = t_[i + 1] - t_[i];
+    const double d = (y_[i + 1] - y_[i]) / h;
+    c2_[i] = (3 * d - 2 * s_[i] - s_[i + 1]) / h;
+    c3_[i] = (s_[i] + s_[i + 1] - 2 * d) / (h * h);
+  }
 }
 
 inline std::size_t CubicSpline::piece_index(double x) const {
@@ -212,11 +234,8 @@ inline double CubicSpline::third_derivative(std::size_t i) const {
 }
 
 inline SplinePoint CubicSpline::evaluate_piece(std::size_t i, double x) const {
-  const double h = t_[i + 1] - t_[i];
-  const double d = (y_[i + 1] - y_[i]) / h;
   const double u = x - t_[i];
-  const double c2 = (3 * d - 2 * s_[i] - s_[i + 1]) / h;
-  const double c3 = (s_[i] + s_[i + 1] - 2 * d) / (h * h);
+  const double c2 = c2_[i], c3 = c3_[i];
   return {y_[i] + u * (s_[i] + u * (c2 + u * c3)), s_[i] + u * (2 * c2 + 3 * c3 * u), 2 * c2 + 6 * c3 * u};
 }
 
@@ -248,8 +267,9 @@ inline CubicSplinePath::CubicSplinePath(const std::vector<Vector3d>& waypoints, 
 
 inline PathPoint CubicSplinePath::evaluate(double s) const {
   PathPoint p;
+  const std::size_t piece = joints_[0].piece_index(s);  // the joints' splines share their knots
   for (int j = 0; j < 3; ++j) {
-    const SplinePoint y = joints_[j](s);
+    const SplinePoint y = joints_[j].evaluate_piece(piece, s);
     p.q(j) = y.y;
     p.dq(j) = y.yd;
     p.ddq(j) = y.ydd;

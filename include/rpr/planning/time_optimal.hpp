@@ -38,7 +38,9 @@
 ///   limits. An excess of at most 1e-4 of a limit (parts in 10^5 at the default grid on smooth paths) is taken back
 ///   by slowing the whole motion uniformly in time by about twice it (TimeOptimalResult::margin_scale); a larger one
 ///   tightens the failing check's limit (for that drive and that check only) and the whole problem is solved again,
-///   until every sample passes;
+///   until every sample passes. The excess is first estimated from the grid alone (the curvature of each limited
+///   quantity along a segment, from second differences of the dynamics along the grid) and the motion slowed by it
+///   before the first check, so that the samples are most often checked once;
 /// - the checks of the whole cycle (RMS torque, winding temperature, the gearbox's mean cubic torque) are not
 ///   pointwise: where the pointwise optimum breaks one, it is slowed uniformly in time by the least factor that meets
 ///   them (TimeOptimalOptions::cycle_checks). Optimal to the grid's resolution are the pointwise limits alone.
@@ -53,7 +55,9 @@
 #include <vector>
 
 #include "rpr/algorithm/friction.hpp"
+#include "rpr/algorithm/gravity.hpp"
 #include "rpr/algorithm/inverse_dynamics.hpp"
+#include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/core/errors.hpp"
 #include "rpr/core/format.hpp"
 #include "rpr/planning/spline_path.hpp"
@@ -162,6 +166,16 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
 template <typename Path>
 SampledMotion sample_time_optimal(const TimeOptimalResult& result, const Path& path, double dt);
 
+/// \brief The samples of sample_time_optimal() handed one at a time to \p f, in constant memory (computed, not held):
+/// the same times and the same values.
+/// \param result the time-optimal parameterisation.
+/// \param path the path it was computed on.
+/// \param dt the time step [s], > 0.
+/// \param f called as f(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd) for each sample.
+/// \throws Error for a dt that is not finite and > 0.
+template <typename Path, typename F>
+void for_each_time_optimal_sample(const TimeOptimalResult& result, const Path& path, double dt, F&& f);
+
 /// \brief The parts of the path on which the same constraint is active: [s_begin, s_end] and the constraint.
 struct ActiveInterval {
   double s_begin = 0, s_end = 0;  ///< the part of the path
@@ -218,16 +232,15 @@ struct PhaseRows {
   }
   void clear() { rows.clear(); }
   const PhaseRow* at(int i) const { return rows.data() + begin[static_cast<std::size_t>(i)]; }
-  /// Starts grid point i's rows (after those of i - 1).
-  void start(int i) {
-    begin[static_cast<std::size_t>(i)] = rows.size();
-    count[static_cast<std::size_t>(i)] = 0;
-  }
-  void add(int i, double a, double b, double r, const ActiveConstraint& label) {
+  /// Starts grid point i's rows (after those of i - 1); finish() counts them.
+  void start(int i) { begin[static_cast<std::size_t>(i)] = rows.size(); }
+  void add(int, double a, double b, double r, const ActiveConstraint& label) {
     // Rows that cannot bind (0 <= r) are dropped; a row 0 <= r < 0 is kept: it makes the point infeasible.
     if (a == 0 && b == 0 && r >= 0) return;
     rows.push_back(PhaseRow{a, b, r, label});
-    ++count[static_cast<std::size_t>(i)];
+  }
+  void finish(int i) {
+    count[static_cast<std::size_t>(i)] = static_cast<int>(rows.size() - begin[static_cast<std::size_t>(i)]);
   }
   /// The memory held [bytes].
   std::size_t bytes() const {
@@ -265,33 +278,44 @@ inline void add_motor_bound(PhaseRows& rows, int i, const PathStage& st, int j, 
                             double limit, double x0, bool at_rest, const ActiveConstraint& label) {
   const double dq = st.p.dq(j);
   const double drive = 1 / eta, back = eta;
-  const double au = st.rotor_u(j), bx = st.rotor_x(j), c = st.coulomb_moving(j);
-  const double v = st.viscous_sdot(j) + extra_sdot;
-  const auto upper = [&](double k, double cc) {
-    add_upper_bound(rows, i, au + k * st.gear_u(j), bx + k * st.gear_x(j), cc + k * st.gear_0(j), v, limit, x0,
-                    label);
+  const double c = st.coulomb_moving(j);
+  // sign (rotor_u u + rotor_x x + friction + k tau_gear) + sign v sdot <= limit, k the branch.
+  struct Side {
+    double sign, k, coulomb;
   };
-  const auto lower = [&](double k, double cc) {
-    add_upper_bound(rows, i, -(au + k * st.gear_u(j)), -(bx + k * st.gear_x(j)), -(cc + k * st.gear_0(j)), -v, limit,
-                    x0, label);
-  };
+  Side sides[5];
+  int n = 0;
   // Without losses (eta = 1) both branches are one line: stated once.
   const bool lossy = drive != back;
   if (dq > 0) {
-    upper(drive, c);
-    if (lossy) upper(back, c);
-    lower(back, c);
+    sides[n++] = Side{1, drive, c};
+    if (lossy) sides[n++] = Side{1, back, c};
+    sides[n++] = Side{-1, back, c};
   } else if (dq < 0) {
-    upper(back, c);
-    lower(drive, c);
-    if (lossy) lower(back, c);
+    sides[n++] = Side{1, back, c};
+    sides[n++] = Side{-1, drive, c};
+    if (lossy) sides[n++] = Side{-1, back, c};
   } else {
-    upper(drive, c);
-    lower(drive, c);
+    sides[n++] = Side{1, drive, c};
+    sides[n++] = Side{-1, drive, c};
   }
   if (at_rest) {  // at x = 0 the joint stands: no Coulomb friction, the motor drives
-    upper(drive, 0.0);
-    lower(drive, 0.0);
+    sides[n++] = Side{1, drive, 0.0};
+    sides[n++] = Side{-1, drive, 0.0};
+  }
+  const double ru = st.rotor_u(j), rx = st.rotor_x(j), gu = st.gear_u(j), gx = st.gear_x(j), g0 = st.gear_0(j);
+  const double v = st.viscous_sdot(j) + extra_sdot;
+  if (v == 0) {  // no term in sdot (add_upper_bound() without its linearisation)
+    for (int k = 0; k < n; ++k) {
+      const Side& e = sides[k];
+      rows.add(i, e.sign * (ru + e.k * gu), e.sign * (rx + e.k * gx), limit - e.sign * (e.coulomb + e.k * g0), label);
+    }
+    return;
+  }
+  for (int k = 0; k < n; ++k) {
+    const Side& e = sides[k];
+    add_upper_bound(rows, i, e.sign * (ru + e.k * gu), e.sign * (rx + e.k * gx), e.sign * (e.coulomb + e.k * g0),
+                    e.sign * v, limit, x0, label);
   }
 }
 
@@ -352,6 +376,7 @@ void build_phase_rows(PhaseRows& rows, int i, const Model<double, N>& model, con
         cap_speed(rows, i, kt * n * dq, U, label(DriveCheckKind::voltage));
     }
   }
+  rows.finish(i);
 }
 
 /// An interval of x and the constraint that sets its upper end.
@@ -396,6 +421,12 @@ inline XInterval feasible_x_interval_by_pairs(const PhaseRow* rows, int count, d
   return out;
 }
 
+/// The pair of lines (their places among the lower and the upper lines) that set the upper end of the last interval:
+/// at the next grid point, whose rows come in the same order, the same pair most often sets it again.
+struct EnvelopeHint {
+  int lower = -1, upper = -1;
+};
+
 /// The rows of one grid point with a != 0 as lines u >= alpha - beta x (lower, the braking rows, a < 0) and
 /// u <= alpha - beta x (upper, a > 0): the largest lower bound L(x) is convex, the least upper bound U(x) concave, and
 /// g = L - U convex and piecewise linear (feasible_x_interval_by_newton()).
@@ -405,32 +436,100 @@ struct PhaseEnvelope {
     const ActiveConstraint* label;
   };
   Line lower[2 * PhaseRows::kMax + 2], upper[2 * PhaseRows::kMax + 2];
+  double value_lower[2 * PhaseRows::kMax + 2], value_upper[2 * PhaseRows::kMax + 2];  ///< the lines at the last x
   int n_lower = 0, n_upper = 0;
-  int il = 0, ip = 0;  ///< the pieces active at the last evaluation of g
+  int il = 0, ip = 0;  ///< the pieces active at the last pick()
+  double lower_max = 0, upper_min = 0;  ///< L and U at the last value()
+  XInterval bounds;    ///< [lo, hi] and what the rows with a = 0 leave of it
 
-  /// g(x) = L(x) - U(x), with the active pieces il, ip; tol: rounding of the bounds. Where pieces tie (a kink of g),
-  /// the one of the steeper slope of g on the side searched is taken (leftwards: the largest slope beta_p - beta_l),
-  /// whose line still supports the convex g, so that a kink is never taken for a flat g.
-  double g(double x, double& tol, bool leftwards) {
+  /// Starts a set of rows on x in [lo, hi], hi named by \p hi_label.
+  void start(double lo, double hi, const ActiveConstraint& hi_label) {
+    n_lower = n_upper = 0;
+    bounds = XInterval{lo, hi, hi_label};
+  }
+
+  /// The row a u + b x <= r (\p label must outlive the envelope's use).
+  void add(double a, double b, double r, const ActiveConstraint* label) {
+    if (a > 0) {
+      const double inv_a = 1 / a;
+      upper[n_upper++] = Line{r * inv_a, b * inv_a, label};
+    } else if (a < 0) {
+      const double inv_a = 1 / a;
+      lower[n_lower++] = Line{r * inv_a, b * inv_a, label};
+    } else if (b > 0) {
+      if (r / b < bounds.hi) {
+        bounds.hi = r / b;
+        bounds.hi_label = *label;
+      }
+    } else if (b < 0) {
+      bounds.lo = std::max(bounds.lo, r / b);
+    } else if (r < 0) {
+      bounds.lo = std::numeric_limits<double>::infinity();  // 0 <= r < 0: no x at all
+    }
+  }
+
+  /// The x for which some u meets every row added (feasible_x_interval_by_newton()).
+  XInterval solve(EnvelopeHint* hint, bool upper_end_only);
+
+  /// g(x) = L(x) - U(x); tol: rounding of the bounds. The lines' values at x are kept for pick().
+  double value(double x, double& tol) {
     double L = -std::numeric_limits<double>::infinity(), U = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < n_lower; ++k) L = std::max(L, lower[k].alpha - lower[k].beta * x);
-    for (int k = 0; k < n_upper; ++k) U = std::min(U, upper[k].alpha - upper[k].beta * x);
+    for (int k = 0; k < n_lower; ++k) {
+      value_lower[k] = lower[k].alpha - lower[k].beta * x;
+      L = std::max(L, value_lower[k]);
+    }
+    for (int k = 0; k < n_upper; ++k) {
+      value_upper[k] = upper[k].alpha - upper[k].beta * x;
+      U = std::min(U, value_upper[k]);
+    }
+    lower_max = L;
+    upper_min = U;
     tol = 1e-13 * (1 + std::abs(L) + std::abs(U));
-    const double tie = 1e-12 * (1 + std::abs(L) + std::abs(U));
+    return L - U;
+  }
+
+  /// The active pieces il, ip at the x of the last value(). Where pieces tie (a kink of g), the one of the steeper
+  /// slope of g on the side searched is taken (leftwards: the largest slope beta_p - beta_l), whose line still
+  /// supports the convex g, so that a kink is never taken for a flat g.
+  void pick(bool leftwards) {
+    const double tie = 1e-12 * (1 + std::abs(lower_max) + std::abs(upper_min));
     il = ip = -1;
     for (int k = 0; k < n_lower; ++k)
-      if (lower[k].alpha - lower[k].beta * x >= L - tie &&
+      if (value_lower[k] >= lower_max - tie &&
           (il < 0 || (leftwards ? lower[k].beta < lower[il].beta : lower[k].beta > lower[il].beta)))
         il = k;
     for (int k = 0; k < n_upper; ++k)
-      if (upper[k].alpha - upper[k].beta * x <= U + tie &&
+      if (value_upper[k] <= upper_min + tie &&
           (ip < 0 || (leftwards ? upper[k].beta > upper[ip].beta : upper[k].beta < upper[ip].beta)))
         ip = k;
-    return L - U;
+  }
+
+  /// g(x) with the active pieces (value() and pick()).
+  double g(double x, double& tol, bool leftwards) {
+    const double v = value(x, tol);
+    pick(leftwards);
+    return v;
   }
 
   /// The slope of g on the active pieces.
   double slope() const { return upper[ip].beta - lower[il].beta; }
+
+  /// Where lower line l and upper line p cross (NaN where g does not rise along them).
+  double root(int l, int p) const {
+    const double rise = upper[p].beta - lower[l].beta;
+    return rise > 0 ? (upper[p].alpha - lower[l].alpha) / rise : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// Whether the crossing of lower line l and upper line p, inside [lo, hi), is the upper end of {g <= 0}: g vanishes
+  /// there to its rounding and its slope to the right (the pieces taken leftwards) is positive; g convex, it stays
+  /// positive beyond.
+  bool try_root_as_upper_end(int l, int p, double lo, double hi) {
+    const double x = root(l, p);
+    if (!(x >= lo && x < hi)) return false;
+    double tol = 0;
+    const double v = g(x, tol, true);
+    return std::abs(v) <= tol && slope() > 0;
+  }
 
   /// Where the search for the upper end starts when x is unbounded above: the root of the pieces active at +infinity
   /// (past the end, not below \p lo), or NaN when g <= 0 for every large x (no upper end).
@@ -459,8 +558,9 @@ struct PhaseEnvelope {
   bool newton_to_end(double& x, double limit, bool leftwards) {
     double tol = 0;
     for (int iter = 0;; ++iter) {
-      const double v = g(x, tol, leftwards);
-      if (v <= tol) return true;
+      const double v = value(x, tol);
+      if (v <= tol) return true;  // the pieces are picked only to step on
+      pick(leftwards);
       const double s = slope();
       if (!(leftwards ? s > 0 : s < 0) || iter > 4 * (n_lower + n_upper)) return false;
       x -= v / s;
@@ -477,55 +577,60 @@ struct PhaseEnvelope {
 /// (PhaseEnvelope) is convex and piecewise linear, so {g <= 0} is an interval. Its ends are found exactly by Newton
 /// steps on g from outside (a few steps of O(rows) each). Rows with a = 0 bound x directly. The end x_max is named by
 /// the braking row (the lower bound on u) active there.
+///
+/// With a \p hint, the root of the hinted pair is tried first: where g vanishes there (to its rounding) and rises to
+/// the right, it is the upper end, g being convex; one evaluation of g instead of the Newton steps. The hint is then
+/// set to the pair found. With \p upper_end_only the lower end is left at \p lo (for the maximum-velocity curve).
 inline XInterval feasible_x_interval_by_newton(const PhaseRow* rows, int count, double lo, double hi,
-                                               const ActiveConstraint& hi_label) {
-  XInterval out{lo, hi, hi_label};
+                                               const ActiveConstraint& hi_label, EnvelopeHint* hint = nullptr,
+                                               bool upper_end_only = false) {
   PhaseEnvelope e;
-  for (int k = 0; k < count; ++k) {
-    const PhaseRow& row = rows[k];
-    if (row.a > 0) {
-      e.upper[e.n_upper++] = PhaseEnvelope::Line{row.r / row.a, row.b / row.a, &row.label};
-    } else if (row.a < 0) {
-      e.lower[e.n_lower++] = PhaseEnvelope::Line{row.r / row.a, row.b / row.a, &row.label};
-    } else if (row.b > 0) {
-      if (row.r / row.b < out.hi) {
-        out.hi = row.r / row.b;
-        out.hi_label = row.label;
-      }
-    } else if (row.b < 0) {
-      out.lo = std::max(out.lo, row.r / row.b);
-    } else if (row.r < 0) {
-      out.lo = std::numeric_limits<double>::infinity();  // 0 <= r < 0: no x at all
-    }
-  }
-  if (out.empty() || e.n_lower == 0 || e.n_upper == 0) return out;
+  e.start(lo, hi, hi_label);
+  for (int k = 0; k < count; ++k) e.add(rows[k].a, rows[k].b, rows[k].r, &rows[k].label);
+  return e.solve(hint, upper_end_only);
+}
+
+inline XInterval PhaseEnvelope::solve(EnvelopeHint* hint, bool upper_end_only) {
+  XInterval out = bounds;
+  if (out.empty() || n_lower == 0 || n_upper == 0) return out;
   const auto empty = [&out]() {
     out.lo = std::numeric_limits<double>::infinity();
     return out;
   };
-  // The upper end: from hi (or, unbounded, from where the pieces active at +infinity cross) leftwards.
-  double x = out.hi;
-  if (!std::isfinite(x) && !e.start_at_infinity(out.lo, x)) return empty();
-  if (!std::isnan(x)) {
-    if (!e.newton_to_end(x, out.lo, true)) return empty();
-    if (x < out.hi) {
-      out.hi = x;
-      const bool braking_named = e.lower[e.il].label->any() || !e.upper[e.ip].label->any();
-      out.hi_label = braking_named ? *e.lower[e.il].label : *e.upper[e.ip].label;
+  const auto end_at = [&](double x) {  // after value() at x: the pieces there name the end
+    pick(true);
+    out.hi = x;
+    const bool braking_named = lower[il].label->any() || !upper[ip].label->any();
+    out.hi_label = braking_named ? *lower[il].label : *upper[ip].label;
+    if (hint) *hint = EnvelopeHint{il, ip};
+  };
+  if (hint && hint->lower >= 0 && hint->lower < n_lower && hint->upper >= 0 && hint->upper < n_upper &&
+      try_root_as_upper_end(hint->lower, hint->upper, out.lo, out.hi)) {
+    end_at(root(hint->lower, hint->upper));
+  } else {
+    // The upper end: from hi (or, unbounded, from where the pieces active at +infinity cross) leftwards.
+    double x = out.hi;
+    if (!std::isfinite(x) && !start_at_infinity(out.lo, x)) return empty();
+    if (!std::isnan(x)) {
+      if (!newton_to_end(x, out.lo, true)) return empty();
+      if (x < out.hi) end_at(x);
     }
   }
   // The lower end: from lo rightwards.
-  x = out.lo;
-  if (!e.newton_to_end(x, out.hi, false)) return empty();
+  if (upper_end_only) return out;
+  double x = out.lo;
+  if (!newton_to_end(x, out.hi, false)) return empty();
   out.lo = x;
   return out;
 }
 
 /// The x in [lo, hi] for which some u meets every row: by Newton steps, and where they find none, by every pair
-/// (rounding in a sliver of a set must not make it empty).
+/// (rounding in a sliver of a set must not make it empty). \p hint and \p upper_end_only as
+/// feasible_x_interval_by_newton().
 inline XInterval feasible_x_interval(const PhaseRow* rows, int count, double lo, double hi,
-                                     const ActiveConstraint& hi_label) {
-  const XInterval fast = feasible_x_interval_by_newton(rows, count, lo, hi, hi_label);
+                                     const ActiveConstraint& hi_label, EnvelopeHint* hint = nullptr,
+                                     bool upper_end_only = false) {
+  const XInterval fast = feasible_x_interval_by_newton(rows, count, lo, hi, hi_label, hint, upper_end_only);
   return fast.empty() ? feasible_x_interval_by_pairs(rows, count, lo, hi, hi_label) : fast;
 }
 
@@ -533,28 +638,23 @@ inline XInterval feasible_x_interval(const PhaseRow* rows, int count, double lo,
 struct UInterval {
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   ActiveConstraint lo_label, hi_label;
-};
-
-inline UInterval feasible_u_interval(const PhaseRow* rows, int count, double x) {
-  UInterval out;
-  for (int k = 0; k < count; ++k) {
-    const PhaseRow& row = rows[k];
-    if (row.a > 0) {
-      const double v = (row.r - row.b * x) / row.a;
-      if (v < out.hi) {
-        out.hi = v;
-        out.hi_label = row.label;
+  /// The row a u + b x <= r at \p x.
+  void add(double a, double b, double r, const ActiveConstraint& label, double x) {
+    if (a > 0) {
+      const double v = (r - b * x) / a;
+      if (v < hi) {
+        hi = v;
+        hi_label = label;
       }
-    } else if (row.a < 0) {
-      const double v = (row.r - row.b * x) / row.a;
-      if (v > out.lo) {
-        out.lo = v;
-        out.lo_label = row.label;
+    } else if (a < 0) {
+      const double v = (r - b * x) / a;
+      if (v > lo) {
+        lo = v;
+        lo_label = label;
       }
     }
   }
-  return out;
-}
+};
 
 inline std::string s_text(double s) { return "s = " + detail::format_number(s); }
 
@@ -565,7 +665,6 @@ std::vector<PathStage> path_stages(const Model<double, N>& model, const Path& pa
   std::vector<PathStage> stages(s.size());
   const auto& k = model.coefficients();
   const auto& prm = model.parameters();
-  const Vector3d zero = Vector3d::Zero();
   for (std::size_t i = 0; i < s.size(); ++i) {
     PathStage& st = stages[i];
     st.p = path.evaluate(s[i]);
@@ -579,10 +678,13 @@ std::vector<PathStage> path_stages(const Model<double, N>& model, const Path& pa
                     s_text(s[i]) +
                     " (q = " + detail::format_number(st.p.q(j)) + ")");
     }
-    const Vector3d g = inverse_dynamics(model, st.p.q, zero, zero);
-    const Vector3d m_full = inverse_dynamics(model, st.p.q, zero, st.p.dq) - g;
+    // tau = M (q' u + q'' x) + C(q, q') q' x + G: M and G from one evaluation at rest (friction is 0 there), the
+    // Coriolis and centrifugal terms from M's entries (the evaluation inverse_dynamics() makes).
+    const MassAndBias<double> rest = mass_and_bias(model, st.p.q, Vector3d::Zero().eval(), FrictionSign::exact);
+    const Vector3d& g = rest.bias;
+    const Vector3d m_full = mass_matrix_times<N>(rest.mass, st.p.dq);
     const Vector3d c_full =
-        inverse_dynamics(model, st.p.q, st.p.dq, st.p.ddq) - g - friction_torque(model, st.p.dq, FrictionSign::exact);
+        mass_matrix_times<N>(rest.mass, st.p.ddq) + coriolis_vector<N>(rest.mass, st.p.dq);
     st.rotor_u = k.rotor.cwiseProduct(st.p.dq);
     st.rotor_x = k.rotor.cwiseProduct(st.p.ddq);
     st.gear_u = m_full - st.rotor_u;
@@ -631,6 +733,7 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
   const auto sz = [](int i) { return static_cast<std::size_t>(i); };
   PhaseRow* r = scratch.data();
   // Backward: the controllable sets.
+  EnvelopeHint hint;
   {
     const int i = K - 1;
     const int n = step_rows(rows, i, 0, r);
@@ -639,13 +742,26 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
       throw Error("time-optimal motion: the end speed cannot be met at s = 1 (the constraints there admit no motion "
                   "at that path speed)");
   }
+  const ActiveConstraint none{};
+  PhaseEnvelope e;
   for (int i = K - 2; i >= 0; --i) {
     const double two_delta = 2 * (s[sz(i + 1)] - s[sz(i)]);
+    // The step's rows (step_rows()) straight into the envelope, and x + 2 Delta u in K_{i+1}: two rows more.
+    e.start(0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)]);
+    const PhaseRow* own = rows.at(i);
+    for (int k = 0; k < rows.count[sz(i)]; ++k) e.add(own[k].a, own[k].b, own[k].r, &own[k].label);
+    const PhaseRow* next = rows.at(i + 1);
+    for (int k = 0; k < rows.count[sz(i + 1)]; ++k)
+      e.add(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, &next[k].label);
+    e.add(two_delta, 1, reach[sz(i + 1)].hi, &reach[sz(i + 1)].hi_label);
+    e.add(-two_delta, -1, -reach[sz(i + 1)].lo, &none);
+    reach[sz(i)] = e.solve(&hint, false);
+    if (!reach[sz(i)].empty()) continue;
+    // Rounding in a sliver of a set must not make it empty: every pair decides.
     const int n = step_rows(rows, i, two_delta, r);
-    // x + 2 Delta u in K_{i+1}: two rows more.
     r[n] = PhaseRow{two_delta, 1, reach[sz(i + 1)].hi, reach[sz(i + 1)].hi_label};
     r[n + 1] = PhaseRow{-two_delta, -1, -reach[sz(i + 1)].lo, ActiveConstraint{}};
-    reach[sz(i)] = feasible_x_interval(r, n + 2, 0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)]);
+    reach[sz(i)] = feasible_x_interval_by_pairs(r, n + 2, 0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)]);
     if (reach[sz(i)].empty()) {
       std::string what;
       for (int k = 0; k < n; ++k)
@@ -663,8 +779,12 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
   for (int i = 0; i + 1 < K; ++i) {
     const double two_delta = 2 * (s[sz(i + 1)] - s[sz(i)]);
     const double xi = out.x[sz(i)];
-    const int n = step_rows(rows, i, two_delta, r);
-    UInterval ui = feasible_u_interval(r, n, xi);
+    UInterval ui;  // the step's rows (step_rows()) at x_i
+    const PhaseRow* own = rows.at(i);
+    for (int k = 0; k < rows.count[sz(i)]; ++k) ui.add(own[k].a, own[k].b, own[k].r, own[k].label, xi);
+    const PhaseRow* next = rows.at(i + 1);
+    for (int k = 0; k < rows.count[sz(i + 1)]; ++k)
+      ui.add(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label, xi);
     const double u_reach_hi = (reach[sz(i + 1)].hi - xi) / two_delta;
     const double u_reach_lo = (reach[sz(i + 1)].lo - xi) / two_delta;
     if (u_reach_hi <= ui.hi) {
@@ -736,15 +856,95 @@ inline PointwiseFailures pointwise_failures(const DriveCheckReport& report) {
 /// The largest excess that slowing uniformly is asked to remove; a larger one tightens the limits that fail instead.
 constexpr double kSlowingExcess = 1e-4;
 
-/// The motion slowed uniformly in time by \p k: x / k^2, u / k^2, t k (the caller records why: time_scale or
-/// margin_scale).
+/// The motion slowed uniformly in time by \p k, in place: x / k^2, u / k^2, t k (the caller records why: time_scale
+/// or margin_scale).
+inline void slow_down(TimeOptimalResult& r, double k) {
+  for (double& x : r.x) x /= k * k;
+  for (double& u : r.u) u /= k * k;
+  for (double& t : r.t) t *= k;
+  r.duration *= k;
+}
+
+/// A copy of \p r slowed by \p k (slow_down()).
 inline TimeOptimalResult slowed(const TimeOptimalResult& r, double k) {
   TimeOptimalResult out = r;
-  for (double& x : out.x) x /= k * k;
-  for (double& u : out.u) u /= k * k;
-  for (double& t : out.t) t *= k;
-  out.duration *= k;
+  slow_down(out, k);
   return out;
+}
+
+/// An estimate of the largest excess, value / limit - 1, that the pointwise limits suffer between the grid points,
+/// made from the grid alone (no sample). On the segment [s_i, s_{i+1}] the path acceleration u is constant and x
+/// linear in s (x' = 2 u), so a quantity f(s) = A(s) u + B(s) x(s) + C(s) has f'' = A'' u + B'' x + 4 B' u + C'';
+/// its middle lies (Delta^2 / 8) f'' below the chord of its ends, with A'', B'', C'' from the second differences of
+/// the dynamics along the grid (at s_i and s_{i+1}, averaged). The quantities: the joint acceleration, the torque
+/// through the gear, the motor torque (the rotor's share is n^2 I_rho times the acceleration; the gear's branch is
+/// the one at the chord's middle; friction taken without curvature, Coulomb's sign may change inside the segment)
+/// and the squared speed. The sample check decides; this only lets the first check see a motion slowed by about
+/// enough.
+template <int N>
+double estimated_excess_between_grid_points(const Model<double, N>& model, const std::vector<PathStage>& stages,
+                                            const TimeOptimalResult& r,
+                                            const std::array<std::array<double, 12>, 3>& factor) {
+  // Per joint, the inverse limits (0 where not rated) and the gear's factors where the motor drives and is driven.
+  struct Inverse {
+    double acceleration = 0, gear = 0, motor = 0, speed = 0, drive = 1, back = 1, rotor = 0;
+  };
+  std::array<Inverse, 3> inv;
+  const auto inverse = [](double limit) { return limit > 0 && std::isfinite(limit) ? 1 / limit : 0.0; };
+  for (int j = 0; j < 3; ++j) {
+    const auto f = [&](DriveCheckKind k) { return factor[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)]; };
+    const JointLimit& lim = model.parameters().limits[static_cast<std::size_t>(j)];
+    const auto& d = model.parameters().drives[static_cast<std::size_t>(j)];
+    const double n = std::abs(d.gear_ratio);
+    Inverse& v = inv[static_cast<std::size_t>(j)];
+    v.acceleration = inverse(lim.acceleration * f(DriveCheckKind::acceleration));
+    if (d.gearbox.peak_torque) v.gear = inverse(*d.gearbox.peak_torque * f(DriveCheckKind::gearbox_peak_torque));
+    if (d.motor.peak_torque) v.motor = inverse(*d.motor.peak_torque * f(DriveCheckKind::peak_torque) * n);
+    double speed = lim.velocity * f(DriveCheckKind::velocity);  // the least of the joint speeds the ratings allow
+    if (d.motor.max_speed) speed = std::min(speed, *d.motor.max_speed * f(DriveCheckKind::max_speed) / n);
+    if (d.gearbox.max_input_speed)
+      speed = std::min(speed, *d.gearbox.max_input_speed * f(DriveCheckKind::gearbox_input_speed) / n);
+    v.speed = inverse(speed);
+    v.drive = 1 / d.efficiency;
+    v.back = d.efficiency;
+    v.rotor = model.coefficients().rotor(j);
+  }
+  const int K = static_cast<int>(stages.size());
+  double worst = 0;
+  for (int i = 1; i + 2 < K; ++i) {
+    const std::size_t m = static_cast<std::size_t>(i);
+    const PathStage &s0 = stages[m - 1], &s1 = stages[m], &s2 = stages[m + 1], &s3 = stages[m + 2];
+    const double delta = r.s[m + 1] - r.s[m];
+    const double x1 = r.x[m], x2 = r.x[m + 1];
+    const double u = (x2 - x1) / (2 * delta);  // as sample_time_optimal() joins the grid's x
+    const double x_mid = (x1 + x2) / 2;
+    // The middle of f = A u + B x + C from its values at the four grid points around the segment.
+    const auto middle = [&](const double (&A)[4], const double (&B)[4], const double (&C)[4]) {
+      const auto d2 = [](const double (&q)[4]) { return q[0] - q[1] - q[2] + q[3]; };
+      const double bulge = (d2(A) * u + d2(B) * x_mid + d2(C)) / 16 + delta * (B[2] - B[1]) * u / 2;
+      return (A[1] * u + B[1] * x1 + C[1] + A[2] * u + B[2] * x2 + C[2]) / 2 - bulge;
+    };
+    for (int j = 0; j < 3; ++j) {
+      const Inverse& v = inv[static_cast<std::size_t>(j)];
+      const double zero[4] = {0, 0, 0, 0};
+      const double acceleration = middle({s0.p.dq(j), s1.p.dq(j), s2.p.dq(j), s3.p.dq(j)},
+                                         {s0.p.ddq(j), s1.p.ddq(j), s2.p.ddq(j), s3.p.ddq(j)}, zero);
+      const double gear = middle({s0.gear_u(j), s1.gear_u(j), s2.gear_u(j), s3.gear_u(j)},
+                                 {s0.gear_x(j), s1.gear_x(j), s2.gear_x(j), s3.gear_x(j)},
+                                 {s0.gear_0(j), s1.gear_0(j), s2.gear_0(j), s3.gear_0(j)});
+      const double speed2 = middle(zero,
+                                   {s0.p.dq(j) * s0.p.dq(j), s1.p.dq(j) * s1.p.dq(j), s2.p.dq(j) * s2.p.dq(j),
+                                    s3.p.dq(j) * s3.p.dq(j)},
+                                   zero);
+      const double k = gear * (s1.p.dq(j) + s2.p.dq(j)) >= 0 ? v.drive : v.back;
+      const double friction = (s1.coulomb_moving(j) + s2.coulomb_moving(j)) / 2 +
+                              (s1.viscous_sdot(j) + s2.viscous_sdot(j)) / 2 * std::sqrt(x_mid);
+      const double motor = v.rotor * acceleration + k * gear + friction;
+      worst = std::max({worst, std::abs(acceleration) * v.acceleration - 1, std::abs(gear) * v.gear - 1,
+                        std::abs(motor) * v.motor - 1, std::sqrt(std::max(0.0, speed2)) * v.speed - 1});
+    }
+  }
+  return worst;
 }
 
 /// The least uniform slowing (to 0.1 %) for which every check of the cycle passes; bisection on k, slowing by
@@ -803,12 +1003,14 @@ bool slow_to_pass_samples(const Model<double, N>& model, const Path& path, const
 template <int N, typename Path>
 DriveCheckReport check_samples(const Model<double, N>& model, const TimeOptimalResult& result, const Path& path,
                                const TimeOptimalOptions& options) {
-  const SampledMotion m = sample_time_optimal(result, path, options.dt);
   DriveCheckOptions check_options;
   check_options.dwell = options.dwell;
   DriveCheckAccumulator<N> acc(model, check_options);
   do {
-    for (std::size_t k = 0; k < m.t.size(); ++k) acc.add(m.t[k], m.q[k], m.qd[k], m.qdd[k]);
+    for_each_time_optimal_sample(result, path, options.dt,
+                                 [&acc](double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd) {
+                                   acc.add(t, q, qd, qdd);
+                                 });
   } while (acc.next_pass());
   return acc.report();
 }
@@ -911,14 +1113,22 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
     }
     // Every sample checked. A small excess is taken back by slowing uniformly, a larger one (or one the slowing does
     // not remove) tightens the failing limits for the next round.
+    out.margin_scale = 1;
+    const double estimate = detail::estimated_excess_between_grid_points(model, stages, out, out.limit_factor);
+    if (estimate > 0 && estimate <= detail::kSlowingExcess) {
+      const double k = 1 + 2 * estimate;
+      detail::slow_down(out, k);
+      out.margin_scale = k;
+    }
     DriveCheckReport report = detail::check_samples(model, out, path, options);
     const detail::PointwiseFailures failures = detail::pointwise_failures(report);
     const bool all_pass = !failures.any || detail::slow_to_pass_samples(model, path, options, failures, report, out);
     if (all_pass) {
       out.margin_rounds = margin_round;
+      detail::EnvelopeHint hint;
       for (int i = 0; i < K; ++i)
         out.max_x[sz(i)] = detail::feasible_x_interval(rows.at(i), rows.count[sz(i)], 0, rows.x_cap[sz(i)],
-                                                       rows.x_cap_label[sz(i)]).hi;
+                                                       rows.x_cap_label[sz(i)], &hint, true).hi;
       out.grid_bytes = rows.bytes() + stages.size() * sizeof(detail::PathStage) +
                        reach.size() * sizeof(detail::XInterval) + x0.size() * sizeof(double) +
                        out.s.size() * (5 * sizeof(double) + sizeof(ActiveConstraint));
@@ -939,13 +1149,26 @@ SampledMotion sample_time_optimal(const TimeOptimalResult& result, const Path& p
     throw Error("time-optimal motion: dt = " + detail::format_number(dt) + " s gives more than 10^8 samples over " +
                 detail::format_number(result.duration) + " s");
   SampledMotion m;
-  const std::size_t K = result.s.size();
-  const double T = result.duration;
-  const std::size_t count = static_cast<std::size_t>(std::floor(T / dt * (1 - 1e-12))) + 2;
+  const std::size_t count = static_cast<std::size_t>(std::floor(result.duration / dt * (1 - 1e-12))) + 2;
   m.t.reserve(count);
   m.q.reserve(count);
   m.qd.reserve(count);
   m.qdd.reserve(count);
+  for_each_time_optimal_sample(result, path, dt,
+                               [&m](double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd) {
+                                 m.t.push_back(t);
+                                 m.q.push_back(q);
+                                 m.qd.push_back(qd);
+                                 m.qdd.push_back(qdd);
+                               });
+  return m;
+}
+
+template <typename Path, typename F>
+void for_each_time_optimal_sample(const TimeOptimalResult& result, const Path& path, double dt, F&& f) {
+  if (!(dt > 0 && std::isfinite(dt))) throw Error("time-optimal motion: the sampling step dt must be finite and > 0");
+  const std::size_t K = result.s.size();
+  const double T = result.duration;
   std::size_t i = 0;
   for (std::size_t k = 0;; ++k) {
     double t = static_cast<double>(k) * dt;
@@ -961,13 +1184,11 @@ SampledMotion sample_time_optimal(const TimeOptimalResult& result, const Path& p
                                      result.s[i + 1]);
     const double sdot = last ? std::sqrt(result.x[K - 1]) : std::max(0.0, v0 + u * tau);
     const PathPoint p = path.evaluate(s);
-    m.t.push_back(t);
-    m.q.push_back(p.q);
-    m.qd.push_back(p.dq * sdot);
-    m.qdd.push_back(p.dq * u + p.ddq * (sdot * sdot));
+    const Vector3d qd = p.dq * sdot;
+    const Vector3d qdd = p.dq * u + p.ddq * (sdot * sdot);
+    f(t, p.q, qd, qdd);
     if (last) break;
   }
-  return m;
 }
 
 inline std::vector<ActiveInterval> active_intervals(const TimeOptimalResult& result) {

@@ -294,8 +294,12 @@ template <int N> class DriveCheckAccumulator {
   DriveCheckReport report() const;
 
  private:
+  /// The diagonal of M(q) where the inertia ratio is computed (pass 1), else zero.
+  Vector3d mass_diagonal(const Vector3d& q) const;
+  void add_checked(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd, const Vector3d& tau,
+                   const Vector3d& m_diagonal);
   void add_sample(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd, const Vector3d& tau,
-                  bool first);
+                  bool first, const Vector3d& m_diagonal);
   void finish_cycle();
   [[noreturn]] void fail(double t, const std::string& what) const;
 
@@ -569,7 +573,11 @@ void DriveCheckAccumulator<N>::add(double t, const Eigen::MatrixBase<Q>& q_arg, 
   const auto& q = detail::vector3_arg<double>(q_arg);
   const auto& qd = detail::vector3_arg<double>(qd_arg);
   const auto& qdd = detail::vector3_arg<double>(qdd_arg);
-  add(t, q, qd, qdd, inverse_dynamics(model_, q, qd, qdd, options_.friction));
+  // inverse_dynamics() with the mass matrix kept: its diagonal gives the inertia ratio without a second evaluation.
+  const detail::MassAndBias<double> r = detail::mass_and_bias(model_, q, qd, options_.friction);
+  const Vector3d tau = detail::mass_matrix_times<N>(r.mass, qdd) + r.bias;
+  add_checked(t, q, qd, qdd, tau,
+              pass_ == 1 && needs_mass_matrix_ ? Vector3d(r.mass.m11, r.mass.m22, r.mass.m33) : Vector3d::Zero());
 }
 
 template <int N>
@@ -580,33 +588,44 @@ void DriveCheckAccumulator<N>::add(double t, const Eigen::MatrixBase<Q>& q_arg, 
   const auto& qd = detail::vector3_arg<double>(qd_arg);
   const auto& qdd = detail::vector3_arg<double>(qdd_arg);
   const auto& tau = detail::vector3_arg<double>(tau_arg);
+  add_checked(t, q, qd, qdd, tau, mass_diagonal(q));
+}
+
+template <int N> Vector3d DriveCheckAccumulator<N>::mass_diagonal(const Vector3d& q) const {
+  if (pass_ != 1 || !needs_mass_matrix_) return Vector3d::Zero();
+  return mass_matrix(model_, q).diagonal();
+}
+
+template <int N>
+void DriveCheckAccumulator<N>::add_checked(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd,
+                                           const Vector3d& tau, const Vector3d& m_diagonal) {
   if (done_) throw Error("drive checks: add() after the last pass (next_pass() returned false)");
   if (!std::isfinite(t)) fail(t, "t is not finite");
   if (count_ > 0 && !(t > t_prev_))
     fail(t, "t is not after the previous sample's (" + detail::format_number(t_prev_) + " s)");
-  const char* names[4] = {"q", "qd", "qdd", "tau"};
-  const Vector3d* vectors[4] = {&q, &qd, &qdd, &tau};
-  for (int v = 0; v < 4; ++v)
-    for (int j = 0; j < 3; ++j)
-      if (!std::isfinite((*vectors[v])(j)))
-        fail(t, std::string(names[v]) + "[" + std::to_string(j) + "] is not finite (" +
-                    detail::format_number((*vectors[v])(j)) + ")");
-  add_sample(t, q, qd, qdd, tau, count_ == 0);
+  if (!(q.allFinite() && qd.allFinite() && qdd.allFinite() && tau.allFinite())) {
+    const char* names[4] = {"q", "qd", "qdd", "tau"};
+    const Vector3d* vectors[4] = {&q, &qd, &qdd, &tau};
+    for (int v = 0; v < 4; ++v)
+      for (int j = 0; j < 3; ++j)
+        if (!std::isfinite((*vectors[v])(j)))
+          fail(t, std::string(names[v]) + "[" + std::to_string(j) + "] is not finite (" +
+                      detail::format_number((*vectors[v])(j)) + ")");
+  }
+  add_sample(t, q, qd, qdd, tau, count_ == 0, m_diagonal);
   ++count_;
 }
 
 template <int N>
 void DriveCheckAccumulator<N>::add_sample(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd,
-                                          const Vector3d& tau, bool first) {
+                                          const Vector3d& tau, bool first, const Vector3d& m_diagonal) {
   const double h = first ? 0.0 : t - t_prev_;
-  Matrix3d M = Matrix3d::Zero();
-  if (pass_ == 1 && needs_mass_matrix_) M = mass_matrix(model_, q);
   // The rotor's inertia and the friction act on the motor side; only the rest passes through the gear.
   const Vector3d motor_side =
       model_.coefficients().rotor.cwiseProduct(qdd) + friction_torque(model_, qd, options_.friction);
   for (int j = 0; j < 3; ++j) {
     const detail::SingleDriveAccumulator::Overflow o = d_[static_cast<std::size_t>(j)].add(
-        t, h, first, pass_, q(j), qd(j), qdd(j), tau(j), motor_side(j), M(j, j));
+        t, h, first, pass_, q(j), qd(j), qdd(j), tau(j), motor_side(j), m_diagonal(j));
     if (o == detail::SingleDriveAccumulator::Overflow::motor_torque)
       fail(t, "the motor torque or power of drive " + std::to_string(j + 1) + " overflow (tau[" + std::to_string(j) +
                   "] = " + detail::format_number(tau(j)) + ")");
@@ -634,8 +653,9 @@ template <int N> bool DriveCheckAccumulator<N>::next_pass() {
     const Vector3d tau = inverse_dynamics(model_, q_last_, rest, rest, options_.friction);
     const Vector3d q = q_last_;
     // The jump from the last sample to rest is an interval of zero length; the rest then lasts the dwell.
-    add_sample(t_last, q, rest, rest, tau, false);
-    add_sample(t_last + options_.dwell, q, rest, rest, tau, false);
+    const Vector3d m_diagonal = mass_diagonal(q);
+    add_sample(t_last, q, rest, rest, tau, false, m_diagonal);
+    add_sample(t_last + options_.dwell, q, rest, rest, tau, false, m_diagonal);
   }
   const double duration = t_prev_ - t_first_;
   if (!(duration > 0)) throw Error("drive checks: the cycle has no duration (one sample and no dwell)");
