@@ -443,8 +443,8 @@ TEST_CASE("time-optimal: the samples handed one at a time are those sample_time_
     CHECK(same);
     CHECK(k == held.t.size());
     CHECK(held.t.back() == r.duration);
-    const auto count = [](double, const rpr::Vector3d&, const rpr::Vector3d&, const rpr::Vector3d&) {};
-    CHECK_THROWS_WITH(rpr::for_each_time_optimal_sample(r, path, 0.0, count),
+    const auto ignore = [](double, const rpr::Vector3d&, const rpr::Vector3d&, const rpr::Vector3d&) {};
+    CHECK_THROWS_WITH(rpr::for_each_time_optimal_sample(r, path, 0.0, ignore),
                       Catch::Matchers::Contains("dt must be finite"));
   });
 }

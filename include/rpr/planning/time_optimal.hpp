@@ -55,7 +55,6 @@
 #include <vector>
 
 #include "rpr/algorithm/friction.hpp"
-#include "rpr/algorithm/gravity.hpp"
 #include "rpr/algorithm/inverse_dynamics.hpp"
 #include "rpr/algorithm/mass_matrix.hpp"
 #include "rpr/core/errors.hpp"
@@ -232,9 +231,9 @@ struct PhaseRows {
   }
   void clear() { rows.clear(); }
   const PhaseRow* at(int i) const { return rows.data() + begin[static_cast<std::size_t>(i)]; }
-  /// Starts grid point i's rows (after those of i - 1); finish() counts them.
+  /// Starts grid point i's rows (after those of i - 1): add() appends to them, finish() counts them.
   void start(int i) { begin[static_cast<std::size_t>(i)] = rows.size(); }
-  void add(int, double a, double b, double r, const ActiveConstraint& label) {
+  void add(double a, double b, double r, const ActiveConstraint& label) {
     // Rows that cannot bind (0 <= r) are dropped; a row 0 <= r < 0 is kept: it makes the point infeasible.
     if (a == 0 && b == 0 && r >= 0) return;
     rows.push_back(PhaseRow{a, b, r, label});
@@ -250,31 +249,32 @@ struct PhaseRows {
 };
 
 /// a u + b x + c + v sqrt(x) <= U, with sqrt(x) bounded linearly about x0 so that the rows imply the bound.
-inline void add_upper_bound(PhaseRows& rows, int i, double a, double b, double c, double v, double U, double x0,
+inline void add_upper_bound(PhaseRows& rows, double a, double b, double c, double v, double U, double x0,
                             const ActiveConstraint& label) {
-  if (v != 0) rows.linearized = true;
+  if (v == 0) {  // no term in sdot: the row as it stands
+    rows.add(a, b, U - c, label);
+    return;
+  }
+  rows.linearized = true;
+  const double r0 = std::sqrt(x0);
   if (v > 0) {  // sqrt(x) <= sqrt(x0)/2 + x / (2 sqrt(x0)): the tangent
-    const double r0 = std::sqrt(x0);
-    rows.add(i, a, b + v / (2 * r0), U - c - v * r0 / 2, label);
-  } else if (v < 0) {  // sqrt(x) >= min(x / sqrt(x0), sqrt(x0))
-    const double r0 = std::sqrt(x0);
-    rows.add(i, a, b + v / r0, U - c, label);
-    rows.add(i, a, b, U - c - v * r0, label);
-  } else {
-    rows.add(i, a, b, U - c, label);
+    rows.add(a, b + v / (2 * r0), U - c - v * r0 / 2, label);
+  } else {  // sqrt(x) >= min(x / sqrt(x0), sqrt(x0))
+    rows.add(a, b + v / r0, U - c, label);
+    rows.add(a, b, U - c - v * r0, label);
   }
 }
 
 /// L <= a u + b x + c + v sqrt(x) <= U.
-inline void add_two_sided_bound(PhaseRows& rows, int i, double a, double b, double c, double v, double L, double U,
+inline void add_two_sided_bound(PhaseRows& rows, double a, double b, double c, double v, double L, double U,
                                 double x0, const ActiveConstraint& label) {
-  add_upper_bound(rows, i, a, b, c, v, U, x0, label);
-  add_upper_bound(rows, i, -a, -b, -c, -v, -L, x0, label);
+  add_upper_bound(rows, a, b, c, v, U, x0, label);
+  add_upper_bound(rows, -a, -b, -c, -v, -L, x0, label);
 }
 
 /// |w (rotor n^2 I qdd + F + h(tau_gear)) + e sdot| <= limit with the gear's input branches h (the file's
 /// description): the driving side by both branches where h is convex there, else by the driven-back one.
-inline void add_motor_bound(PhaseRows& rows, int i, const PathStage& st, int j, double eta, double extra_sdot,
+inline void add_motor_bound(PhaseRows& rows, const PathStage& st, int j, double eta, double extra_sdot,
                             double limit, double x0, bool at_rest, const ActiveConstraint& label) {
   const double dq = st.p.dq(j);
   const double drive = 1 / eta, back = eta;
@@ -305,16 +305,9 @@ inline void add_motor_bound(PhaseRows& rows, int i, const PathStage& st, int j, 
   }
   const double ru = st.rotor_u(j), rx = st.rotor_x(j), gu = st.gear_u(j), gx = st.gear_x(j), g0 = st.gear_0(j);
   const double v = st.viscous_sdot(j) + extra_sdot;
-  if (v == 0) {  // no term in sdot (add_upper_bound() without its linearisation)
-    for (int k = 0; k < n; ++k) {
-      const Side& e = sides[k];
-      rows.add(i, e.sign * (ru + e.k * gu), e.sign * (rx + e.k * gx), limit - e.sign * (e.coulomb + e.k * g0), label);
-    }
-    return;
-  }
   for (int k = 0; k < n; ++k) {
     const Side& e = sides[k];
-    add_upper_bound(rows, i, e.sign * (ru + e.k * gu), e.sign * (rx + e.k * gx), e.sign * (e.coulomb + e.k * g0),
+    add_upper_bound(rows, e.sign * (ru + e.k * gu), e.sign * (rx + e.k * gx), e.sign * (e.coulomb + e.k * g0),
                     e.sign * v, limit, x0, label);
   }
 }
@@ -348,7 +341,7 @@ void build_phase_rows(PhaseRows& rows, int i, const Model<double, N>& model, con
     const double n = d.gear_ratio, dq = st.p.dq(j), ddq = st.p.ddq(j);
     if (std::isfinite(lim.acceleration)) {
       const double A = lim.acceleration * f(DriveCheckKind::acceleration);
-      add_two_sided_bound(rows, i, dq, ddq, 0, 0, -A, A, x0, label(DriveCheckKind::acceleration));
+      add_two_sided_bound(rows, dq, ddq, 0, 0, -A, A, x0, label(DriveCheckKind::acceleration));
     }
     cap_speed(rows, i, dq, lim.velocity * f(DriveCheckKind::velocity), label(DriveCheckKind::velocity));
     if (d.motor.max_speed)
@@ -358,19 +351,19 @@ void build_phase_rows(PhaseRows& rows, int i, const Model<double, N>& model, con
                 label(DriveCheckKind::gearbox_input_speed));
     if (d.gearbox.peak_torque) {
       const double P = *d.gearbox.peak_torque * f(DriveCheckKind::gearbox_peak_torque);
-      add_two_sided_bound(rows, i, st.gear_u(j), st.gear_x(j), st.gear_0(j), 0, -P, P, x0,
+      add_two_sided_bound(rows, st.gear_u(j), st.gear_x(j), st.gear_0(j), 0, -P, P, x0,
                           label(DriveCheckKind::gearbox_peak_torque));
     }
     // |M_D| <= peak  <=>  |n M_D| = |rotor qdd + F + h(tau_gear)| <= peak |n|.
     if (d.motor.peak_torque)
-      add_motor_bound(rows, i, st, j, d.efficiency, 0.0, *d.motor.peak_torque * f(DriveCheckKind::peak_torque) *
+      add_motor_bound(rows, st, j, d.efficiency, 0.0, *d.motor.peak_torque * f(DriveCheckKind::peak_torque) *
                       std::abs(n), x0, at_rest, label(DriveCheckKind::peak_torque));
     // |R M_D / k_t + k_t n qd| <= U  <=>  |n M_D + (k_t^2 n^2 / R) q' sdot| <= U |n| k_t / R.
     if (d.motor.supply_voltage && d.motor.torque_constant && d.motor.resistance) {
       const double kt = *d.motor.torque_constant, R = *d.motor.resistance;
       const double U = *d.motor.supply_voltage * f(DriveCheckKind::voltage);
       if (R > 0)
-        add_motor_bound(rows, i, st, j, d.efficiency, kt * kt * n * n * dq / R, U * std::abs(n) * kt / R, x0,
+        add_motor_bound(rows, st, j, d.efficiency, kt * kt * n * n * dq / R, U * std::abs(n) * kt / R, x0,
                         at_rest, label(DriveCheckKind::voltage));
       else
         cap_speed(rows, i, kt * n * dq, U, label(DriveCheckKind::voltage));
@@ -710,19 +703,26 @@ std::vector<PathStage> path_stages(const Model<double, N>& model, const Path& pa
   return stages;
 }
 
-/// The rows of the step from s_i to s_{i+1} into \p out: grid point i's own at (u, x), and grid point i+1's at
-/// (u, x + 2 Delta u), so that both ends of the segment meet the constraints with the segment's u (the interpolation
-/// discretisation of the method). Returns their number.
-inline int step_rows(const PhaseRows& rows, int i, double two_delta, PhaseRow* out) {
+/// The rows of the step from s_i to s_{i+1}, each handed to f(a, b, r, label) (label: the row's own): grid point i's
+/// own at (u, x), and grid point i+1's at (u, x + 2 Delta u), so that both ends of the segment meet the constraints
+/// with the segment's u (the interpolation discretisation of the method).
+template <typename F> EIGEN_ALWAYS_INLINE void for_each_step_row(const PhaseRows& rows, int i, double two_delta, F&& f) {
   const int K = static_cast<int>(rows.count.size());
-  int n = 0;
   const PhaseRow* own = rows.at(i);
-  for (int k = 0; k < rows.count[static_cast<std::size_t>(i)]; ++k) out[n++] = own[k];
+  for (int k = 0; k < rows.count[static_cast<std::size_t>(i)]; ++k) f(own[k].a, own[k].b, own[k].r, own[k].label);
   if (i + 1 < K) {
     const PhaseRow* next = rows.at(i + 1);
     for (int k = 0; k < rows.count[static_cast<std::size_t>(i + 1)]; ++k)
-      out[n++] = PhaseRow{next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label};
+      f(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label);
   }
+}
+
+/// The step's rows (for_each_step_row()) into \p out; returns their number.
+inline int step_rows(const PhaseRows& rows, int i, double two_delta, PhaseRow* out) {
+  int n = 0;
+  for_each_step_row(rows, i, two_delta, [&](double a, double b, double r, const ActiveConstraint& label) {
+    out[n++] = PhaseRow{a, b, r, label};
+  });
   return n;
 }
 
@@ -746,13 +746,11 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
   PhaseEnvelope e;
   for (int i = K - 2; i >= 0; --i) {
     const double two_delta = 2 * (s[sz(i + 1)] - s[sz(i)]);
-    // The step's rows (step_rows()) straight into the envelope, and x + 2 Delta u in K_{i+1}: two rows more.
+    // The step's rows straight into the envelope (their labels stay in the rows), and x + 2 Delta u in K_{i+1}: two
+    // rows more.
     e.start(0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)]);
-    const PhaseRow* own = rows.at(i);
-    for (int k = 0; k < rows.count[sz(i)]; ++k) e.add(own[k].a, own[k].b, own[k].r, &own[k].label);
-    const PhaseRow* next = rows.at(i + 1);
-    for (int k = 0; k < rows.count[sz(i + 1)]; ++k)
-      e.add(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, &next[k].label);
+    for_each_step_row(rows, i, two_delta,
+                      [&e](double a, double b, double r, const ActiveConstraint& label) { e.add(a, b, r, &label); });
     e.add(two_delta, 1, reach[sz(i + 1)].hi, &reach[sz(i + 1)].hi_label);
     e.add(-two_delta, -1, -reach[sz(i + 1)].lo, &none);
     reach[sz(i)] = e.solve(&hint, false);
@@ -779,12 +777,10 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
   for (int i = 0; i + 1 < K; ++i) {
     const double two_delta = 2 * (s[sz(i + 1)] - s[sz(i)]);
     const double xi = out.x[sz(i)];
-    UInterval ui;  // the step's rows (step_rows()) at x_i
-    const PhaseRow* own = rows.at(i);
-    for (int k = 0; k < rows.count[sz(i)]; ++k) ui.add(own[k].a, own[k].b, own[k].r, own[k].label, xi);
-    const PhaseRow* next = rows.at(i + 1);
-    for (int k = 0; k < rows.count[sz(i + 1)]; ++k)
-      ui.add(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label, xi);
+    UInterval ui;  // the step's rows at x_i
+    for_each_step_row(rows, i, two_delta, [&](double a, double b, double r, const ActiveConstraint& label) {
+      ui.add(a, b, r, label, xi);
+    });
     const double u_reach_hi = (reach[sz(i + 1)].hi - xi) / two_delta;
     const double u_reach_lo = (reach[sz(i + 1)].lo - xi) / two_delta;
     if (u_reach_hi <= ui.hi) {
@@ -1111,8 +1107,9 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
       for (double x : out.x) x_max = std::max(x_max, x);
       for (int i = 0; i < K; ++i) x0[sz(i)] = std::max(out.x[sz(i)], 1e-9 * x_max + 1e-300);
     }
-    // Every sample checked. A small excess is taken back by slowing uniformly, a larger one (or one the slowing does
-    // not remove) tightens the failing limits for the next round.
+    // Every sample checked, after slowing by the grid's own estimate of the excess between its points. What is left,
+    // if small, is taken back by slowing uniformly; a larger excess (or one the slowing does not remove) tightens the
+    // failing limits for the next round.
     out.margin_scale = 1;
     const double estimate = detail::estimated_excess_between_grid_points(model, stages, out, out.limit_factor);
     if (estimate > 0 && estimate <= detail::kSlowingExcess) {

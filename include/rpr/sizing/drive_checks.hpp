@@ -294,7 +294,9 @@ template <int N> class DriveCheckAccumulator {
   DriveCheckReport report() const;
 
  private:
-  /// The diagonal of M(q) where the inertia ratio is computed (pass 1), else zero.
+  /// Whether this sample's inertia ratio is formed (pass 1, with a rotor inertia): it needs M's diagonal.
+  bool needs_mass_diagonal() const { return pass_ == 1 && needs_mass_matrix_; }
+  /// The diagonal of M(q) where needs_mass_diagonal(), else zero.
   Vector3d mass_diagonal(const Vector3d& q) const;
   void add_checked(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd, const Vector3d& tau,
                    const Vector3d& m_diagonal);
@@ -577,7 +579,7 @@ void DriveCheckAccumulator<N>::add(double t, const Eigen::MatrixBase<Q>& q_arg, 
   const detail::MassAndBias<double> r = detail::mass_and_bias(model_, q, qd, options_.friction);
   const Vector3d tau = detail::mass_matrix_times<N>(r.mass, qdd) + r.bias;
   add_checked(t, q, qd, qdd, tau,
-              pass_ == 1 && needs_mass_matrix_ ? Vector3d(r.mass.m11, r.mass.m22, r.mass.m33) : Vector3d::Zero());
+              needs_mass_diagonal() ? Vector3d(r.mass.m11, r.mass.m22, r.mass.m33) : Vector3d::Zero());
 }
 
 template <int N>
@@ -592,7 +594,7 @@ void DriveCheckAccumulator<N>::add(double t, const Eigen::MatrixBase<Q>& q_arg, 
 }
 
 template <int N> Vector3d DriveCheckAccumulator<N>::mass_diagonal(const Vector3d& q) const {
-  if (pass_ != 1 || !needs_mass_matrix_) return Vector3d::Zero();
+  if (!needs_mass_diagonal()) return Vector3d::Zero();
   return mass_matrix(model_, q).diagonal();
 }
 
