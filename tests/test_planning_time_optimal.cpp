@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -242,6 +243,66 @@ TEST_CASE("time-optimal: every sample of a path of every scheme meets every limi
       REQUIRE(!parts.empty());
       CHECK(parts.front().s_begin == 0);
       CHECK(parts.back().s_end == 1);
+    });
+  }
+}
+
+TEST_CASE("time-optimal: each step's set from the last step's end is the envelope's and every pair's",
+          "[planning][time_optimal]") {
+  // The backward pass on the rows of a path of every scheme (weak motors: torque-limited stretches between
+  // speed-capped ones), each step's set found three ways: from the hint (one pass over the rows), by the envelope's
+  // Newton steps without it, and from every pair of a lower and an upper bound on u.
+  for (int scheme = 1; scheme <= rpr::kSchemeCount; ++scheme) {
+    CAPTURE(scheme);
+    rpr::Parametersd p = rpr::example_parameters(scheme);
+    for (auto& d : p.drives) {
+      rpr::MotorRating m = d.motor;
+      m.rated_torque.reset();
+      if (m.peak_torque) m.peak_torque = *m.peak_torque * 0.15;
+      d = d.with_efficiency(0.8).with_coulomb(d.coulomb + 0.02).with_motor(m).with_gearbox(rpr::GearboxRating());
+    }
+    const rpr::CubicSplinePath path(example_waypoints());
+    rpr::with_model(scheme, p, [&](const auto& model) {
+      using namespace rpr::detail;
+      const int K = 300;
+      std::vector<double> s(K);
+      for (int i = 0; i < K; ++i) s[i] = static_cast<double>(i) / (K - 1);
+      const std::vector<PathStage> stages = path_stages(model, path, s);
+      std::array<std::array<double, 12>, 3> factor;
+      for (auto& f : factor) f.fill(1.0);
+      PhaseRows rows(K);
+      for (int i = 0; i < K; ++i) build_phase_rows(rows, i, model, stages[i], 1.0, i == 0 || i == K - 1, factor);
+      XInterval next = feasible_x_interval(point_rows(rows, K - 1), 0, 0, rpr::ActiveConstraint{});
+      EnvelopeHint hint, curve_hint;
+      int at_crossing = 0, at_cap = 0;
+      for (int i = K - 2; i >= 0; --i) {
+        CAPTURE(i);
+        StepRows step = step_rows(rows, i, 2 * (s[i + 1] - s[i]));
+        step.add_extra(step.two_delta, 1, next.hi, next.hi_label);
+        step.add_extra(-step.two_delta, -1, -next.lo, rpr::ActiveConstraint{});
+        const double cap = rows.x_cap[i];
+        XInterval from_hint{0, cap, rows.x_cap_label[i]};
+        if (hinted_upper_end(step, hint, from_hint)) ++(from_hint.hi < cap ? at_crossing : at_cap);
+        const XInterval hinted = feasible_x_interval(step, 0, cap, rows.x_cap_label[i], &hint);
+        const XInterval newton = feasible_x_interval(step, 0, cap, rows.x_cap_label[i]);
+        PhaseRow all[2 * PhaseRows::kMax + 2];
+        const XInterval pairs = feasible_x_interval_by_pairs(all, step.copy_to(all), 0, cap, rows.x_cap_label[i]);
+        REQUIRE_FALSE(hinted.empty());
+        CHECK(hinted.hi == Approx(newton.hi).epsilon(1e-12));
+        CHECK(hinted.hi == Approx(pairs.hi).epsilon(1e-9));
+        CHECK(hinted.lo == Approx(newton.lo).margin(1e-12));
+        CHECK(hinted.lo == Approx(pairs.lo).margin(1e-9));
+        CHECK(hinted.hi_label == newton.hi_label);
+        // The maximum-velocity curve at s_i: grid point i's rows alone, its upper end only.
+        const StepRows own = point_rows(rows, i);
+        CHECK(feasible_x_interval(own, 0, cap, rows.x_cap_label[i], &curve_hint, true).hi ==
+              Approx(feasible_x_interval(own, 0, cap, rows.x_cap_label[i]).hi).epsilon(1e-12));
+        next = hinted;
+      }
+      // Both of the hint's ends were taken, and most steps took one.
+      CHECK(at_crossing > 0);
+      CHECK(at_cap > 0);
+      CHECK(at_crossing + at_cap > K / 2);
     });
   }
 }

@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "test_support.hpp"
@@ -372,6 +374,74 @@ TEST_CASE("sizing: the accumulator - passes, constant state, equal to check_driv
   CHECK_THROWS_AS(rpr::DriveCheckAccumulator<1>(model, negative), rpr::ParameterError);
   negative.dwell = nan;
   CHECK_THROWS_WITH(rpr::DriveCheckAccumulator<1>(model, negative), Catch::StartsWith("dwell: "));
+}
+
+TEST_CASE("sizing: the checks of single instants alone - the same figures and checks as the whole cycle's, nothing "
+          "of the cycle",
+          "[sizing]") {
+  // The example arm's drives have thermal ratings, rated motor and gearbox torques and peak ratings.
+  const rpr::Model1d model(rpr::example_parameters(1));
+  std::vector<rpr::MotionSample> samples;
+  for (int k = 0; k <= 300; ++k) {
+    const double t = 0.004 * k, s = t / 1.2;
+    const double f = s * s * s * (10 - 15 * s + 6 * s * s), fd = 30 * s * s * (1 - s) * (1 - s) / 1.2,
+                 fdd = 60 * s * (1 - s) * (1 - 2 * s) / 1.44;
+    const rpr::Vector3d a(-0.4, 0.3, 0.2), b(1.1, 0.7, -0.9);
+    samples.push_back({t, a + (b - a) * f, (b - a) * fd, (b - a) * fdd});
+  }
+  rpr::DriveCheckOptions whole;
+  whole.dwell = 0.5;
+  rpr::DriveCheckOptions instants = whole;
+  instants.cycle_figures = false;
+  const rpr::DriveCheckReport full = rpr::check_drives(model, samples, whole);
+  rpr::DriveCheckAccumulator<1> acc(model, instants);
+  for (const auto& s : samples) acc.add(s.t, s.q, s.qd, s.qdd);
+  CHECK_FALSE(acc.next_pass());  // no winding temperature: one pass
+  const rpr::DriveCheckReport pointwise = acc.report();
+  const auto of_cycle = [](const std::string& name) {
+    return name == "rms_torque" || name == "regenerated_energy" || name == "mean_cubic_gear_torque" ||
+           name == "rms_current" || name == "copper_loss_energy" || name == "peak_winding_temperature" ||
+           name == "start_winding_temperature";
+  };
+  const auto figures = [](const rpr::DriveFigures& f) {
+    std::vector<std::pair<std::string, std::optional<double>>> out;
+    rpr::for_each_figure(f, [&out](const char* name, const auto& value) {
+      out.emplace_back(name, std::optional<double>(value));
+    });
+    return out;
+  };
+  std::size_t cycle_checks = 0;
+  for (int j = 0; j < 3; ++j) {
+    CAPTURE(j);
+    const auto a = figures(full.drives[j].figures), b = figures(pointwise.drives[j].figures);
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CAPTURE(a[i].first);
+      if (of_cycle(a[i].first))
+        CHECK((!b[i].second || *b[i].second == 0));
+      else
+        CHECK(a[i].second == b[i].second);
+    }
+    // Every check of an instant, the same; none of the cycle's.
+    std::vector<rpr::DriveCheck> expected;
+    for (const rpr::DriveCheck& c : full.drives[j].checks) {
+      const bool cycle = c.kind == rpr::DriveCheckKind::rms_torque ||
+                         c.kind == rpr::DriveCheckKind::winding_temperature ||
+                         c.kind == rpr::DriveCheckKind::gearbox_rated_torque;
+      if (cycle)
+        ++cycle_checks;
+      else
+        expected.push_back(c);
+    }
+    REQUIRE(pointwise.drives[j].checks.size() == expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      CHECK(pointwise.drives[j].checks[i].kind == expected[i].kind);
+      CHECK(pointwise.drives[j].checks[i].value == expected[i].value);
+      CHECK(pointwise.drives[j].checks[i].time == expected[i].time);
+    }
+  }
+  CHECK(cycle_checks >= 3);  // the example drives state them: the comparison left some out
+  CHECK(pointwise.duration == full.duration);
 }
 
 TEST_CASE("sizing: the static holding check - exact for the slide, the grid and refinement against a dense scan",

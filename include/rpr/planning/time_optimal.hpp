@@ -222,11 +222,14 @@ struct PhaseRows {
   std::vector<int> count;
   std::vector<double> x_cap;
   std::vector<ActiveConstraint> x_cap_label;
+  /// Whether every row of the grid point has r >= 0 (then x = 0 with u = 0 meets them all).
+  std::vector<char> r_nonnegative;
   /// Whether a row has a square-root term, and so depends on the linearisation point.
   bool linearized = false;
   explicit PhaseRows(int k)
       : begin(static_cast<std::size_t>(k), 0), count(static_cast<std::size_t>(k), 0),
-        x_cap(static_cast<std::size_t>(k)), x_cap_label(static_cast<std::size_t>(k)) {
+        x_cap(static_cast<std::size_t>(k)), x_cap_label(static_cast<std::size_t>(k)),
+        r_nonnegative(static_cast<std::size_t>(k), 1) {
     rows.reserve(static_cast<std::size_t>(k) * 16);
   }
   void clear() { rows.clear(); }
@@ -239,12 +242,16 @@ struct PhaseRows {
     rows.push_back(PhaseRow{a, b, r, label});
   }
   void finish(int i) {
-    count[static_cast<std::size_t>(i)] = static_cast<int>(rows.size() - begin[static_cast<std::size_t>(i)]);
+    const std::size_t first = begin[static_cast<std::size_t>(i)];
+    count[static_cast<std::size_t>(i)] = static_cast<int>(rows.size() - first);
+    bool nonnegative = true;
+    for (std::size_t k = first; k < rows.size(); ++k) nonnegative = nonnegative && rows[k].r >= 0;
+    r_nonnegative[static_cast<std::size_t>(i)] = nonnegative;
   }
   /// The memory held [bytes].
   std::size_t bytes() const {
     return rows.capacity() * sizeof(PhaseRow) +
-           begin.size() * (sizeof(std::size_t) + sizeof(int) + sizeof(double) + sizeof(ActiveConstraint));
+           begin.size() * (sizeof(std::size_t) + sizeof(int) + sizeof(double) + sizeof(ActiveConstraint) + sizeof(char));
   }
 };
 
@@ -414,19 +421,97 @@ inline XInterval feasible_x_interval_by_pairs(const PhaseRow* rows, int count, d
   return out;
 }
 
-/// The pair of lines (their places among the lower and the upper lines) that set the upper end of the last interval:
-/// at the next grid point, whose rows come in the same order, the same pair most often sets it again.
+/// The rows of one step of the backward pass as one sequence, each with an id that names the same constraint at every
+/// step: grid point i's own rows (ids from 0), grid point i+1's at (u, x + 2 Delta u) (ids from kNext: the
+/// interpolation discretisation of the method, so that both ends of the segment meet the constraints with the
+/// segment's u) and up to two more (ids from kExtra: the bounds of K_{i+1}). A grid point's own rows alone are those
+/// of the maximum-velocity curve.
+struct StepRows {
+  static constexpr int kNext = PhaseRows::kMax, kExtra = 2 * PhaseRows::kMax;
+  const PhaseRow* own = nullptr;
+  int n_own = 0;
+  const PhaseRow* next = nullptr;
+  int n_next = 0;
+  double two_delta = 0;
+  bool r_nonnegative = true;  ///< every r >= 0
+  PhaseRow extra[2];
+  int n_extra = 0;
+
+  /// Each row handed to f(a, b, r, label, id).
+  template <typename F> EIGEN_ALWAYS_INLINE void for_each(F&& f) const {
+    for (int k = 0; k < n_own; ++k) f(own[k].a, own[k].b, own[k].r, own[k].label, k);
+    for (int k = 0; k < n_next; ++k)
+      f(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label, kNext + k);
+    for (int k = 0; k < n_extra; ++k) f(extra[k].a, extra[k].b, extra[k].r, extra[k].label, kExtra + k);
+  }
+  /// The row a u + b x <= r added to the step.
+  void add_extra(double a, double b, double r, const ActiveConstraint& label) {
+    r_nonnegative = r_nonnegative && r >= 0;
+    extra[n_extra++] = PhaseRow{a, b, r, label};
+  }
+  /// Row \p id into \p out; false where this step has none.
+  bool row(int id, PhaseRow& out) const {
+    if (id < 0) return false;
+    if (id < kNext) {
+      if (id >= n_own) return false;
+      out = own[id];
+    } else if (id < kExtra) {
+      if (id - kNext >= n_next) return false;
+      out = next[id - kNext];
+      out.a += two_delta * out.b;
+    } else {
+      if (id - kExtra >= n_extra) return false;
+      out = extra[id - kExtra];
+    }
+    return true;
+  }
+  /// The rows one after the other into \p out (room for 2 kMax + 2); returns their number.
+  int copy_to(PhaseRow* out) const {
+    int n = 0;
+    for_each([&](double a, double b, double r, const ActiveConstraint& label, int) {
+      out[n++] = PhaseRow{a, b, r, label};
+    });
+    return n;
+  }
+};
+
+/// Grid point i's own rows.
+inline StepRows point_rows(const PhaseRows& rows, int i) {
+  StepRows out;
+  out.own = rows.at(i);
+  out.n_own = rows.count[static_cast<std::size_t>(i)];
+  out.r_nonnegative = rows.r_nonnegative[static_cast<std::size_t>(i)];
+  return out;
+}
+
+/// The rows of the step from s_i to s_{i+1} (StepRows), Delta = s_{i+1} - s_i; at the last grid point its own alone.
+inline StepRows step_rows(const PhaseRows& rows, int i, double two_delta) {
+  StepRows out = point_rows(rows, i);
+  if (i + 1 < static_cast<int>(rows.count.size())) {
+    out.next = rows.at(i + 1);
+    out.n_next = rows.count[static_cast<std::size_t>(i + 1)];
+    out.two_delta = two_delta;
+    out.r_nonnegative = out.r_nonnegative && rows.r_nonnegative[static_cast<std::size_t>(i + 1)];
+  }
+  return out;
+}
+
+/// What the last interval's upper end was, for the next grid point, whose rows most often come in the same order and
+/// end the same way: the pair of rows (their ids) whose crossing was the end, and a u that met every row at the cap
+/// where the cap was the end.
 struct EnvelopeHint {
   int lower = -1, upper = -1;
+  double u_at_cap = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The rows of one grid point with a != 0 as lines u >= alpha - beta x (lower, the braking rows, a < 0) and
 /// u <= alpha - beta x (upper, a > 0): the largest lower bound L(x) is convex, the least upper bound U(x) concave, and
-/// g = L - U convex and piecewise linear (feasible_x_interval_by_newton()).
+/// g = L - U convex and piecewise linear (feasible_x_interval()).
 struct PhaseEnvelope {
   struct Line {
     double alpha, beta;
     const ActiveConstraint* label;
+    int id;  ///< the row's id in its StepRows
   };
   Line lower[2 * PhaseRows::kMax + 2], upper[2 * PhaseRows::kMax + 2];
   double value_lower[2 * PhaseRows::kMax + 2], value_upper[2 * PhaseRows::kMax + 2];  ///< the lines at the last x
@@ -434,21 +519,26 @@ struct PhaseEnvelope {
   int il = 0, ip = 0;  ///< the pieces active at the last pick()
   double lower_max = 0, upper_min = 0;  ///< L and U at the last value()
   XInterval bounds;    ///< [lo, hi] and what the rows with a = 0 leave of it
+  double lower_at_zero = 0, upper_at_zero = 0;  ///< L(0) and U(0), taken as the lines come
 
   /// Starts a set of rows on x in [lo, hi], hi named by \p hi_label.
   void start(double lo, double hi, const ActiveConstraint& hi_label) {
     n_lower = n_upper = 0;
     bounds = XInterval{lo, hi, hi_label};
+    lower_at_zero = -std::numeric_limits<double>::infinity();
+    upper_at_zero = std::numeric_limits<double>::infinity();
   }
 
-  /// The row a u + b x <= r (\p label must outlive the envelope's use).
-  void add(double a, double b, double r, const ActiveConstraint* label) {
+  /// The row a u + b x <= r of id \p id (\p label must outlive the envelope's use).
+  void add(double a, double b, double r, const ActiveConstraint* label, int id) {
     if (a > 0) {
       const double inv_a = 1 / a;
-      upper[n_upper++] = Line{r * inv_a, b * inv_a, label};
+      upper[n_upper++] = Line{r * inv_a, b * inv_a, label, id};
+      upper_at_zero = std::min(upper_at_zero, r * inv_a);
     } else if (a < 0) {
       const double inv_a = 1 / a;
-      lower[n_lower++] = Line{r * inv_a, b * inv_a, label};
+      lower[n_lower++] = Line{r * inv_a, b * inv_a, label, id};
+      lower_at_zero = std::max(lower_at_zero, r * inv_a);
     } else if (b > 0) {
       if (r / b < bounds.hi) {
         bounds.hi = r / b;
@@ -461,7 +551,7 @@ struct PhaseEnvelope {
     }
   }
 
-  /// The x for which some u meets every row added (feasible_x_interval_by_newton()).
+  /// The x for which some u meets every row added (feasible_x_interval()); \p hint is set to the end found.
   XInterval solve(EnvelopeHint* hint, bool upper_end_only);
 
   /// g(x) = L(x) - U(x); tol: rounding of the bounds. The lines' values at x are kept for pick().
@@ -497,32 +587,8 @@ struct PhaseEnvelope {
         ip = k;
   }
 
-  /// g(x) with the active pieces (value() and pick()).
-  double g(double x, double& tol, bool leftwards) {
-    const double v = value(x, tol);
-    pick(leftwards);
-    return v;
-  }
-
   /// The slope of g on the active pieces.
   double slope() const { return upper[ip].beta - lower[il].beta; }
-
-  /// Where lower line l and upper line p cross (NaN where g does not rise along them).
-  double root(int l, int p) const {
-    const double rise = upper[p].beta - lower[l].beta;
-    return rise > 0 ? (upper[p].alpha - lower[l].alpha) / rise : std::numeric_limits<double>::quiet_NaN();
-  }
-
-  /// Whether the crossing of lower line l and upper line p, inside [lo, hi), is the upper end of {g <= 0}: g vanishes
-  /// there to its rounding and its slope to the right (the pieces taken leftwards) is positive; g convex, it stays
-  /// positive beyond.
-  bool try_root_as_upper_end(int l, int p, double lo, double hi) {
-    const double x = root(l, p);
-    if (!(x >= lo && x < hi)) return false;
-    double tol = 0;
-    const double v = g(x, tol, true);
-    return std::abs(v) <= tol && slope() > 0;
-  }
 
   /// Where the search for the upper end starts when x is unbounded above: the root of the pieces active at +infinity
   /// (past the end, not below \p lo), or NaN when g <= 0 for every large x (no upper end).
@@ -566,23 +632,6 @@ struct PhaseEnvelope {
   }
 };
 
-/// The x in [lo, hi] for which some u meets every row. Each row with a != 0 bounds u by r/a - (b/a) x; g = L - U
-/// (PhaseEnvelope) is convex and piecewise linear, so {g <= 0} is an interval. Its ends are found exactly by Newton
-/// steps on g from outside (a few steps of O(rows) each). Rows with a = 0 bound x directly. The end x_max is named by
-/// the braking row (the lower bound on u) active there.
-///
-/// With a \p hint, the root of the hinted pair is tried first: where g vanishes there (to its rounding) and rises to
-/// the right, it is the upper end, g being convex; one evaluation of g instead of the Newton steps. The hint is then
-/// set to the pair found. With \p upper_end_only the lower end is left at \p lo (for the maximum-velocity curve).
-inline XInterval feasible_x_interval_by_newton(const PhaseRow* rows, int count, double lo, double hi,
-                                               const ActiveConstraint& hi_label, EnvelopeHint* hint = nullptr,
-                                               bool upper_end_only = false) {
-  PhaseEnvelope e;
-  e.start(lo, hi, hi_label);
-  for (int k = 0; k < count; ++k) e.add(rows[k].a, rows[k].b, rows[k].r, &rows[k].label);
-  return e.solve(hint, upper_end_only);
-}
-
 inline XInterval PhaseEnvelope::solve(EnvelopeHint* hint, bool upper_end_only) {
   XInterval out = bounds;
   if (out.empty() || n_lower == 0 || n_upper == 0) return out;
@@ -590,44 +639,96 @@ inline XInterval PhaseEnvelope::solve(EnvelopeHint* hint, bool upper_end_only) {
     out.lo = std::numeric_limits<double>::infinity();
     return out;
   };
-  const auto end_at = [&](double x) {  // after value() at x: the pieces there name the end
-    pick(true);
-    out.hi = x;
-    const bool braking_named = lower[il].label->any() || !upper[ip].label->any();
-    out.hi_label = braking_named ? *lower[il].label : *upper[ip].label;
-    if (hint) *hint = EnvelopeHint{il, ip};
-  };
-  if (hint && hint->lower >= 0 && hint->lower < n_lower && hint->upper >= 0 && hint->upper < n_upper &&
-      try_root_as_upper_end(hint->lower, hint->upper, out.lo, out.hi)) {
-    end_at(root(hint->lower, hint->upper));
-  } else {
-    // The upper end: from hi (or, unbounded, from where the pieces active at +infinity cross) leftwards.
-    double x = out.hi;
-    if (!std::isfinite(x) && !start_at_infinity(out.lo, x)) return empty();
-    if (!std::isnan(x)) {
-      if (!newton_to_end(x, out.lo, true)) return empty();
-      if (x < out.hi) end_at(x);
+  // The upper end: from hi (or, unbounded, from where the pieces active at +infinity cross) leftwards.
+  double x = out.hi;
+  if (!std::isfinite(x) && !start_at_infinity(out.lo, x)) return empty();
+  if (!std::isnan(x)) {
+    if (!newton_to_end(x, out.lo, true)) return empty();
+    if (x < out.hi) {
+      pick(true);
+      out.hi = x;
+      const bool braking_named = lower[il].label->any() || !upper[ip].label->any();
+      out.hi_label = braking_named ? *lower[il].label : *upper[ip].label;
+      if (hint) {
+        hint->lower = lower[il].id;
+        hint->upper = upper[ip].id;
+      }
+    } else if (hint) {  // hi itself, from the first value(): a u between L(hi) and U(hi) meets every row there
+      hint->u_at_cap = !std::isfinite(lower_max) ? upper_min
+                       : !std::isfinite(upper_min) ? lower_max
+                                                   : (lower_max + upper_min) / 2;
     }
   }
-  // The lower end: from lo rightwards.
+  // The lower end: from lo rightwards; at lo = 0 the first step's g is known from the lines' values there.
   if (upper_end_only) return out;
-  double x = out.lo;
+  if (out.lo == 0 &&
+      lower_at_zero - upper_at_zero <= 1e-13 * (1 + std::abs(lower_at_zero) + std::abs(upper_at_zero)))
+    return out;
+  x = out.lo;
   if (!newton_to_end(x, out.hi, false)) return empty();
   out.lo = x;
   return out;
 }
 
-/// The x in [lo, hi] for which some u meets every row: by Newton steps, and where they find none, by every pair
-/// (rounding in a sliver of a set must not make it empty). \p hint and \p upper_end_only as
-/// feasible_x_interval_by_newton().
-inline XInterval feasible_x_interval(const PhaseRow* rows, int count, double lo, double hi,
-                                     const ActiveConstraint& hi_label, EnvelopeHint* hint = nullptr,
-                                     bool upper_end_only = false) {
-  const XInterval fast = feasible_x_interval_by_newton(rows, count, lo, hi, hi_label, hint, upper_end_only);
-  return fast.empty() ? feasible_x_interval_by_pairs(rows, count, lo, hi, hi_label) : fast;
+/// Whether (x, u) meets every row to u's rounding (half of the rounding PhaseEnvelope allows g, so that g(x) is within
+/// it).
+inline bool meets_every_row(const StepRows& rows, double x, double u) {
+  const double tau = 0.5e-13 * (1 + 2 * std::abs(u));
+  bool meets = true;
+  rows.for_each([&](double a, double b, double r, const ActiveConstraint&, int) {
+    meets = meets & (a * u + b * x - r <= tau * std::abs(a));  // a NaN fails
+  });
+  return meets;
 }
 
-/// The interval [u_lo, u_hi] the rows leave at x, and the row setting u_hi.
+/// The upper end of the step's set from the hint, without the envelope. g is convex, so the crossing of the hinted
+/// pair (lower row l, upper row p) is the end where it lies in [lo, hi), g rises along the pair to the right and some
+/// u there (the pair's) meets every row; and hi is the end where the hint's u meets every row there.
+/// \return whether one of the two is the end (then \p out's hi and hi_label are set).
+inline bool hinted_upper_end(const StepRows& rows, const EnvelopeHint& hint, XInterval& out) {
+  PhaseRow l, p;
+  if (rows.row(hint.lower, l) && rows.row(hint.upper, p) && l.a < 0 && p.a > 0) {
+    // The lines as PhaseEnvelope forms them: the crossing is the one its Newton steps land on.
+    const double inv_l = 1 / l.a, inv_p = 1 / p.a;
+    const double alpha_l = l.r * inv_l, beta_l = l.b * inv_l, alpha_p = p.r * inv_p, beta_p = p.b * inv_p;
+    const double rise = beta_p - beta_l;
+    const double x = rise > 0 ? (alpha_p - alpha_l) / rise : std::numeric_limits<double>::quiet_NaN();
+    if (x >= out.lo && x < out.hi && meets_every_row(rows, x, alpha_p - beta_p * x)) {
+      out.hi = x;
+      const bool braking_named = l.label.any() || !p.label.any();
+      out.hi_label = braking_named ? l.label : p.label;
+      return true;
+    }
+  }
+  return std::isfinite(out.hi) && std::isfinite(hint.u_at_cap) && meets_every_row(rows, out.hi, hint.u_at_cap);
+}
+
+/// The x in [lo, hi] for which some u meets every row. Each row with a != 0 bounds u by r/a - (b/a) x; g = L - U
+/// (PhaseEnvelope) is convex and piecewise linear, so {g <= 0} is an interval. Its ends are found exactly by Newton
+/// steps on g from outside (a few steps of O(rows) each); where they find none, every pair decides (rounding in a
+/// sliver of a set must not make it empty). Rows with a = 0 bound x directly. The end x_max is named by the braking
+/// row (the lower bound on u) active there.
+///
+/// With a \p hint, the end the last grid point had is tried first, on the rows themselves (hinted_upper_end()): one
+/// pass over them instead of the envelope and its Newton steps; the lower end is then 0 where x = 0 with u = 0 meets
+/// every row (every r >= 0). The hint is then set to the end found. With \p upper_end_only the lower end is left at \p lo (for the
+/// maximum-velocity curve).
+inline XInterval feasible_x_interval(const StepRows& rows, double lo, double hi, const ActiveConstraint& hi_label,
+                                     EnvelopeHint* hint = nullptr, bool upper_end_only = false) {
+  if (hint) {
+    XInterval fast{lo, hi, hi_label};
+    if (hinted_upper_end(rows, *hint, fast) && (upper_end_only || (lo == 0 && rows.r_nonnegative))) return fast;
+  }
+  PhaseEnvelope e;
+  e.start(lo, hi, hi_label);
+  rows.for_each([&e](double a, double b, double r, const ActiveConstraint& label, int id) { e.add(a, b, r, &label, id); });
+  const XInterval slow = e.solve(hint, upper_end_only);
+  if (!slow.empty()) return slow;
+  PhaseRow all[2 * PhaseRows::kMax + 2];
+  return feasible_x_interval_by_pairs(all, rows.copy_to(all), lo, hi, hi_label);
+}
+
+/// The interval [u_lo, u_hi] the rows leave at x, and the rows setting its ends.
 struct UInterval {
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   ActiveConstraint lo_label, hi_label;
@@ -703,67 +804,32 @@ std::vector<PathStage> path_stages(const Model<double, N>& model, const Path& pa
   return stages;
 }
 
-/// The rows of the step from s_i to s_{i+1}, each handed to f(a, b, r, label) (label: the row's own): grid point i's
-/// own at (u, x), and grid point i+1's at (u, x + 2 Delta u), so that both ends of the segment meet the constraints
-/// with the segment's u (the interpolation discretisation of the method).
-template <typename F> EIGEN_ALWAYS_INLINE void for_each_step_row(const PhaseRows& rows, int i, double two_delta, F&& f) {
-  const int K = static_cast<int>(rows.count.size());
-  const PhaseRow* own = rows.at(i);
-  for (int k = 0; k < rows.count[static_cast<std::size_t>(i)]; ++k) f(own[k].a, own[k].b, own[k].r, own[k].label);
-  if (i + 1 < K) {
-    const PhaseRow* next = rows.at(i + 1);
-    for (int k = 0; k < rows.count[static_cast<std::size_t>(i + 1)]; ++k)
-      f(next[k].a + two_delta * next[k].b, next[k].b, next[k].r, next[k].label);
-  }
-}
-
-/// The step's rows (for_each_step_row()) into \p out; returns their number.
-inline int step_rows(const PhaseRows& rows, int i, double two_delta, PhaseRow* out) {
-  int n = 0;
-  for_each_step_row(rows, i, two_delta, [&](double a, double b, double r, const ActiveConstraint& label) {
-    out[n++] = PhaseRow{a, b, r, label};
-  });
-  return n;
-}
-
 /// One backward and forward pass on the current rows; fills x, u, active, t.
 inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& s, double x_start, double x_end,
-                              std::vector<XInterval>& reach, std::vector<PhaseRow>& scratch, TimeOptimalResult& out) {
+                              std::vector<XInterval>& reach, TimeOptimalResult& out) {
   const int K = static_cast<int>(s.size());
   const auto sz = [](int i) { return static_cast<std::size_t>(i); };
-  PhaseRow* r = scratch.data();
   // Backward: the controllable sets.
   EnvelopeHint hint;
   {
     const int i = K - 1;
-    const int n = step_rows(rows, i, 0, r);
-    reach[sz(i)] = feasible_x_interval(r, n, x_end, x_end, ActiveConstraint{});
+    reach[sz(i)] = feasible_x_interval(point_rows(rows, i), x_end, x_end, ActiveConstraint{});
     if (reach[sz(i)].empty() || rows.x_cap[sz(i)] < x_end)
       throw Error("time-optimal motion: the end speed cannot be met at s = 1 (the constraints there admit no motion "
                   "at that path speed)");
   }
-  const ActiveConstraint none{};
-  PhaseEnvelope e;
   for (int i = K - 2; i >= 0; --i) {
     const double two_delta = 2 * (s[sz(i + 1)] - s[sz(i)]);
-    // The step's rows straight into the envelope (their labels stay in the rows), and x + 2 Delta u in K_{i+1}: two
-    // rows more.
-    e.start(0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)]);
-    for_each_step_row(rows, i, two_delta,
-                      [&e](double a, double b, double r, const ActiveConstraint& label) { e.add(a, b, r, &label); });
-    e.add(two_delta, 1, reach[sz(i + 1)].hi, &reach[sz(i + 1)].hi_label);
-    e.add(-two_delta, -1, -reach[sz(i + 1)].lo, &none);
-    reach[sz(i)] = e.solve(&hint, false);
-    if (!reach[sz(i)].empty()) continue;
-    // Rounding in a sliver of a set must not make it empty: every pair decides.
-    const int n = step_rows(rows, i, two_delta, r);
-    r[n] = PhaseRow{two_delta, 1, reach[sz(i + 1)].hi, reach[sz(i + 1)].hi_label};
-    r[n + 1] = PhaseRow{-two_delta, -1, -reach[sz(i + 1)].lo, ActiveConstraint{}};
-    reach[sz(i)] = feasible_x_interval_by_pairs(r, n + 2, 0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)]);
+    // The step's rows, and x + 2 Delta u in K_{i+1}: two rows more.
+    StepRows step = step_rows(rows, i, two_delta);
+    step.add_extra(two_delta, 1, reach[sz(i + 1)].hi, reach[sz(i + 1)].hi_label);
+    step.add_extra(-two_delta, -1, -reach[sz(i + 1)].lo, ActiveConstraint{});
+    reach[sz(i)] = feasible_x_interval(step, 0, rows.x_cap[sz(i)], rows.x_cap_label[sz(i)], &hint);
     if (reach[sz(i)].empty()) {
       std::string what;
-      for (int k = 0; k < n; ++k)
-        if (r[k].a == 0 && r[k].b == 0 && r[k].r < 0) what = " (" + r[k].label.name() + " cannot be met at any speed)";
+      step.for_each([&what](double a, double b, double r, const ActiveConstraint& label, int) {
+        if (a == 0 && b == 0 && r < 0) what = " (" + label.name() + " cannot be met at any speed)";
+      });
       throw Error("time-optimal motion: no motion along the path meets the constraints from " + s_text(s[sz(i)]) +
                   " on" + what);
     }
@@ -774,11 +840,12 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
   // Forward: the greedy pass.
   out.x[0] = x_start;
   out.t[0] = 0;
+  double speed = std::sqrt(x_start);  // sdot at s_i
   for (int i = 0; i + 1 < K; ++i) {
     const double two_delta = 2 * (s[sz(i + 1)] - s[sz(i)]);
     const double xi = out.x[sz(i)];
     UInterval ui;  // the step's rows at x_i
-    for_each_step_row(rows, i, two_delta, [&](double a, double b, double r, const ActiveConstraint& label) {
+    step_rows(rows, i, two_delta).for_each([&](double a, double b, double r, const ActiveConstraint& label, int) {
       ui.add(a, b, r, label, xi);
     });
     const double u_reach_hi = (reach[sz(i + 1)].hi - xi) / two_delta;
@@ -797,7 +864,9 @@ inline void solve_phase_plane(const PhaseRows& rows, const std::vector<double>& 
     out.active[sz(i)] = ui.hi_label;
     out.x[sz(i + 1)] = std::min(std::max(xi + two_delta * u, std::max(0.0, reach[sz(i + 1)].lo)),
                                 reach[sz(i + 1)].hi);
-    const double speed_sum = std::sqrt(out.x[sz(i)]) + std::sqrt(out.x[sz(i + 1)]);
+    const double next_speed = std::sqrt(out.x[sz(i + 1)]);
+    const double speed_sum = speed + next_speed;
+    speed = next_speed;
     if (!(speed_sum > 0))
       throw Error("time-optimal motion: the path cannot be left at rest at " + s_text(s[sz(i)]) +
                   " (no path acceleration meets the constraints)");
@@ -914,6 +983,7 @@ double estimated_excess_between_grid_points(const Model<double, N>& model, const
     const double x1 = r.x[m], x2 = r.x[m + 1];
     const double u = (x2 - x1) / (2 * delta);  // as sample_time_optimal() joins the grid's x
     const double x_mid = (x1 + x2) / 2;
+    const double sdot_mid = std::sqrt(x_mid);
     // The middle of f = A u + B x + C from its values at the four grid points around the segment.
     const auto middle = [&](const double (&A)[4], const double (&B)[4], const double (&C)[4]) {
       const auto d2 = [](const double (&q)[4]) { return q[0] - q[1] - q[2] + q[3]; };
@@ -934,7 +1004,7 @@ double estimated_excess_between_grid_points(const Model<double, N>& model, const
                                    zero);
       const double k = gear * (s1.p.dq(j) + s2.p.dq(j)) >= 0 ? v.drive : v.back;
       const double friction = (s1.coulomb_moving(j) + s2.coulomb_moving(j)) / 2 +
-                              (s1.viscous_sdot(j) + s2.viscous_sdot(j)) / 2 * std::sqrt(x_mid);
+                              (s1.viscous_sdot(j) + s2.viscous_sdot(j)) / 2 * sdot_mid;
       const double motor = v.rotor * acceleration + k * gear + friction;
       worst = std::max({worst, std::abs(acceleration) * v.acceleration - 1, std::abs(gear) * v.gear - 1,
                         std::abs(motor) * v.motor - 1, std::sqrt(std::max(0.0, speed2)) * v.speed - 1});
@@ -1001,6 +1071,7 @@ DriveCheckReport check_samples(const Model<double, N>& model, const TimeOptimalR
                                const TimeOptimalOptions& options) {
   DriveCheckOptions check_options;
   check_options.dwell = options.dwell;
+  check_options.cycle_figures = options.cycle_checks;  // without the cycle's checks only the samples' are read
   DriveCheckAccumulator<N> acc(model, check_options);
   do {
     for_each_time_optimal_sample(result, path, options.dt,
@@ -1074,7 +1145,6 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
 
   const std::vector<detail::PathStage> stages = detail::path_stages(model, path, out.s);
   detail::PhaseRows rows(K);
-  std::vector<detail::PhaseRow> scratch(2 * detail::PhaseRows::kMax + 2);
   std::vector<detail::XInterval> reach(sz(K));
   std::vector<double> x0(sz(K), 1.0);
   const double x_start = options.start_speed * options.start_speed;
@@ -1100,7 +1170,7 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
         for (int i = 0; i < K; ++i)
           detail::build_phase_rows(rows, i, model, stages[sz(i)], x0[sz(i)], at_rest(i), out.limit_factor);
       }
-      detail::solve_phase_plane(rows, out.s, x_start, x_end, reach, scratch, out);
+      detail::solve_phase_plane(rows, out.s, x_start, x_end, reach, out);
       if (previous_duration - out.duration <= 1e-6 * out.duration) break;
       previous_duration = out.duration;
       double x_max = 0;
@@ -1122,10 +1192,14 @@ TimeOptimalResult time_optimal_parameterization(const Model<double, N>& model, c
     const bool all_pass = !failures.any || detail::slow_to_pass_samples(model, path, options, failures, report, out);
     if (all_pass) {
       out.margin_rounds = margin_round;
+      // Where K_i reaches the cap, some u meets every row of the step there, so grid point i's own rows: the curve is
+      // at the cap.
       detail::EnvelopeHint hint;
       for (int i = 0; i < K; ++i)
-        out.max_x[sz(i)] = detail::feasible_x_interval(rows.at(i), rows.count[sz(i)], 0, rows.x_cap[sz(i)],
-                                                       rows.x_cap_label[sz(i)], &hint, true).hi;
+        out.max_x[sz(i)] = reach[sz(i)].hi >= rows.x_cap[sz(i)]
+                               ? rows.x_cap[sz(i)]
+                               : detail::feasible_x_interval(detail::point_rows(rows, i), 0, rows.x_cap[sz(i)],
+                                                             rows.x_cap_label[sz(i)], &hint, true).hi;
       out.grid_bytes = rows.bytes() + stages.size() * sizeof(detail::PathStage) +
                        reach.size() * sizeof(detail::XInterval) + x0.size() * sizeof(double) +
                        out.s.size() * (5 * sizeof(double) + sizeof(ActiveConstraint));
@@ -1165,17 +1239,27 @@ template <typename Path, typename F>
 void for_each_time_optimal_sample(const TimeOptimalResult& result, const Path& path, double dt, F&& f) {
   if (!(dt > 0 && std::isfinite(dt))) throw Error("time-optimal motion: the sampling step dt must be finite and > 0");
   const std::size_t K = result.s.size();
+  if (K < 2 || result.x.size() != K || result.t.size() != K)
+    throw Error("time-optimal motion: the result to sample has " + std::to_string(K) +
+                " grid points (at least 2, with x and t for each)");
   const double T = result.duration;
+  // The segment the sample is on: its control u, which joins the grid's x exactly, and sdot at its start.
   std::size_t i = 0;
+  const auto control = [&result](std::size_t m) {
+    return (result.x[m + 1] - result.x[m]) / (2 * (result.s[m + 1] - result.s[m]));
+  };
+  double u = control(0), v0 = std::sqrt(result.x[0]);
   for (std::size_t k = 0;; ++k) {
     double t = static_cast<double>(k) * dt;
     const bool last = t >= T * (1 - 1e-12);
     if (last) t = T;
-    while (i + 2 < K && t >= result.t[i + 1]) ++i;
+    if (i + 2 < K && t >= result.t[i + 1]) {
+      do ++i;
+      while (i + 2 < K && t >= result.t[i + 1]);
+      u = control(i);
+      v0 = std::sqrt(result.x[i]);
+    }
     const double tau = t - result.t[i];
-    const double delta = result.s[i + 1] - result.s[i];
-    const double u = (result.x[i + 1] - result.x[i]) / (2 * delta);  // the control that joins the grid's x exactly
-    const double v0 = std::sqrt(result.x[i]);
     const double s = last ? result.s[K - 1]
                           : std::min(std::max(result.s[i] + v0 * tau + u * tau * tau / 2, result.s[i]),
                                      result.s[i + 1]);

@@ -131,6 +131,11 @@ struct DriveCheckOptions {
   double dwell = 0;
   /// The friction sign of the inverse dynamics where the accumulator computes tau (exact: sgn 0 = 0).
   FrictionSign friction = FrictionSign::exact;
+  /// Whether the figures of the whole cycle are formed, with their checks: the RMS torque and current, the energies,
+  /// the gearbox's mean cubic torque and the winding temperature (rms_torque, winding_temperature,
+  /// gearbox_rated_torque). Without them only the figures and checks of single instants are (the peaks, the speeds,
+  /// the voltage, the position range), at less cost per sample: the figures left out stay 0 or empty.
+  bool cycle_figures = true;
 };
 
 /// \brief The winding temperature rise theta = T - T_amb over one interval of the first-order thermal model with
@@ -170,8 +175,10 @@ class SingleDriveAccumulator {
   /// \brief What goes wrong with a sample (the caller names the sample).
   enum class Overflow { none, motor_torque, loads };
 
-  /// \brief Takes the drive's ratio, efficiency, rotor and ratings.
-  void configure(const rpr::Drive<double>& p) {
+  /// \brief Takes the drive's ratio, efficiency, rotor and ratings, and whether the cycle's figures are formed
+  /// (DriveCheckOptions::cycle_figures).
+  void configure(const rpr::Drive<double>& p, bool cycle_figures) {
+    cycle_ = cycle_figures;
     n_ = p.gear_ratio;
     eta_ = p.efficiency;
     reflected_rotor_ = p.rotor_inertia * p.gear_ratio * p.gear_ratio;
@@ -179,7 +186,7 @@ class SingleDriveAccumulator {
     has_current_ = m.torque_constant.has_value();
     if (has_current_) kt_ = *m.torque_constant;
     has_copper_ = has_current_ && m.resistance.has_value();
-    has_heat_ = has_copper_ && m.thermal_resistance && m.thermal_time_constant;
+    has_heat_ = cycle_ && has_copper_ && m.thermal_resistance && m.thermal_time_constant;
     if (m.resistance) r_ = *m.resistance;
     if (has_heat_) {
       r_th_ = *m.thermal_resistance;
@@ -219,8 +226,13 @@ class SingleDriveAccumulator {
   DriveReport report(const rpr::Drive<double>& p, const JointLimit& lim, int j) const;
 
  private:
+  /// The cycle's part of add() (DriveCheckOptions::cycle_figures): the integrals and, on pass 2, the winding
+  /// temperature. \return false where a square or cube of the sample overflows.
+  bool add_to_cycle(double h, bool first, int pass, double m, double power, double current, double gear_abs,
+                    double speed_abs);
+
   double n_ = 1, eta_ = 1, reflected_rotor_ = 0;
-  bool has_current_ = false, has_copper_ = false, has_heat_ = false;
+  bool cycle_ = true, has_current_ = false, has_copper_ = false, has_heat_ = false;
   double kt_ = 1, r_ = 0, r_th_ = 0, tau_th_ = 1;
   // the previous sample
   double m_ = 0, m2_ = 0, cubic_ = 0, cubic_time_ = 0, speed_abs_ = 0, copper_ = 0, regen_ = 0;
@@ -432,50 +444,15 @@ inline SingleDriveAccumulator::Overflow SingleDriveAccumulator::add(double t, do
   const double power = m * speed;
   if (!std::isfinite(m) || !std::isfinite(power)) return Overflow::motor_torque;
   const double current = m / kt_;
-  const double copper = r_ * current * current;
   const double a = std::abs(through_gear);
-  const double cubic_time = a * a * a;
   const double speed_abs = std::abs(qd);
-  const double cubic = speed_abs * cubic_time;
-  if (!std::isfinite(m * m) || !std::isfinite(copper) || !std::isfinite(cubic_time) || !std::isfinite(cubic))
-    return Overflow::loads;
-  if (pass == 2) {
-    // Only the winding temperature, from the start temperature of the steady cycle.
-    if (has_heat_) {
-      if (first) {
-        theta_ = theta_start_;
-        theta_peak_ = theta_;
-      } else {
-        const double theta1 = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
-        theta_peak_ = std::max(theta_peak_, thermal_peak(theta_, theta1, copper_, copper, h, r_th_, tau_th_));
-        theta_ = theta1;
-      }
-    }
-    copper_ = copper;
-    return Overflow::none;
-  }
-  const double m2 = m * m;
-  const double regen = std::max(0.0, -power);
+  if (cycle_ && !add_to_cycle(h, first, pass, m, power, current, a, speed_abs)) return Overflow::loads;
+  if (pass == 2) return Overflow::none;  // only the winding temperature
   if (first) {
     f_.peak_torque_time = f_.peak_power_time = t;
     f_.min_position = f_.max_position = q;
-  } else {
-    const double half = 0.5 * h;
-    int_m2_ += half * (m2_ + m2);
-    int_cubic_ += half * (cubic_ + cubic);
-    int_cubic_time_ += half * (cubic_time_ + cubic_time);
-    int_speed_abs_ += half * (speed_abs_ + speed_abs);
-    int_copper_ += half * (copper_ + copper);
-    int_regen_ += half * (regen_ + regen);
-    if (has_heat_) theta_ = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
   }
   m_ = m;
-  m2_ = m2;
-  cubic_ = cubic;
-  cubic_time_ = cubic_time;
-  speed_abs_ = speed_abs;
-  copper_ = copper;
-  regen_ = regen;
   if (std::abs(m) > f_.peak_torque) {
     f_.peak_torque = std::abs(m);
     f_.peak_torque_time = t;
@@ -501,14 +478,58 @@ inline SingleDriveAccumulator::Overflow SingleDriveAccumulator::add(double t, do
   return Overflow::none;
 }
 
+inline bool SingleDriveAccumulator::add_to_cycle(double h, bool first, int pass, double m, double power,
+                                                 double current, double gear_abs, double speed_abs) {
+  const double copper = r_ * current * current;
+  const double cubic_time = gear_abs * gear_abs * gear_abs;
+  const double cubic = speed_abs * cubic_time;
+  if (!std::isfinite(m * m) || !std::isfinite(copper) || !std::isfinite(cubic_time) || !std::isfinite(cubic))
+    return false;
+  if (pass == 2) {
+    // Only the winding temperature, from the start temperature of the steady cycle.
+    if (has_heat_) {
+      if (first) {
+        theta_ = theta_start_;
+        theta_peak_ = theta_;
+      } else {
+        const double theta1 = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
+        theta_peak_ = std::max(theta_peak_, thermal_peak(theta_, theta1, copper_, copper, h, r_th_, tau_th_));
+        theta_ = theta1;
+      }
+    }
+    copper_ = copper;
+    return true;
+  }
+  const double m2 = m * m;
+  const double regen = std::max(0.0, -power);
+  if (!first) {
+    const double half = 0.5 * h;
+    int_m2_ += half * (m2_ + m2);
+    int_cubic_ += half * (cubic_ + cubic);
+    int_cubic_time_ += half * (cubic_time_ + cubic_time);
+    int_speed_abs_ += half * (speed_abs_ + speed_abs);
+    int_copper_ += half * (copper_ + copper);
+    int_regen_ += half * (regen_ + regen);
+    if (has_heat_) theta_ = thermal_step(theta_, copper_, copper, h, r_th_, tau_th_);
+  }
+  m2_ = m2;
+  cubic_ = cubic;
+  cubic_time_ = cubic_time;
+  speed_abs_ = speed_abs;
+  copper_ = copper;
+  regen_ = regen;
+  return true;
+}
+
 inline void SingleDriveAccumulator::finish_cycle(double duration) {
+  if (has_current_) f_.peak_current = f_.peak_torque / kt_;
+  if (!cycle_) return;
   f_.rms_torque = std::sqrt(int_m2_ / duration);
   f_.regenerated_energy = int_regen_;
   f_.mean_cubic_gear_torque =
       int_speed_abs_ > 0 ? std::cbrt(int_cubic_ / int_speed_abs_) : std::cbrt(int_cubic_time_ / duration);
   if (has_current_) {
     f_.rms_current = f_.rms_torque / kt_;
-    f_.peak_current = f_.peak_torque / kt_;
     if (has_copper_) f_.copper_loss_energy = int_copper_;
   }
 }
@@ -528,14 +549,14 @@ inline DriveReport SingleDriveAccumulator::report(const rpr::Drive<double>& p, c
   const MotorRating& m = p.motor;
   const GearboxRating& g = p.gearbox;
   if (m.peak_torque) check(DriveCheckKind::peak_torque, f.peak_torque, *m.peak_torque, f.peak_torque_time);
-  if (m.rated_torque) check(DriveCheckKind::rms_torque, f.rms_torque, *m.rated_torque, std::nullopt);
+  if (m.rated_torque && cycle_) check(DriveCheckKind::rms_torque, f.rms_torque, *m.rated_torque, std::nullopt);
   if (m.max_speed) check(DriveCheckKind::max_speed, f.peak_speed, *m.max_speed, std::nullopt);
   if (m.supply_voltage && f.peak_voltage)
     check(DriveCheckKind::voltage, *f.peak_voltage, *m.supply_voltage, std::nullopt);
   if (m.max_temperature && f.peak_winding_temperature)
     check(DriveCheckKind::winding_temperature, *f.peak_winding_temperature, *m.max_temperature, std::nullopt);
   if (g.peak_torque) check(DriveCheckKind::gearbox_peak_torque, f.peak_gear_torque, *g.peak_torque, std::nullopt);
-  if (g.rated_torque)
+  if (g.rated_torque && cycle_)
     check(DriveCheckKind::gearbox_rated_torque, f.mean_cubic_gear_torque, *g.rated_torque, std::nullopt);
   if (g.max_input_speed) check(DriveCheckKind::gearbox_input_speed, f.peak_speed, *g.max_input_speed, std::nullopt);
   if (lim.has_position_range()) {
@@ -557,7 +578,7 @@ DriveCheckAccumulator<N>::DriveCheckAccumulator(const Model<double, N>& model, c
     throw ParameterError("dwell", "must be a finite number >= 0 (got " + detail::format_number(options.dwell) + ")");
   for (int j = 0; j < 3; ++j) {
     detail::SingleDriveAccumulator& d = d_[static_cast<std::size_t>(j)];
-    d.configure(model.parameters().drives[static_cast<std::size_t>(j)]);
+    d.configure(model.parameters().drives[static_cast<std::size_t>(j)], options.cycle_figures);
     needs_mass_matrix_ = needs_mass_matrix_ || d.reflected_rotor() > 0;
     needs_heat_ = needs_heat_ || d.has_heat();
   }
@@ -605,7 +626,8 @@ void DriveCheckAccumulator<N>::add_checked(double t, const Vector3d& q, const Ve
   if (!std::isfinite(t)) fail(t, "t is not finite");
   if (count_ > 0 && !(t > t_prev_))
     fail(t, "t is not after the previous sample's (" + detail::format_number(t_prev_) + " s)");
-  if (!(q.allFinite() && qd.allFinite() && qdd.allFinite() && tau.allFinite())) {
+  // A sum is finite only if every term is (a NaN or an infinity carries through); where it is not, the entries say.
+  if (!std::isfinite((q.sum() + qd.sum()) + (qdd.sum() + tau.sum()))) {
     const char* names[4] = {"q", "qd", "qdd", "tau"};
     const Vector3d* vectors[4] = {&q, &qd, &qdd, &tau};
     for (int v = 0; v < 4; ++v)
