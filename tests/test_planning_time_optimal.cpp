@@ -341,6 +341,23 @@ TEST_CASE("time-optimal: the samples' small excess between the grid points is ta
       for (const auto& drive : r.limit_factor)
         for (double f : drive) CHECK(f == 1);
       CHECK(worst_use(r, options.dt) <= 1.0);
+      // The maximum-velocity curve: at every grid point the end of what its own rows allow (the limits untightened,
+      // no square-root terms: the rows the solve had).
+      {
+        using namespace rpr::detail;
+        const int K = static_cast<int>(r.s.size());
+        const std::vector<PathStage> at_grid = path_stages(model, path, r.s);
+        PhaseRows rows(K);
+        for (int i = 0; i < K; ++i)
+          build_phase_rows(rows, i, model, at_grid[i], 1.0, i == 0 || i == K - 1, r.limit_factor);
+        int below_cap = 0;
+        for (int i = 0; i < K; ++i) {
+          const double own = feasible_x_interval(point_rows(rows, i), 0, rows.x_cap[i], rows.x_cap_label[i]).hi;
+          CHECK(r.max_x[i] == Approx(own).epsilon(1e-12));
+          below_cap += own < rows.x_cap[i];
+        }
+        CHECK(below_cap > 0);  // the torque limits, not only the speed caps, shape the curve
+      }
       // The same motion without the slowing breaks a limit between the grid points: the slowing is needed.
       rpr::TimeOptimalResult fast = r;
       const double k = r.margin_scale;

@@ -226,6 +226,8 @@ struct PhaseRows {
   std::vector<char> r_nonnegative;
   /// Whether a row has a square-root term, and so depends on the linearisation point.
   bool linearized = false;
+  /// Whether every row added since start() has r >= 0.
+  bool open_r_nonnegative = true;
   explicit PhaseRows(int k)
       : begin(static_cast<std::size_t>(k), 0), count(static_cast<std::size_t>(k), 0),
         x_cap(static_cast<std::size_t>(k)), x_cap_label(static_cast<std::size_t>(k)),
@@ -235,23 +237,25 @@ struct PhaseRows {
   void clear() { rows.clear(); }
   const PhaseRow* at(int i) const { return rows.data() + begin[static_cast<std::size_t>(i)]; }
   /// Starts grid point i's rows (after those of i - 1): add() appends to them, finish() counts them.
-  void start(int i) { begin[static_cast<std::size_t>(i)] = rows.size(); }
+  void start(int i) {
+    begin[static_cast<std::size_t>(i)] = rows.size();
+    open_r_nonnegative = true;
+  }
   void add(double a, double b, double r, const ActiveConstraint& label) {
     // Rows that cannot bind (0 <= r) are dropped; a row 0 <= r < 0 is kept: it makes the point infeasible.
     if (a == 0 && b == 0 && r >= 0) return;
     rows.push_back(PhaseRow{a, b, r, label});
+    open_r_nonnegative = open_r_nonnegative && r >= 0;
   }
   void finish(int i) {
-    const std::size_t first = begin[static_cast<std::size_t>(i)];
-    count[static_cast<std::size_t>(i)] = static_cast<int>(rows.size() - first);
-    bool nonnegative = true;
-    for (std::size_t k = first; k < rows.size(); ++k) nonnegative = nonnegative && rows[k].r >= 0;
-    r_nonnegative[static_cast<std::size_t>(i)] = nonnegative;
+    count[static_cast<std::size_t>(i)] = static_cast<int>(rows.size() - begin[static_cast<std::size_t>(i)]);
+    r_nonnegative[static_cast<std::size_t>(i)] = open_r_nonnegative;
   }
   /// The memory held [bytes].
   std::size_t bytes() const {
     return rows.capacity() * sizeof(PhaseRow) +
-           begin.size() * (sizeof(std::size_t) + sizeof(int) + sizeof(double) + sizeof(ActiveConstraint) + sizeof(char));
+           begin.size() * (sizeof(std::size_t) + sizeof(int) + sizeof(double) + sizeof(ActiveConstraint) +
+                           sizeof(char));
   }
 };
 
@@ -711,8 +715,8 @@ inline bool hinted_upper_end(const StepRows& rows, const EnvelopeHint& hint, XIn
 ///
 /// With a \p hint, the end the last grid point had is tried first, on the rows themselves (hinted_upper_end()): one
 /// pass over them instead of the envelope and its Newton steps; the lower end is then 0 where x = 0 with u = 0 meets
-/// every row (every r >= 0). The hint is then set to the end found. With \p upper_end_only the lower end is left at \p lo (for the
-/// maximum-velocity curve).
+/// every row (every r >= 0). The hint is then set to the end found. With \p upper_end_only the lower end is left at
+/// \p lo (for the maximum-velocity curve).
 inline XInterval feasible_x_interval(const StepRows& rows, double lo, double hi, const ActiveConstraint& hi_label,
                                      EnvelopeHint* hint = nullptr, bool upper_end_only = false) {
   if (hint) {
@@ -721,7 +725,8 @@ inline XInterval feasible_x_interval(const StepRows& rows, double lo, double hi,
   }
   PhaseEnvelope e;
   e.start(lo, hi, hi_label);
-  rows.for_each([&e](double a, double b, double r, const ActiveConstraint& label, int id) { e.add(a, b, r, &label, id); });
+  rows.for_each(
+      [&e](double a, double b, double r, const ActiveConstraint& label, int id) { e.add(a, b, r, &label, id); });
   const XInterval slow = e.solve(hint, upper_end_only);
   if (!slow.empty()) return slow;
   PhaseRow all[2 * PhaseRows::kMax + 2];
@@ -984,30 +989,34 @@ double estimated_excess_between_grid_points(const Model<double, N>& model, const
     const double u = (x2 - x1) / (2 * delta);  // as sample_time_optimal() joins the grid's x
     const double x_mid = (x1 + x2) / 2;
     const double sdot_mid = std::sqrt(x_mid);
-    // The middle of f = A u + B x + C from its values at the four grid points around the segment.
-    const auto middle = [&](const double (&A)[4], const double (&B)[4], const double (&C)[4]) {
-      const auto d2 = [](const double (&q)[4]) { return q[0] - q[1] - q[2] + q[3]; };
-      const double bulge = (d2(A) * u + d2(B) * x_mid + d2(C)) / 16 + delta * (B[2] - B[1]) * u / 2;
-      return (A[1] * u + B[1] * x1 + C[1] + A[2] * u + B[2] * x2 + C[2]) / 2 - bulge;
+    // The middle of f = A u + B x + C from its values at the four grid points around the segment: the terms in u, in
+    // x and the rest, each a chord's middle less its bulge.
+    const auto d2 = [](double q0, double q1, double q2, double q3) { return q0 - q1 - q2 + q3; };
+    const auto in_u = [&](double a0, double a1, double a2, double a3) {
+      return (a1 + a2) / 2 * u - d2(a0, a1, a2, a3) * u / 16;
+    };
+    const auto in_x = [&](double b0, double b1, double b2, double b3) {
+      return (b1 * x1 + b2 * x2) / 2 - d2(b0, b1, b2, b3) * x_mid / 16 - delta * (b2 - b1) * u / 2;
+    };
+    const auto constant = [&](double c0, double c1, double c2, double c3) {
+      return (c1 + c2) / 2 - d2(c0, c1, c2, c3) / 16;
     };
     for (int j = 0; j < 3; ++j) {
       const Inverse& v = inv[static_cast<std::size_t>(j)];
-      const double zero[4] = {0, 0, 0, 0};
-      const double acceleration = middle({s0.p.dq(j), s1.p.dq(j), s2.p.dq(j), s3.p.dq(j)},
-                                         {s0.p.ddq(j), s1.p.ddq(j), s2.p.ddq(j), s3.p.ddq(j)}, zero);
-      const double gear = middle({s0.gear_u(j), s1.gear_u(j), s2.gear_u(j), s3.gear_u(j)},
-                                 {s0.gear_x(j), s1.gear_x(j), s2.gear_x(j), s3.gear_x(j)},
-                                 {s0.gear_0(j), s1.gear_0(j), s2.gear_0(j), s3.gear_0(j)});
-      const double speed2 = middle(zero,
-                                   {s0.p.dq(j) * s0.p.dq(j), s1.p.dq(j) * s1.p.dq(j), s2.p.dq(j) * s2.p.dq(j),
-                                    s3.p.dq(j) * s3.p.dq(j)},
-                                   zero);
+      const double dq0 = s0.p.dq(j), dq1 = s1.p.dq(j), dq2 = s2.p.dq(j), dq3 = s3.p.dq(j);
+      const double acceleration = in_u(dq0, dq1, dq2, dq3) + in_x(s0.p.ddq(j), s1.p.ddq(j), s2.p.ddq(j), s3.p.ddq(j));
+      const double gear = in_u(s0.gear_u(j), s1.gear_u(j), s2.gear_u(j), s3.gear_u(j)) +
+                          in_x(s0.gear_x(j), s1.gear_x(j), s2.gear_x(j), s3.gear_x(j)) +
+                          constant(s0.gear_0(j), s1.gear_0(j), s2.gear_0(j), s3.gear_0(j));
+      const double speed2 = in_x(dq0 * dq0, dq1 * dq1, dq2 * dq2, dq3 * dq3);
       const double k = gear * (s1.p.dq(j) + s2.p.dq(j)) >= 0 ? v.drive : v.back;
       const double friction = (s1.coulomb_moving(j) + s2.coulomb_moving(j)) / 2 +
                               (s1.viscous_sdot(j) + s2.viscous_sdot(j)) / 2 * sdot_mid;
       const double motor = v.rotor * acceleration + k * gear + friction;
       worst = std::max({worst, std::abs(acceleration) * v.acceleration - 1, std::abs(gear) * v.gear - 1,
-                        std::abs(motor) * v.motor - 1, std::sqrt(std::max(0.0, speed2)) * v.speed - 1});
+                        std::abs(motor) * v.motor - 1});
+      const double speed_use2 = speed2 * (v.speed * v.speed);  // the speed's use, squared: its root only past 1
+      if (speed_use2 > 1) worst = std::max(worst, std::sqrt(speed_use2) - 1);
     }
   }
   return worst;
@@ -1285,7 +1294,7 @@ inline std::vector<ActiveInterval> active_intervals(const TimeOptimalResult& res
 
 inline std::size_t time_optimal_bytes_per_gridpoint() {
   return detail::PhaseRows::kMax * sizeof(detail::PhaseRow) + sizeof(std::size_t) + sizeof(int) + sizeof(double) +
-         sizeof(ActiveConstraint) +
+         sizeof(ActiveConstraint) + sizeof(char) +
          sizeof(detail::PathStage) + sizeof(detail::XInterval) + sizeof(double) + 5 * sizeof(double) +
          sizeof(ActiveConstraint);
 }

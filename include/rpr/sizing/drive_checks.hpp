@@ -228,13 +228,13 @@ class SingleDriveAccumulator {
  private:
   /// The cycle's part of add() (DriveCheckOptions::cycle_figures): the integrals and, on pass 2, the winding
   /// temperature. \return false where a square or cube of the sample overflows.
-  bool add_to_cycle(double h, bool first, int pass, double m, double power, double current, double gear_abs,
-                    double speed_abs);
+  bool add_to_cycle(double h, bool first, int pass, double m, double power, double gear_abs, double speed_abs);
 
   double n_ = 1, eta_ = 1, reflected_rotor_ = 0;
   bool cycle_ = true, has_current_ = false, has_copper_ = false, has_heat_ = false;
   double kt_ = 1, r_ = 0, r_th_ = 0, tau_th_ = 1;
   // the previous sample
+  double m_jj_max_ = -std::numeric_limits<double>::infinity();  ///< the largest M_jj of pass 1
   double m_ = 0, m2_ = 0, cubic_ = 0, cubic_time_ = 0, speed_abs_ = 0, copper_ = 0, regen_ = 0;
   // integrals
   double int_m2_ = 0, int_cubic_ = 0, int_cubic_time_ = 0, int_speed_abs_ = 0, int_copper_ = 0, int_regen_ = 0;
@@ -443,10 +443,9 @@ inline SingleDriveAccumulator::Overflow SingleDriveAccumulator::add(double t, do
   const double speed = n_ * qd;
   const double power = m * speed;
   if (!std::isfinite(m) || !std::isfinite(power)) return Overflow::motor_torque;
-  const double current = m / kt_;
   const double a = std::abs(through_gear);
   const double speed_abs = std::abs(qd);
-  if (cycle_ && !add_to_cycle(h, first, pass, m, power, current, a, speed_abs)) return Overflow::loads;
+  if (cycle_ && !add_to_cycle(h, first, pass, m, power, a, speed_abs)) return Overflow::loads;
   if (pass == 2) return Overflow::none;  // only the winding temperature
   if (first) {
     f_.peak_torque_time = f_.peak_power_time = t;
@@ -469,17 +468,16 @@ inline SingleDriveAccumulator::Overflow SingleDriveAccumulator::add(double t, do
   f_.peak_velocity = std::max(f_.peak_velocity, speed_abs);
   f_.peak_acceleration = std::max(f_.peak_acceleration, std::abs(qdd));
   if (has_copper_) {
-    const double v = std::abs(r_ * current + kt_ * speed);
+    const double v = std::abs(r_ * (m / kt_) + kt_ * speed);
     f_.peak_voltage = std::max(f_.peak_voltage.value_or(0.0), v);
   }
-  if (reflected_rotor_ > 0)
-    f_.inertia_ratio = std::max(f_.inertia_ratio.value_or(-std::numeric_limits<double>::infinity()),
-                               (m_jj - reflected_rotor_) / reflected_rotor_);
+  m_jj_max_ = std::max(m_jj_max_, m_jj);
   return Overflow::none;
 }
 
 inline bool SingleDriveAccumulator::add_to_cycle(double h, bool first, int pass, double m, double power,
-                                                 double current, double gear_abs, double speed_abs) {
+                                                 double gear_abs, double speed_abs) {
+  const double current = m / kt_;
   const double copper = r_ * current * current;
   const double cubic_time = gear_abs * gear_abs * gear_abs;
   const double cubic = speed_abs * cubic_time;
@@ -523,6 +521,8 @@ inline bool SingleDriveAccumulator::add_to_cycle(double h, bool first, int pass,
 
 inline void SingleDriveAccumulator::finish_cycle(double duration) {
   if (has_current_) f_.peak_current = f_.peak_torque / kt_;
+  // (M_jj - I n^2) / (I n^2) rises with M_jj: its largest value is the largest M_jj's.
+  if (reflected_rotor_ > 0) f_.inertia_ratio = (m_jj_max_ - reflected_rotor_) / reflected_rotor_;
   if (!cycle_) return;
   f_.rms_torque = std::sqrt(int_m2_ / duration);
   f_.regenerated_energy = int_regen_;
