@@ -63,6 +63,19 @@ rpr::DriveCheckReport feed(const rpr::Model1d& model, const std::vector<std::arr
   return acc.report();
 }
 
+/// The rest-to-rest quintic from a to b over \p duration, sampled at intervals + 1 evenly spaced times.
+std::vector<rpr::MotionSample> quintic_samples(const rpr::Vector3d& a, const rpr::Vector3d& b, double duration,
+                                               int intervals) {
+  std::vector<rpr::MotionSample> samples;
+  for (int k = 0; k <= intervals; ++k) {
+    const double t = duration * k / intervals, s = t / duration;
+    const double f = s * s * s * (10 - 15 * s + 6 * s * s), fd = 30 * s * s * (1 - s) * (1 - s) / duration,
+                 fdd = 60 * s * (1 - s) * (1 - 2 * s) / (duration * duration);
+    samples.push_back({t, a + (b - a) * f, (b - a) * fd, (b - a) * fdd});
+  }
+  return samples;
+}
+
 }  // namespace
 
 TEST_CASE("sizing: the motor torque through a lossy gear in the checks, both ways", "[sizing]") {
@@ -299,14 +312,8 @@ TEST_CASE("sizing: the dwell - the holding torque at the last position counts", 
 TEST_CASE("sizing: the accumulator - passes, constant state, equal to check_drives, errors name the sample",
           "[sizing]") {
   const rpr::Model1d model(rpr::example_parameters(1));
-  std::vector<rpr::MotionSample> samples;
-  for (int k = 0; k <= 400; ++k) {
-    const double t = 0.005 * k, s = t / 2.0;
-    const double f = s * s * s * (10 - 15 * s + 6 * s * s), fd = 30 * s * s * (1 - s) * (1 - s) / 2.0,
-                 fdd = 60 * s * (1 - s) * (1 - 2 * s) / 4.0;
-    const rpr::Vector3d a(0, 0.3, 0), b(1.5, 0.6, 0.8);
-    samples.push_back({t, a + (b - a) * f, (b - a) * fd, (b - a) * fdd});
-  }
+  const std::vector<rpr::MotionSample> samples =
+      quintic_samples(rpr::Vector3d(0, 0.3, 0), rpr::Vector3d(1.5, 0.6, 0.8), 2.0, 400);
   // The example arm's drive 1 has thermal ratings: two passes.
   rpr::DriveCheckAccumulator<1> acc(model);
   CHECK(acc.pass() == 1);
@@ -381,14 +388,8 @@ TEST_CASE("sizing: the checks of single instants alone - the same figures and ch
           "[sizing]") {
   // The example arm's drives have thermal ratings, rated motor and gearbox torques and peak ratings.
   const rpr::Model1d model(rpr::example_parameters(1));
-  std::vector<rpr::MotionSample> samples;
-  for (int k = 0; k <= 300; ++k) {
-    const double t = 0.004 * k, s = t / 1.2;
-    const double f = s * s * s * (10 - 15 * s + 6 * s * s), fd = 30 * s * s * (1 - s) * (1 - s) / 1.2,
-                 fdd = 60 * s * (1 - s) * (1 - 2 * s) / 1.44;
-    const rpr::Vector3d a(-0.4, 0.3, 0.2), b(1.1, 0.7, -0.9);
-    samples.push_back({t, a + (b - a) * f, (b - a) * fd, (b - a) * fdd});
-  }
+  const std::vector<rpr::MotionSample> samples =
+      quintic_samples(rpr::Vector3d(-0.4, 0.3, 0.2), rpr::Vector3d(1.1, 0.7, -0.9), 1.2, 300);
   rpr::DriveCheckOptions whole;
   whole.dwell = 0.5;
   rpr::DriveCheckOptions instants = whole;
