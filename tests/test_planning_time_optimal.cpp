@@ -524,5 +524,12 @@ TEST_CASE("time-optimal: the samples handed one at a time are those sample_time_
     const auto ignore = [](double, const rpr::Vector3d&, const rpr::Vector3d&, const rpr::Vector3d&) {};
     CHECK_THROWS_WITH(rpr::for_each_time_optimal_sample(r, path, 0.0, ignore),
                       Catch::Matchers::Contains("dt must be finite"));
+    // A result without its grid (default-constructed, or cut short) is refused, not read past its end.
+    CHECK_THROWS_WITH(rpr::sample_time_optimal(rpr::TimeOptimalResult{}, path, 1e-3),
+                      "time-optimal motion: the result to sample has 0 grid points (at least 2, with x and t for each)");
+    rpr::TimeOptimalResult cut = r;
+    cut.t.pop_back();
+    CHECK_THROWS_WITH(rpr::for_each_time_optimal_sample(cut, path, 1e-3, ignore),
+                      Catch::Matchers::Contains("the result to sample has 200 grid points"));
   });
 }

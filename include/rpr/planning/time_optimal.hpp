@@ -1080,7 +1080,7 @@ DriveCheckReport check_samples(const Model<double, N>& model, const TimeOptimalR
                                const TimeOptimalOptions& options) {
   DriveCheckOptions check_options;
   check_options.dwell = options.dwell;
-  check_options.cycle_figures = options.cycle_checks;  // without the cycle's checks only the samples' are read
+  check_options.cycle_figures = options.cycle_checks;  // without the cycle's checks only pointwise ones are read
   DriveCheckAccumulator<N> acc(model, check_options);
   do {
     for_each_time_optimal_sample(result, path, options.dt,
