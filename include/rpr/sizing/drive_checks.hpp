@@ -233,8 +233,8 @@ class SingleDriveAccumulator {
   double n_ = 1, eta_ = 1, reflected_rotor_ = 0;
   bool cycle_ = true, has_current_ = false, has_copper_ = false, has_heat_ = false;
   double kt_ = 1, r_ = 0, r_th_ = 0, tau_th_ = 1;
-  // the previous sample
   double m_jj_max_ = -std::numeric_limits<double>::infinity();  ///< the largest M_jj of pass 1
+  // the previous sample
   double m_ = 0, m2_ = 0, cubic_ = 0, cubic_time_ = 0, speed_abs_ = 0, copper_ = 0, regen_ = 0;
   // integrals
   double int_m2_ = 0, int_cubic_ = 0, int_cubic_time_ = 0, int_speed_abs_ = 0, int_copper_ = 0, int_regen_ = 0;

@@ -787,7 +787,7 @@ template <int N, typename Motion> class DriveSelector {
     const std::optional<double>& peak = drive.motor.peak_torque;
     const std::optional<double>& supply = drive.motor.supply_voltage;
     SingleDriveAccumulator acc;
-    acc.configure(drive, true);
+    acc.configure(drive, /*cycle_figures=*/true);
     const std::vector<double>& g = c.carried.gear[t];
     // The integral of M_D^2 only grows: past what the RMS torque or the mean temperature allows, the pair fails.
     const auto [square_limit_t, square_check] = square_limit(c.memo, t);

@@ -25,6 +25,12 @@ struct XInterval {
   bool empty() const { return !(lo <= hi); }
 };
 
+/// The constraint that names an end set by a lower bound on u (\p braking) and an upper one: the braking row's, where
+/// it stands for one (it is what the motion brakes for).
+inline const ActiveConstraint& end_label(const ActiveConstraint& braking, const ActiveConstraint& accelerating) {
+  return braking.any() || !accelerating.any() ? braking : accelerating;
+}
+
 /// The same interval from every pair of a lower and an upper bound on u (each pair one inequality in x): O(rows^2),
 /// the check of an empty interval.
 inline XInterval feasible_x_interval_by_pairs(const PhaseRow* rows, int count, double lo, double hi,
@@ -51,10 +57,9 @@ inline XInterval feasible_x_interval_by_pairs(const PhaseRow* rows, int count, d
     for (int p = 0; p < count; ++p) {
       if (!(rows[p].a > 0)) continue;
       const double ap = rows[p].r / rows[p].a, bp = rows[p].b / rows[p].a;  // u <= ap - bp x
-      // al - bl x <= ap - bp x  <=>  (bp - bl) x <= ap - al; the braking row names the bound.
+      // al - bl x <= ap - bp x  <=>  (bp - bl) x <= ap - al.
       const double rhs = ap - al;
-      const bool braking_named = rows[l].label.any() || !rows[p].label.any();
-      lower_end(bp - bl, rhs + 1e-14 * (std::abs(ap) + std::abs(al)), braking_named ? rows[l].label : rows[p].label);
+      lower_end(bp - bl, rhs + 1e-14 * (std::abs(ap) + std::abs(al)), end_label(rows[l].label, rows[p].label));
     }
   }
   return out;
@@ -158,14 +163,11 @@ struct PhaseEnvelope {
   int il = 0, ip = 0;  ///< the pieces active at the last pick()
   double lower_max = 0, upper_min = 0;  ///< L and U at the last value()
   XInterval bounds;    ///< [lo, hi] and what the rows with a = 0 leave of it
-  double lower_at_zero = 0, upper_at_zero = 0;  ///< L(0) and U(0), taken as the lines come
 
   /// Starts a set of rows on x in [lo, hi], hi named by \p hi_label.
   void start(double lo, double hi, const ActiveConstraint& hi_label) {
     n_lower = n_upper = 0;
     bounds = XInterval{lo, hi, hi_label};
-    lower_at_zero = -std::numeric_limits<double>::infinity();
-    upper_at_zero = std::numeric_limits<double>::infinity();
   }
 
   /// The row a u + b x <= r of id \p id (\p label must outlive the envelope's use).
@@ -173,11 +175,9 @@ struct PhaseEnvelope {
     if (a > 0) {
       const double inv_a = 1 / a;
       upper[n_upper++] = Line{r * inv_a, b * inv_a, label, id};
-      upper_at_zero = std::min(upper_at_zero, r * inv_a);
     } else if (a < 0) {
       const double inv_a = 1 / a;
       lower[n_lower++] = Line{r * inv_a, b * inv_a, label, id};
-      lower_at_zero = std::max(lower_at_zero, r * inv_a);
     } else if (b > 0) {
       if (r / b < bounds.hi) {
         bounds.hi = r / b;
@@ -286,8 +286,7 @@ inline XInterval PhaseEnvelope::solve(EnvelopeHint* hint, bool upper_end_only) {
     if (x < out.hi) {
       pick(true);
       out.hi = x;
-      const bool braking_named = lower[il].label->any() || !upper[ip].label->any();
-      out.hi_label = braking_named ? *lower[il].label : *upper[ip].label;
+      out.hi_label = end_label(*lower[il].label, *upper[ip].label);
       if (hint) {
         hint->lower = lower[il].id;
         hint->upper = upper[ip].id;
@@ -298,11 +297,8 @@ inline XInterval PhaseEnvelope::solve(EnvelopeHint* hint, bool upper_end_only) {
                                                    : (lower_max + upper_min) / 2;
     }
   }
-  // The lower end: from lo rightwards; at lo = 0 the first step's g is known from the lines' values there.
+  // The lower end: from lo rightwards.
   if (upper_end_only) return out;
-  if (out.lo == 0 &&
-      lower_at_zero - upper_at_zero <= 1e-13 * (1 + std::abs(lower_at_zero) + std::abs(upper_at_zero)))
-    return out;
   x = out.lo;
   if (!newton_to_end(x, out.hi, false)) return empty();
   out.lo = x;
@@ -334,8 +330,7 @@ inline bool hinted_upper_end(const StepRows& rows, const EnvelopeHint& hint, XIn
     const double x = rise > 0 ? (alpha_p - alpha_l) / rise : std::numeric_limits<double>::quiet_NaN();
     if (x >= out.lo && x < out.hi && meets_every_row(rows, x, alpha_p - beta_p * x)) {
       out.hi = x;
-      const bool braking_named = l.label.any() || !p.label.any();
-      out.hi_label = braking_named ? l.label : p.label;
+      out.hi_label = end_label(l.label, p.label);
       return true;
     }
   }

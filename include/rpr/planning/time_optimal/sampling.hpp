@@ -41,7 +41,8 @@ SampledMotion sample_time_optimal(const TimeOptimalResult& result, const Path& p
 /// \param path the path it was computed on.
 /// \param dt the time step [s], > 0.
 /// \param f called as f(double t, const Vector3d& q, const Vector3d& qd, const Vector3d& qdd) for each sample.
-/// \throws Error for a dt that is not finite and > 0.
+/// \throws Error for a dt that is not finite and > 0, or a result without its grid (fewer than two points, or x and t
+///         not one per point).
 template <typename Path, typename F>
 void for_each_time_optimal_sample(const TimeOptimalResult& result, const Path& path, double dt, F&& f);
 
@@ -85,9 +86,9 @@ void for_each_time_optimal_sample(const TimeOptimalResult& result, const Path& p
     double t = static_cast<double>(k) * dt;
     const bool last = t >= T * (1 - 1e-12);
     if (last) t = T;
-    if (i + 2 < K && t >= result.t[i + 1]) {
-      do ++i;
-      while (i + 2 < K && t >= result.t[i + 1]);
+    const std::size_t segment = i;
+    while (i + 2 < K && t >= result.t[i + 1]) ++i;
+    if (i != segment) {
       u = control(i);
       v0 = std::sqrt(result.x[i]);
     }

@@ -72,7 +72,6 @@ struct TimeOptimalResult {
   std::size_t grid_bytes = 0;
 };
 
-
 /// \brief The parts of the path on which the same constraint is active: [s_begin, s_end] and the constraint.
 struct ActiveInterval {
   double s_begin = 0, s_end = 0;  ///< the part of the path
